@@ -1,0 +1,346 @@
+//! Operations on closed rings (polygon boundaries stored without a repeated first point).
+
+use super::predicates::{
+    SegmentIntersection, distance_point_segment, orient, segment_intersection, segments_cross,
+};
+use super::{Point, Rect, ring_edges};
+
+/// Signed area by the shoelace formula: positive for counter-clockwise rings.
+pub fn signed_area(ring: &[Point]) -> f64 {
+    let n = ring.len();
+    if n < 3 {
+        return 0.0;
+    }
+    // Shift to the first point to cut round-off on maps far from the origin.
+    let o = ring[0];
+    let mut twice = 0.0;
+    for i in 1..n - 1 {
+        twice += orient(o, ring[i], ring[i + 1]);
+    }
+    twice / 2.0
+}
+
+/// Length of the closed ring.
+pub fn ring_perimeter(ring: &[Point]) -> f64 {
+    ring_edges(ring).map(|(a, b)| a.distance(b)).sum()
+}
+
+/// Where a point lies relative to a ring's enclosed region.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Containment {
+    Inside,
+    /// Within the tolerance of an edge.
+    Boundary,
+    Outside,
+}
+
+/// Point-in-ring test (crossing number), orientation-independent; points within `tol` of an
+/// edge are [`Containment::Boundary`].
+pub fn point_in_ring(p: Point, ring: &[Point], tol: f64) -> Containment {
+    let mut inside = false;
+    for (a, b) in ring_edges(ring) {
+        if distance_point_segment(p, a, b) <= tol {
+            return Containment::Boundary;
+        }
+        if (a.y > p.y) != (b.y > p.y) {
+            let x = a.x + (p.y - a.y) * (b.x - a.x) / (b.y - a.y);
+            if x > p.x {
+                inside = !inside;
+            }
+        }
+    }
+    if inside {
+        Containment::Inside
+    } else {
+        Containment::Outside
+    }
+}
+
+/// True when the ring is a simple polygon: at least three vertices, non-zero area, and no two
+/// edges meet except consecutive ones at their shared vertex (within `tol`).
+pub fn ring_is_simple(ring: &[Point], tol: f64) -> bool {
+    let n = ring.len();
+    if n < 3 || signed_area(ring).abs() <= tol * tol {
+        return false;
+    }
+    for i in 0..n {
+        let (a, b) = (ring[i], ring[(i + 1) % n]);
+        if a.distance(b) <= tol {
+            return false;
+        }
+        for j in i + 1..n {
+            let (c, d) = (ring[j], ring[(j + 1) % n]);
+            let adjacent_after = j == i + 1;
+            let adjacent_before = i == 0 && j == n - 1;
+            match segment_intersection(a, b, c, d, tol) {
+                None => {}
+                Some(SegmentIntersection::Overlap(..)) => return false,
+                Some(SegmentIntersection::Point(x)) => {
+                    let shared = if adjacent_after {
+                        Some(b)
+                    } else if adjacent_before {
+                        Some(a)
+                    } else {
+                        None
+                    };
+                    match shared {
+                        Some(v) if x.distance(v) <= tol => {}
+                        _ => return false,
+                    }
+                }
+            }
+        }
+    }
+    true
+}
+
+/// True when the region of ring `inner` lies within the region of ring `outer` (closed sets,
+/// either orientation): every vertex of `inner` is inside or on `outer`, and no edge of one
+/// crosses an edge of the other. For simple rings that is exactly region containment.
+pub fn region_within(inner: &[Point], outer: &[Point], tol: f64) -> bool {
+    if inner
+        .iter()
+        .any(|&p| point_in_ring(p, outer, tol) == Containment::Outside)
+    {
+        return false;
+    }
+    let Some(obox) = super::bounding_box(outer) else {
+        return false;
+    };
+    !ring_edges(inner).any(|(a, b)| {
+        let seg = Rect::new(a.min(b), a.max(b));
+        let apart = seg.max.x < obox.min.x - tol
+            || seg.min.x > obox.max.x + tol
+            || seg.max.y < obox.min.y - tol
+            || seg.min.y > obox.max.y + tol;
+        !apart && ring_edges(outer).any(|(c, d)| segments_cross(a, b, c, d, tol))
+    })
+}
+
+/// The ring clipped to an axis-aligned rectangle (Sutherland–Hodgman). For a simple ring the
+/// result may contain zero-width slivers along the rectangle's sides, but its signed area is
+/// exactly that of the intersection, which is what it is used for.
+pub fn clip_ring_to_rect(ring: &[Point], rect: &Rect) -> Vec<Point> {
+    // (normal axis, sign, bound): keep points with sign·coord ≤ sign·bound.
+    let planes = [
+        (0, -1.0, rect.min.x),
+        (0, 1.0, rect.max.x),
+        (1, -1.0, rect.min.y),
+        (1, 1.0, rect.max.y),
+    ];
+    let mut pts = ring.to_vec();
+    for (axis, sign, bound) in planes {
+        if pts.is_empty() {
+            break;
+        }
+        let inside = |p: &Point| sign * p[axis] <= sign * bound;
+        let mut out = Vec::with_capacity(pts.len() + 4);
+        for i in 0..pts.len() {
+            let (a, b) = (pts[i], pts[(i + 1) % pts.len()]);
+            let cut = |a: Point, b: Point| {
+                let t = (bound - a[axis]) / (b[axis] - a[axis]);
+                a + (b - a) * t
+            };
+            match (inside(&a), inside(&b)) {
+                (true, true) => out.push(b),
+                (true, false) => out.push(cut(a, b)),
+                (false, true) => {
+                    out.push(cut(a, b));
+                    out.push(b);
+                }
+                (false, false) => {}
+            }
+        }
+        pts = out;
+    }
+    pts
+}
+
+/// Convex hull (Andrew's monotone chain), counter-clockwise, without collinear points.
+pub fn convex_hull(points: &[Point]) -> Vec<Point> {
+    let mut pts: Vec<Point> = points.to_vec();
+    pts.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
+    pts.dedup();
+    if pts.len() < 3 {
+        return pts;
+    }
+    let mut hull: Vec<Point> = Vec::with_capacity(2 * pts.len());
+    for pass in 0..2 {
+        let start = hull.len();
+        let iter: Box<dyn Iterator<Item = &Point>> = if pass == 0 {
+            Box::new(pts.iter())
+        } else {
+            Box::new(pts.iter().rev())
+        };
+        for &p in iter {
+            while hull.len() >= start + 2
+                && orient(hull[hull.len() - 2], hull[hull.len() - 1], p) <= 0.0
+            {
+                hull.pop();
+            }
+            hull.push(p);
+        }
+        hull.pop();
+    }
+    hull
+}
+
+/// Indices `(i, j)`, `i < j`, of two points of `points` farthest apart (the set's diameter):
+/// the start of the Douglas–Peucker split on closed curves (paper §3). The search runs over the
+/// convex hull only, so it costs O(n log n + h²).
+pub fn farthest_pair(points: &[Point]) -> Option<(usize, usize)> {
+    if points.len() < 2 {
+        return None;
+    }
+    let hull = convex_hull(points);
+    let mut best = (hull[0], hull[hull.len().min(2) - 1], -1.0);
+    for (k, &a) in hull.iter().enumerate() {
+        for &b in &hull[k + 1..] {
+            let d = a.distance_squared(b);
+            if d > best.2 {
+                best = (a, b, d);
+            }
+        }
+    }
+    let i = points.iter().position(|&p| p == best.0)?;
+    let j = points.iter().position(|&p| p == best.1)?;
+    Some((i.min(j), i.max(j)))
+}
+
+/// Removes vertices that repeat their predecessor or lie on the segment joining their
+/// neighbours (within `tol`); the region is unchanged. Never goes below three vertices.
+pub fn remove_collinear(ring: &[Point], tol: f64) -> Vec<Point> {
+    let mut pts = ring.to_vec();
+    loop {
+        let n = pts.len();
+        if n <= 3 {
+            return pts;
+        }
+        let redundant = (0..n).find(|&i| {
+            let (a, b, c) = (pts[(i + n - 1) % n], pts[i], pts[(i + 1) % n]);
+            b.distance(a) <= tol || distance_point_segment(b, a, c) <= tol
+        });
+        match redundant {
+            Some(i) => {
+                pts.remove(i);
+            }
+            None => return pts,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn square() -> Vec<Point> {
+        vec![
+            Point::new(0., 0.),
+            Point::new(1., 0.),
+            Point::new(1., 1.),
+            Point::new(0., 1.),
+        ]
+    }
+
+    #[test]
+    fn area_sign_follows_orientation() {
+        let mut s = square();
+        assert_eq!(signed_area(&s), 1.0);
+        s.reverse();
+        assert_eq!(signed_area(&s), -1.0);
+    }
+
+    #[test]
+    fn bow_tie_is_not_simple() {
+        let bow = vec![
+            Point::new(0., 0.),
+            Point::new(1., 1.),
+            Point::new(1., 0.),
+            Point::new(0., 1.),
+        ];
+        assert!(!ring_is_simple(&bow, 1e-9));
+        assert!(ring_is_simple(&square(), 1e-9));
+    }
+
+    #[test]
+    fn ring_touching_itself_is_not_simple() {
+        // Two squares sharing the corner (1, 1).
+        let ring = vec![
+            Point::new(0., 0.),
+            Point::new(1., 0.),
+            Point::new(1., 1.),
+            Point::new(2., 1.),
+            Point::new(2., 2.),
+            Point::new(1., 2.),
+            Point::new(1., 1.),
+            Point::new(0., 1.),
+        ];
+        assert!(!ring_is_simple(&ring, 1e-9));
+    }
+
+    #[test]
+    fn point_in_ring_sees_inside_boundary_outside() {
+        let s = square();
+        assert_eq!(point_in_ring(Point::new(0.5, 0.5), &s, 1e-9), Containment::Inside);
+        assert_eq!(point_in_ring(Point::new(1.0, 0.5), &s, 1e-9), Containment::Boundary);
+        assert_eq!(point_in_ring(Point::new(1.5, 0.5), &s, 1e-9), Containment::Outside);
+    }
+
+    #[test]
+    fn region_within_sees_nesting_and_crossing() {
+        let big = vec![
+            Point::new(-1., -1.),
+            Point::new(2., -1.),
+            Point::new(2., 2.),
+            Point::new(-1., 2.),
+        ];
+        assert!(region_within(&square(), &big, 1e-9));
+        assert!(!region_within(&big, &square(), 1e-9));
+        assert!(region_within(&square(), &square(), 1e-9));
+        // A notch cutting across the square with every square corner still inside.
+        let notched = vec![
+            Point::new(-1., -1.),
+            Point::new(0.4, -1.),
+            Point::new(0.4, 3.),
+            Point::new(0.6, 3.),
+            Point::new(0.6, -1.),
+            Point::new(2., -1.),
+            Point::new(2., 4.),
+            Point::new(-1., 4.),
+        ];
+        assert!(!region_within(&square(), &notched, 1e-9));
+    }
+
+    #[test]
+    fn clipping_keeps_the_area_inside() {
+        let rect = Rect::new(Point::new(0.5, 0.0), Point::new(3.0, 0.5));
+        let clipped = clip_ring_to_rect(&square(), &rect);
+        assert!((signed_area(&clipped) - 0.25).abs() < 1e-12);
+    }
+
+    #[test]
+    fn hull_and_diameter() {
+        let pts = vec![
+            Point::new(0., 0.),
+            Point::new(2., 0.5),
+            Point::new(4., 0.),
+            Point::new(2., 1.),
+            Point::new(2., 0.2),
+        ];
+        assert_eq!(convex_hull(&pts).len(), 3);
+        assert_eq!(farthest_pair(&pts), Some((0, 2)));
+    }
+
+    #[test]
+    fn collinear_vertices_are_removed() {
+        let ring = vec![
+            Point::new(0., 0.),
+            Point::new(0.5, 0.),
+            Point::new(1., 0.),
+            Point::new(1., 1.),
+            Point::new(0., 1.),
+            Point::new(0., 0.5),
+        ];
+        assert_eq!(remove_collinear(&ring, 1e-9).len(), 4);
+    }
+}

@@ -1,0 +1,365 @@
+//! Stage 0: map files → [`OccupancyMap`] (paper §6.2; design.md §1).
+//!
+//! Pixels live only here: every other stage sees world metres. Pixel (row r, col c) of an
+//! H-row image covers the square `[c·res, (c+1)·res] × [(H−r−1)·res, (H−r)·res]` plus the origin.
+//! The obstacle model is the union of the closed squares of occupied pixels, and the map's
+//! outer border is a wall.
+
+pub mod contours;
+mod image_file;
+mod movingai;
+mod ros;
+pub mod scenario;
+
+use std::path::{Path, PathBuf};
+
+use crate::geometry::{Point, Rect};
+
+pub use contours::{TracedObstacle, trace_contours};
+pub use image_file::image_map_from_bytes;
+pub use scenario::{Epsilon, MapSource, Query, Scenario};
+
+/// Grey value below which a plain image pixel is an obstacle (design.md §1).
+pub const DEFAULT_THRESHOLD: u8 = 128;
+/// Resolution of a plain image without a scenario or `--resolution`, m/px.
+pub const DEFAULT_IMAGE_RESOLUTION: f64 = 0.1;
+/// Resolution of a Moving AI `.map` cell unless given, m.
+pub const DEFAULT_MOVINGAI_RESOLUTION: f64 = 1.0;
+
+/// Why a map could not be loaded. Every message names the file and the problem.
+#[derive(Debug, thiserror::Error)]
+pub enum MapError {
+    #[error("cannot read {path}: {source}")]
+    Io {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("{path} is not a readable PNG, JPEG or PGM image: {reason}")]
+    Image { path: PathBuf, reason: String },
+    #[error("{path}: a map needs at least 2×2 pixels, this one has {width}×{height}")]
+    TooSmall {
+        path: PathBuf,
+        width: usize,
+        height: usize,
+    },
+    #[error(
+        "{path}: unknown map format (expected .png, .jpg, .jpeg, .pgm, a ROS .yaml, a Moving AI .map, or a scenario .toml)"
+    )]
+    UnknownFormat { path: PathBuf },
+    #[error("{path}: bad ROS map YAML: {reason}")]
+    Ros { path: PathBuf, reason: String },
+    #[error("{path}:{line}: bad Moving AI map: {reason}")]
+    MovingAi {
+        path: PathBuf,
+        line: usize,
+        reason: String,
+    },
+    #[error("{path}: bad scenario: {reason}")]
+    Scenario { path: PathBuf, reason: String },
+    #[error("{path}: the map has no obstacle pixel, there is nothing to plan around")]
+    NoObstacles { path: PathBuf },
+    #[error("{path}: every pixel of the map is an obstacle, there is no free space")]
+    NoFreeSpace { path: PathBuf },
+    #[error("{path}: {name} must be {expected}, got {value}")]
+    BadValue {
+        path: PathBuf,
+        name: &'static str,
+        expected: &'static str,
+        value: String,
+    },
+}
+
+/// How a ROS map's unknown cells (between `free_thresh` and `occupied_thresh`) count.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum UnknownCells {
+    /// Unknown is an obstacle (the safe default).
+    #[default]
+    Obstacle,
+    /// Unknown is free space.
+    Free,
+}
+
+/// Options for reading a map file.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LoadOptions {
+    /// Plain images: a pixel with grey < threshold is an obstacle.
+    pub threshold: u8,
+    /// ROS maps: how unknown cells count.
+    pub unknown: UnknownCells,
+    /// m/px for plain images and Moving AI maps; ROS maps carry their own.
+    pub resolution: Option<f64>,
+}
+
+impl Default for LoadOptions {
+    fn default() -> Self {
+        Self {
+            threshold: DEFAULT_THRESHOLD,
+            unknown: UnknownCells::Obstacle,
+            resolution: None,
+        }
+    }
+}
+
+/// An occupancy bitmap placed in the world: `width × height` pixels of `resolution` metres,
+/// the bottom-left corner at `origin`. Row 0 is the top row of the image.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OccupancyMap {
+    width: usize,
+    height: usize,
+    resolution: f64,
+    origin: Point,
+    occupied: Vec<bool>,
+}
+
+impl OccupancyMap {
+    /// Builds a map from row-major occupancy (row 0 at the top). `path` only labels errors.
+    pub fn new(
+        path: &Path,
+        width: usize,
+        height: usize,
+        resolution: f64,
+        origin: Point,
+        occupied: Vec<bool>,
+    ) -> Result<Self, MapError> {
+        if width < 2 || height < 2 {
+            return Err(MapError::TooSmall {
+                path: path.to_path_buf(),
+                width,
+                height,
+            });
+        }
+        check_resolution(path, resolution)?;
+        if !origin.is_finite() {
+            return Err(MapError::BadValue {
+                path: path.to_path_buf(),
+                name: "origin",
+                expected: "finite",
+                value: format!("{origin:?}"),
+            });
+        }
+        assert_eq!(occupied.len(), width * height, "occupancy size mismatch");
+        Ok(Self {
+            width,
+            height,
+            resolution,
+            origin,
+            occupied,
+        })
+    }
+
+    pub fn width(&self) -> usize {
+        self.width
+    }
+    pub fn height(&self) -> usize {
+        self.height
+    }
+    /// Metres per pixel.
+    pub fn resolution(&self) -> f64 {
+        self.resolution
+    }
+    /// World position of the image's bottom-left corner.
+    pub fn origin(&self) -> Point {
+        self.origin
+    }
+    pub fn width_m(&self) -> f64 {
+        self.width as f64 * self.resolution
+    }
+    pub fn height_m(&self) -> f64 {
+        self.height as f64 * self.resolution
+    }
+
+    /// The workspace rectangle in world metres.
+    pub fn bounds(&self) -> Rect {
+        Rect::new(
+            self.origin,
+            self.origin + Point::new(self.width_m(), self.height_m()),
+        )
+    }
+
+    /// Row-major occupancy, row 0 at the top.
+    pub fn occupancy(&self) -> &[bool] {
+        &self.occupied
+    }
+
+    /// Whether pixel (row, col) is an obstacle; outside the image counts as free (the border
+    /// wall is modelled separately, by [`OccupancyMap::bounds`]).
+    pub fn is_occupied(&self, row: isize, col: isize) -> bool {
+        row >= 0
+            && col >= 0
+            && (row as usize) < self.height
+            && (col as usize) < self.width
+            && self.occupied[row as usize * self.width + col as usize]
+    }
+
+    pub fn occupied_count(&self) -> usize {
+        self.occupied.iter().filter(|&&o| o).count()
+    }
+
+    /// The closed square of pixel (row, col) in world metres.
+    pub fn pixel_square(&self, row: usize, col: usize) -> Rect {
+        let res = self.resolution;
+        let min = self.origin
+            + Point::new(
+                col as f64 * res,
+                (self.height - row - 1) as f64 * res,
+            );
+        Rect::new(min, min + Point::splat(res))
+    }
+
+    /// World position of pixel corner (col, row-line), row-line 0 being the image's top edge.
+    pub fn corner(&self, col: usize, row_line: usize) -> Point {
+        self.origin
+            + Point::new(
+                col as f64 * self.resolution,
+                (self.height - row_line) as f64 * self.resolution,
+            )
+    }
+
+    /// The (row, col) of the pixel containing `p`, or `None` outside the map.
+    pub fn pixel_at(&self, p: Point) -> Option<(usize, usize)> {
+        let q = (p - self.origin) / self.resolution;
+        if !(q.x >= 0.0 && q.y >= 0.0) {
+            return None;
+        }
+        let col = (q.x.floor() as usize).min(self.width.saturating_sub(1));
+        let from_bottom = (q.y.floor() as usize).min(self.height.saturating_sub(1));
+        (q.x <= self.width as f64 && q.y <= self.height as f64)
+            .then(|| (self.height - 1 - from_bottom, col))
+    }
+
+    /// Exact clearance of `p` (design.md §1): the Euclidean distance to the nearest occupied
+    /// pixel square or to the border wall, capped at `max` (only pixels within `max` are
+    /// examined, so the cost is O((max/res)²)). 0 outside the map or inside an obstacle.
+    pub fn clearance(&self, p: Point, max: f64) -> f64 {
+        let bounds = self.bounds();
+        let mut best = bounds.inner_distance(p).min(max);
+        if best <= 0.0 {
+            return 0.0;
+        }
+        let res = self.resolution;
+        let q = (p - self.origin) / res;
+        let reach = best / res;
+        let c0 = (q.x - reach).floor().max(0.0) as usize;
+        let c1 = ((q.x + reach).floor() as usize).min(self.width - 1);
+        let b0 = (q.y - reach).floor().max(0.0) as usize;
+        let b1 = ((q.y + reach).floor() as usize).min(self.height - 1);
+        for from_bottom in b0..=b1 {
+            let row = self.height - 1 - from_bottom;
+            let line = &self.occupied[row * self.width..(row + 1) * self.width];
+            for (col, _) in line.iter().enumerate().take(c1 + 1).skip(c0).filter(|(_, o)| **o) {
+                let lo = Point::new(col as f64, from_bottom as f64);
+                let gap = (lo - q).max(q - (lo + Point::ONE)).max(Point::ZERO);
+                best = best.min(gap.length() * res);
+                if best == 0.0 {
+                    return 0.0;
+                }
+            }
+        }
+        best
+    }
+
+    /// Fails with [`MapError::NoObstacles`] / [`MapError::NoFreeSpace`] for maps on which
+    /// planning means nothing.
+    pub fn check_plannable(&self, path: &Path) -> Result<(), MapError> {
+        match self.occupied_count() {
+            0 => Err(MapError::NoObstacles {
+                path: path.to_path_buf(),
+            }),
+            n if n == self.occupied.len() => Err(MapError::NoFreeSpace {
+                path: path.to_path_buf(),
+            }),
+            _ => Ok(()),
+        }
+    }
+}
+
+fn check_resolution(path: &Path, resolution: f64) -> Result<(), MapError> {
+    if resolution.is_finite() && resolution > 0.0 {
+        Ok(())
+    } else {
+        Err(MapError::BadValue {
+            path: path.to_path_buf(),
+            name: "resolution",
+            expected: "a positive number of metres per pixel",
+            value: resolution.to_string(),
+        })
+    }
+}
+
+/// Reads a map file by its extension: `.png`/`.jpg`/`.jpeg`/`.pgm` images, a ROS map_server
+/// `.yaml` (+ its image), or a Moving AI `.map`.
+pub fn load_map(path: &Path, opts: &LoadOptions) -> Result<OccupancyMap, MapError> {
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
+        .unwrap_or_default();
+    match ext.as_str() {
+        "png" | "jpg" | "jpeg" | "pgm" => {
+            let bytes = read(path)?;
+            let res = opts.resolution.unwrap_or(DEFAULT_IMAGE_RESOLUTION);
+            image_map_from_bytes(path, &bytes, res, Point::ZERO, opts.threshold)
+        }
+        "yaml" | "yml" => ros::load_ros_map(path, opts.unknown),
+        "map" => {
+            let text = read(path)?;
+            let res = opts.resolution.unwrap_or(DEFAULT_MOVINGAI_RESOLUTION);
+            movingai::parse_movingai(path, &text, res)
+        }
+        _ => Err(MapError::UnknownFormat {
+            path: path.to_path_buf(),
+        }),
+    }
+}
+
+pub(crate) fn read(path: &Path) -> Result<Vec<u8>, MapError> {
+    std::fs::read(path).map_err(|source| MapError::Io {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn map_3x2() -> OccupancyMap {
+        // Row 0 (top): X . .   Row 1: . . .
+        let occ = vec![true, false, false, false, false, false];
+        OccupancyMap::new(Path::new("t"), 3, 2, 0.5, Point::new(1.0, 2.0), occ).unwrap()
+    }
+
+    #[test]
+    fn pixel_squares_follow_the_design_convention() {
+        let m = map_3x2();
+        let sq = m.pixel_square(0, 0);
+        assert_eq!(sq.min, Point::new(1.0, 2.5));
+        assert_eq!(sq.max, Point::new(1.5, 3.0));
+        assert_eq!(m.pixel_at(Point::new(1.2, 2.9)), Some((0, 0)));
+        assert_eq!(m.pixel_at(Point::new(2.4, 2.1)), Some((1, 2)));
+        assert_eq!(m.pixel_at(Point::new(0.9, 2.1)), None);
+        assert_eq!(m.corner(0, 0), Point::new(1.0, 3.0));
+    }
+
+    #[test]
+    fn clearance_measures_squares_and_walls() {
+        let m = map_3x2();
+        // Right of the obstacle square by 0.25 m, 0.25 m above the bottom wall is farther.
+        let c = m.clearance(Point::new(1.75, 2.75), 10.0);
+        assert!((c - 0.25).abs() < 1e-12, "{c}");
+        // Near the right wall.
+        let c = m.clearance(Point::new(2.4, 2.5), 10.0);
+        assert!((c - 0.1).abs() < 1e-12, "{c}");
+        assert_eq!(m.clearance(Point::new(1.2, 2.8), 10.0), 0.0);
+        assert_eq!(m.clearance(Point::new(0.0, 0.0), 10.0), 0.0);
+    }
+
+    #[test]
+    fn too_small_and_bad_resolution_are_errors() {
+        let e = OccupancyMap::new(Path::new("x"), 1, 1, 0.1, Point::ZERO, vec![false]);
+        assert!(matches!(e, Err(MapError::TooSmall { .. })));
+        let e = OccupancyMap::new(Path::new("x"), 2, 2, f64::NAN, Point::ZERO, vec![false; 4]);
+        assert!(matches!(e, Err(MapError::BadValue { .. })));
+    }
+}
