@@ -13,17 +13,34 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut args = std::env::args().skip(1);
     let path = PathBuf::from(args.next().unwrap_or("maps/generated/map_s1.png".into()));
     let num = |v: Option<String>, d: f64| v.and_then(|s| s.parse().ok()).unwrap_or(d);
-    let (from, to, step) = (num(args.next(), 0.2), num(args.next(), 3.0), num(args.next(), 0.2));
+    let (from, to, step) = (
+        num(args.next(), 0.2),
+        num(args.next(), 3.0),
+        num(args.next(), 0.2),
+    );
     let map = load_map(&path, &LoadOptions::default())?;
     let obstacles = trace_contours(&map);
     println!("{}: {} obstacles", path.display(), obstacles.len());
-    println!("{:>6} {:>9} {:>9} {:>8} {:>7} {:>6} {:>5} {:>6} {:>4} {:>9}", "eps", "dp_verts", "mdp_verts", "ratio", "shifted", "repair", "union", "resolv", "box", "encloses");
+    println!(
+        "{:>6} {:>9} {:>9} {:>8} {:>7} {:>6} {:>5} {:>6} {:>4} {:>9}",
+        "eps",
+        "dp_verts",
+        "mdp_verts",
+        "ratio",
+        "shifted",
+        "repair",
+        "union",
+        "resolv",
+        "box",
+        "encloses"
+    );
     let mut eps = from;
     while eps <= to + 1e-9 {
         let approx = approximate(&obstacles, eps, &map.bounds())?;
         let (verts, ratio) = totals(&approx);
         let dp: usize = approx.iter().map(|a| a.dp_vertices()).sum();
-        let count = |f: fn(&Construction) -> bool| approx.iter().filter(|a| f(&a.construction)).count();
+        let count =
+            |f: fn(&Construction) -> bool| approx.iter().filter(|a| f(&a.construction)).count();
         let ok = approx.iter().zip(&obstacles).all(|(a, o)| {
             ring_is_simple(&a.mdp.exterior, EPS) && region_within(&o.outer, &a.mdp.exterior, EPS)
         });

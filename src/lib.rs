@@ -9,5 +9,6 @@ pub mod approx;
 pub mod cli;
 pub mod geometry;
 pub mod map;
+pub mod pipeline;
 pub mod record;
 pub mod report;

@@ -1,1 +1,326 @@
+//! Rerun recordings of the pipeline (design.md §6): the only module that talks to Rerun.
+//!
+//! All geometry is logged in world metres under `world/`. The 2D view draws y downwards, so
+//! `world` carries a static transform that flips y: the map then appears upright, and the map
+//! image (in pixels) carries its own transform (scale = resolution, translation = origin) so it
+//! lies exactly under the geometry. Stepping the `stage` timeline reveals the pipeline stage by
+//! stage: 0 map, 1 contours, 2 polygons (DP, mDP, configuration space).
 
+use std::path::{Path, PathBuf};
+
+use rerun::{RecordingStream, RecordingStreamBuilder};
+
+use crate::approx::ApproxObstacle;
+use crate::geometry::{Point, Polygon};
+use crate::map::{OccupancyMap, TracedObstacle};
+use crate::pipeline::Prepared;
+
+/// Entity paths of design.md §6, defined once.
+pub mod entity {
+    pub const WORLD: &str = "world";
+    pub const MAP: &str = "world/map";
+    pub const CONTOURS: &str = "world/contours";
+    pub const DP: &str = "world/dp";
+    pub const MDP: &str = "world/mdp";
+    pub const CSPACE: &str = "world/cspace";
+    pub const CSPACE_WORKSPACE: &str = "world/cspace/workspace";
+    pub const START: &str = "world/start";
+    pub const GOAL: &str = "world/goal";
+    pub const LOG: &str = "log";
+}
+
+/// Timelines.
+pub mod timeline {
+    /// 0 map, 1 contours, 2 polygons, 3 maklink, 4 route, 5 optimize, 6 trajectory.
+    pub const STAGE: &str = "stage";
+    /// Index of the ε value in an `approx` sweep.
+    pub const EPSILON_STEP: &str = "epsilon_step";
+}
+
+/// Why a recording could not be written.
+#[derive(Debug, thiserror::Error)]
+pub enum RecordError {
+    #[error("cannot write recording {path}: {reason}")]
+    Write { path: PathBuf, reason: String },
+}
+
+/// A recording being written to a temporary file, renamed into place by [`Recording::finish`].
+pub struct Recording {
+    stream: RecordingStream,
+    files: Option<(tempfile::TempPath, PathBuf)>,
+}
+
+impl Recording {
+    /// Starts a recording that will end up at `path`.
+    pub fn create(path: &Path) -> Result<Recording, RecordError> {
+        let err = |reason: String| RecordError::Write {
+            path: path.to_path_buf(),
+            reason,
+        };
+        let dir = match path.parent() {
+            Some(d) if !d.as_os_str().is_empty() => d,
+            _ => Path::new("."),
+        };
+        std::fs::create_dir_all(dir).map_err(|e| err(e.to_string()))?;
+        let tmp = tempfile::Builder::new()
+            .prefix(".gullpath-")
+            .suffix(".rrd.part")
+            .tempfile_in(dir)
+            .map_err(|e| err(e.to_string()))?
+            .into_temp_path();
+        let stream = RecordingStreamBuilder::new("gullpath")
+            .save(&tmp)
+            .map_err(|e| err(e.to_string()))?;
+        Ok(Recording {
+            stream,
+            files: Some((tmp, path.to_path_buf())),
+        })
+    }
+
+    /// A recording that discards everything (for callers that do not record).
+    pub fn disabled() -> Recording {
+        Recording {
+            stream: RecordingStream::disabled(),
+            files: None,
+        }
+    }
+
+    pub fn stream(&self) -> &RecordingStream {
+        &self.stream
+    }
+
+    /// Flushes and moves the file into place.
+    pub fn finish(self) -> Result<(), RecordError> {
+        let Some((tmp, path)) = self.files else {
+            return Ok(());
+        };
+        let err = |reason: String| RecordError::Write {
+            path: path.clone(),
+            reason,
+        };
+        self.stream
+            .flush_blocking()
+            .map_err(|e| err(e.to_string()))?;
+        drop(self.stream);
+        tmp.persist(&path).map_err(|e| err(e.error.to_string()))?;
+        Ok(())
+    }
+}
+
+const OBSTACLE_GREY: u8 = 70;
+const CONTOUR: [u8; 3] = [40, 40, 40];
+const DP: [u8; 3] = [170, 60, 200];
+const MDP: [u8; 3] = [0, 170, 220];
+const CSPACE: [u8; 3] = [240, 140, 20];
+const WORKSPACE: [u8; 3] = [150, 150, 150];
+
+fn color([r, g, b]: [u8; 3]) -> rerun::Color {
+    rerun::Color::from_rgb(r, g, b)
+}
+
+fn closed_strip(ring: &[Point]) -> Vec<[f32; 2]> {
+    ring.iter()
+        .chain(ring.first())
+        .map(|p| [p.x as f32, p.y as f32])
+        .collect()
+}
+
+fn polygon_strips(p: &Polygon) -> Vec<Vec<[f32; 2]>> {
+    std::iter::once(&p.exterior)
+        .chain(&p.holes)
+        .map(|r| closed_strip(r))
+        .collect()
+}
+
+fn strips(rings: Vec<Vec<[f32; 2]>>, rgb: [u8; 3], radius: f32) -> rerun::LineStrips2D {
+    rerun::LineStrips2D::new(rings)
+        .with_colors([color(rgb)])
+        .with_radii([rerun::Radius::new_ui_points(radius)])
+}
+
+/// Logs a line to `log` on the current time.
+pub fn log_text(rec: &RecordingStream, text: &str) -> rerun::RecordingStreamResult<()> {
+    rec.log(
+        entity::LOG,
+        &rerun::TextLog::new(text).with_level(rerun::TextLogLevel::INFO),
+    )
+}
+
+/// Stage 0: the y-flip of `world`, and the map image under the geometry.
+pub fn log_map(rec: &RecordingStream, map: &OccupancyMap) -> rerun::RecordingStreamResult<()> {
+    rec.set_time_sequence(timeline::STAGE, 0);
+    rec.log_static(
+        entity::WORLD,
+        &rerun::Transform3D::from_scale([1.0, -1.0, 1.0]),
+    )?;
+    let res = map.resolution() as f32;
+    let o = map.origin();
+    rec.log_static(
+        entity::MAP,
+        &rerun::Transform3D::from_translation_scale(
+            [o.x as f32, (o.y + map.height_m()) as f32, 0.0],
+            [res, -res, 1.0],
+        ),
+    )?;
+    let pixels: Vec<u8> = map
+        .occupancy()
+        .iter()
+        .map(|&occ| if occ { OBSTACLE_GREY } else { 255 })
+        .collect();
+    rec.log(
+        entity::MAP,
+        &rerun::Image::from_l8(pixels, [map.width() as u32, map.height() as u32])
+            .with_draw_order(-10.0),
+    )
+}
+
+/// Stage 1: each obstacle's traced contour rings at `world/contours/{k}`.
+pub fn log_contours(
+    rec: &RecordingStream,
+    obstacles: &[TracedObstacle],
+) -> rerun::RecordingStreamResult<()> {
+    rec.set_time_sequence(timeline::STAGE, 1);
+    for (k, o) in obstacles.iter().enumerate() {
+        let rings = std::iter::once(&o.outer)
+            .chain(&o.holes)
+            .map(|r| closed_strip(r))
+            .collect();
+        rec.log(
+            format!("{}/{k}", entity::CONTOURS),
+            &strips(rings, CONTOUR, 0.5),
+        )?;
+    }
+    Ok(())
+}
+
+/// DP and mDP polygons at `world/dp/{k}` and `world/mdp/{k}` on the current time.
+pub fn log_approximations(
+    rec: &RecordingStream,
+    approx: &[ApproxObstacle],
+) -> rerun::RecordingStreamResult<()> {
+    for (k, a) in approx.iter().enumerate() {
+        rec.log(
+            format!("{}/{k}", entity::DP),
+            &strips(vec![closed_strip(&a.dp)], DP, 1.0),
+        )?;
+        rec.log(
+            format!("{}/{k}", entity::MDP),
+            &strips(polygon_strips(&a.mdp), MDP, 1.5),
+        )?;
+    }
+    Ok(())
+}
+
+/// Stage 2: DP, mDP and configuration-space polygons, and the robot centre's workspace.
+pub fn log_polygons(
+    rec: &RecordingStream,
+    prepared: &Prepared,
+) -> rerun::RecordingStreamResult<()> {
+    rec.set_time_sequence(timeline::STAGE, 2);
+    log_approximations(rec, &prepared.approx)?;
+    for (k, o) in prepared.cspace.obstacles.iter().enumerate() {
+        rec.log(
+            format!("{}/{k}", entity::CSPACE),
+            &strips(polygon_strips(&o.polygon), CSPACE, 1.5),
+        )?;
+    }
+    let ws = prepared.cspace.workspace;
+    rec.log(
+        entity::CSPACE_WORKSPACE,
+        &strips(vec![closed_strip(&ws.ring())], WORKSPACE, 1.0),
+    )
+}
+
+/// The start and goal of a query.
+pub fn log_query(
+    rec: &RecordingStream,
+    start: Point,
+    goal: Point,
+) -> rerun::RecordingStreamResult<()> {
+    for (path, p, rgb, label) in [
+        (entity::START, start, [0, 160, 0], "S"),
+        (entity::GOAL, goal, [220, 0, 0], "T"),
+    ] {
+        rec.log(
+            path,
+            &rerun::Points2D::new([[p.x as f32, p.y as f32]])
+                .with_colors([color(rgb)])
+                .with_radii([rerun::Radius::new_ui_points(6.0)])
+                .with_labels([label]),
+        )?;
+    }
+    Ok(())
+}
+
+/// Stages 0–2 of a prepared map, each with a log line of counts and timings.
+pub fn log_prepared(
+    rec: &RecordingStream,
+    map: &OccupancyMap,
+    prepared: &Prepared,
+) -> rerun::RecordingStreamResult<()> {
+    let t = &prepared.timing;
+    log_map(rec, map)?;
+    log_text(
+        rec,
+        &format!(
+            "stage 0 map: {}×{} px at {} m/px ({:.1} × {:.1} m), {} obstacle pixels, loaded in {:.2} ms",
+            map.width(),
+            map.height(),
+            map.resolution(),
+            map.width_m(),
+            map.height_m(),
+            map.occupied_count(),
+            t.load
+        ),
+    )?;
+    log_contours(rec, &prepared.obstacles)?;
+    let points: usize = prepared.obstacles.iter().map(|o| o.contour_points()).sum();
+    let holes: usize = prepared.obstacles.iter().map(|o| o.holes.len()).sum();
+    log_text(
+        rec,
+        &format!(
+            "stage 1 contours: {} obstacles, {holes} holes, {points} contour points in {:.2} ms",
+            prepared.obstacles.len(),
+            t.contours
+        ),
+    )?;
+    log_polygons(rec, prepared)?;
+    let (mdp, ratio) = crate::approx::totals(&prepared.approx);
+    let dp: usize = prepared.approx.iter().map(|a| a.dp_vertices()).sum();
+    let cs = &prepared.cspace;
+    log_text(
+        rec,
+        &format!(
+            "stage 2 polygons: ε = {} m: DP {dp} vertices, mDP {mdp} vertices, redundant area {:.2} % ({:.2} ms); \
+             R = {} m: {} c-space obstacles, {} vertices ({:.2} ms)",
+            prepared.epsilon,
+            ratio * 100.0,
+            t.approx,
+            cs.robot_radius,
+            cs.obstacles.len(),
+            cs.obstacles
+                .iter()
+                .map(|o| o.polygon.vertex_count())
+                .sum::<usize>(),
+            t.inflate
+        ),
+    )
+}
+
+/// The blueprint stored in every recording: the map view beside the log.
+pub fn send_blueprint(rec: &RecordingStream) -> rerun::RecordingStreamResult<()> {
+    use rerun::blueprint::{
+        Blueprint, BlueprintActivation, Horizontal, Spatial2DView, TextLogView,
+    };
+    Blueprint::new(
+        Horizontal::new([
+            Spatial2DView::new("map")
+                .with_origin("/")
+                .with_contents(["/world/**"])
+                .into(),
+            TextLogView::new("log").with_origin("/log").into(),
+        ])
+        .with_column_shares([3.0, 1.0]),
+    )
+    .send(rec, BlueprintActivation::default())
+}

@@ -1,1 +1,224 @@
+//! The JSON result of `plan --json` (design.md §5), read by outside checkers, and atomic file
+//! output (write to a temporary file beside the target, then rename).
 
+use std::io::Write;
+use std::path::Path;
+
+use serde::Serialize;
+
+use crate::geometry::{Point, Polygon};
+use crate::map::OccupancyMap;
+use crate::pipeline::{Prepared, Timing};
+
+/// The JSON document; fields of stages not reached are omitted.
+#[derive(Debug, Serialize)]
+pub struct PlanReport {
+    pub version: &'static str,
+    pub scenario: String,
+    pub map: MapReport,
+    pub robot_radius: f64,
+    pub epsilon: f64,
+    /// Whether ε was coupled to the robot size (`--epsilon auto` = robot diameter, §6.1).
+    pub epsilon_auto: bool,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub start: Option<[f64; 2]>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub goal: Option<[f64; 2]>,
+    pub status: &'static str,
+    /// The pipeline stages this run computed.
+    pub stages: Vec<&'static str>,
+    pub obstacles: Vec<ObstacleReport>,
+    /// The configuration-space obstacles (grown, merged) the planner uses.
+    pub cspace: CspaceReport,
+    pub totals: TotalsReport,
+    pub timing_ms: Timing,
+}
+
+#[derive(Debug, Serialize)]
+pub struct MapReport {
+    pub width_m: f64,
+    pub height_m: f64,
+    pub resolution: f64,
+    pub origin: [f64; 2],
+    pub width_px: usize,
+    pub height_px: usize,
+}
+
+/// One traced obstacle (largest first).
+#[derive(Debug, Serialize)]
+pub struct ObstacleReport {
+    pub contour_points: usize,
+    pub dp_vertices: usize,
+    pub mdp_vertices: usize,
+    /// The inflated configuration-space polygon containing this obstacle (exterior ring,
+    /// unclipped, so every boundary point keeps ≥ R from the obstacle pixels). Obstacles merged
+    /// by inflation share it; its holes are in `cspace`.
+    pub polygon: Vec<[f64; 2]>,
+    /// Index into `cspace.obstacles`.
+    pub cspace_index: usize,
+    /// The mDP polygon (encloses every pixel of the obstacle), exterior ring.
+    pub mdp_polygon: Vec<[f64; 2]>,
+    pub mdp_holes: Vec<Vec<[f64; 2]>>,
+    pub redundant_area_ratio: f64,
+    pub area_m2: f64,
+    pub pixels: usize,
+    pub construction: String,
+}
+
+#[derive(Debug, Serialize)]
+pub struct CspaceReport {
+    /// The robot centre's workspace: the map shrunk by R, `[[xmin, ymin], [xmax, ymax]]`.
+    pub workspace: [[f64; 2]; 2],
+    pub obstacles: Vec<CspaceObstacleReport>,
+}
+
+#[derive(Debug, Serialize)]
+pub struct CspaceObstacleReport {
+    pub polygon: Vec<[f64; 2]>,
+    pub holes: Vec<Vec<[f64; 2]>>,
+    /// Indices into `obstacles`.
+    pub members: Vec<usize>,
+    /// The polygon clipped to `workspace` (may be several pieces), exteriors and holes.
+    pub clipped: Vec<PolygonReport>,
+}
+
+#[derive(Debug, Serialize)]
+pub struct PolygonReport {
+    pub exterior: Vec<[f64; 2]>,
+    pub holes: Vec<Vec<[f64; 2]>>,
+}
+
+#[derive(Debug, Serialize)]
+pub struct TotalsReport {
+    pub obstacles: usize,
+    pub contour_points: usize,
+    pub dp_vertices: usize,
+    pub mdp_vertices: usize,
+    pub cspace_obstacles: usize,
+    pub cspace_vertices: usize,
+    pub redundant_area_ratio: f64,
+}
+
+fn xy(p: &Point) -> [f64; 2] {
+    [p.x, p.y]
+}
+
+fn ring(r: &[Point]) -> Vec<[f64; 2]> {
+    r.iter().map(xy).collect()
+}
+
+fn polygon(p: &Polygon) -> PolygonReport {
+    PolygonReport {
+        exterior: ring(&p.exterior),
+        holes: p.holes.iter().map(|h| ring(h)).collect(),
+    }
+}
+
+impl PlanReport {
+    /// The report of a run that prepared `map` (stages 0–2).
+    pub fn new(
+        scenario: &str,
+        map: &OccupancyMap,
+        prepared: &Prepared,
+        epsilon_auto: bool,
+        query: Option<(Point, Point)>,
+    ) -> Self {
+        let cs = &prepared.cspace;
+        let owner = |k: usize| {
+            cs.obstacles
+                .iter()
+                .position(|o| o.members.contains(&k))
+                .unwrap_or(0)
+        };
+        let obstacles = prepared
+            .approx
+            .iter()
+            .zip(&prepared.obstacles)
+            .enumerate()
+            .map(|(k, (a, t))| {
+                let ci = owner(k);
+                ObstacleReport {
+                    contour_points: a.contour_points,
+                    dp_vertices: a.dp_vertices(),
+                    mdp_vertices: a.mdp_vertices(),
+                    polygon: cs
+                        .obstacles
+                        .get(ci)
+                        .map(|o| ring(&o.polygon.exterior))
+                        .unwrap_or_default(),
+                    cspace_index: ci,
+                    mdp_polygon: ring(&a.mdp.exterior),
+                    mdp_holes: a.mdp.holes.iter().map(|h| ring(h)).collect(),
+                    redundant_area_ratio: a.redundant_area_ratio(),
+                    area_m2: a.obstacle_area,
+                    pixels: t.pixels,
+                    construction: format!("{:?}", a.construction),
+                }
+            })
+            .collect();
+        let (mdp_vertices, ratio) = crate::approx::totals(&prepared.approx);
+        let totals = TotalsReport {
+            obstacles: prepared.approx.len(),
+            contour_points: prepared.approx.iter().map(|a| a.contour_points).sum(),
+            dp_vertices: prepared.approx.iter().map(|a| a.dp_vertices()).sum(),
+            mdp_vertices,
+            cspace_obstacles: cs.obstacles.len(),
+            cspace_vertices: cs.obstacles.iter().map(|o| o.polygon.vertex_count()).sum(),
+            redundant_area_ratio: ratio,
+        };
+        PlanReport {
+            version: env!("CARGO_PKG_VERSION"),
+            scenario: scenario.to_string(),
+            map: MapReport {
+                width_m: map.width_m(),
+                height_m: map.height_m(),
+                resolution: map.resolution(),
+                origin: xy(&map.origin()),
+                width_px: map.width(),
+                height_px: map.height(),
+            },
+            robot_radius: cs.robot_radius,
+            epsilon: prepared.epsilon,
+            epsilon_auto,
+            start: query.map(|q| xy(&q.0)),
+            goal: query.map(|q| xy(&q.1)),
+            status: "ok",
+            stages: vec!["map", "contours", "approx", "inflate"],
+            obstacles,
+            cspace: CspaceReport {
+                workspace: [xy(&cs.workspace.min), xy(&cs.workspace.max)],
+                obstacles: cs
+                    .obstacles
+                    .iter()
+                    .map(|o| CspaceObstacleReport {
+                        polygon: ring(&o.polygon.exterior),
+                        holes: o.polygon.holes.iter().map(|h| ring(h)).collect(),
+                        members: o.members.clone(),
+                        clipped: o.clipped.iter().map(polygon).collect(),
+                    })
+                    .collect(),
+            },
+            totals,
+            timing_ms: prepared.timing,
+        }
+    }
+}
+
+/// Writes `bytes` to `path` atomically: a temporary file in the same folder, then a rename, so
+/// no half-written file is ever left at `path`. `-` writes to stdout.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    if path.as_os_str() == "-" {
+        let mut out = std::io::stdout().lock();
+        out.write_all(bytes)?;
+        return out.flush();
+    }
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    let mut tmp = tempfile::NamedTempFile::new_in(dir)?;
+    tmp.write_all(bytes)?;
+    tmp.as_file().sync_all()?;
+    tmp.persist(path).map_err(|e| e.error)?;
+    Ok(())
+}

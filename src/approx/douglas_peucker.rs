@@ -52,7 +52,10 @@ fn simplify_chain(ring: &[Point], from: usize, to: usize, epsilon: f64, kept: &m
                 };
                 (k, d)
             })
-            .fold((a, -1.0), |best, cur| if cur.1 > best.1 { cur } else { best });
+            .fold(
+                (a, -1.0),
+                |best, cur| if cur.1 > best.1 { cur } else { best },
+            );
         if dmax > epsilon {
             found.push(far);
             stack.push((a, far));
@@ -107,6 +110,9 @@ mod tests {
         let steps: usize = (0..idx.len())
             .map(|k| (idx[(k + 1) % idx.len()] + n - idx[k]) % n)
             .sum();
-        assert_eq!(steps, n, "kept indices must go once around the ring: {idx:?}");
+        assert_eq!(
+            steps, n,
+            "kept indices must go once around the ring: {idx:?}"
+        );
     }
 }

@@ -62,7 +62,11 @@ pub enum InflateError {
     #[error("robot radius must be a finite number ≥ 0 m, got {0}")]
     BadRadius(f64),
     #[error("robot radius {radius} m leaves no room in the {width} × {height} m map")]
-    NoRoom { radius: f64, width: f64, height: f64 },
+    NoRoom {
+        radius: f64,
+        width: f64,
+        height: f64,
+    },
 }
 
 /// Grows every mDP polygon by the robot radius, merges overlapping ones, and clips them to the
@@ -108,9 +112,9 @@ pub fn inflate(
                 .iter()
                 .enumerate()
                 .filter(|(_, p)| {
-                    p.exterior.first().is_some_and(|&v| {
-                        polygon.containment(v, 1e-6) != Containment::Outside
-                    })
+                    p.exterior
+                        .first()
+                        .is_some_and(|&v| polygon.containment(v, 1e-6) != Containment::Outside)
                 })
                 .map(|(k, _)| k)
                 .collect();
@@ -222,7 +226,11 @@ mod tests {
     #[test]
     fn overlapping_obstacles_merge_and_clip_to_the_shrunk_workspace() {
         let ws = Rect::new(Point::ZERO, Point::new(20.0, 10.0));
-        let polys = [square(2.0, 2.0, 2.0), square(4.6, 2.0, 2.0), square(0.0, 7.0, 1.0)];
+        let polys = [
+            square(2.0, 2.0, 2.0),
+            square(4.6, 2.0, 2.0),
+            square(0.0, 7.0, 1.0),
+        ];
         let cs = inflate(&polys, ws, &InflateParams::new(0.5)).unwrap();
         assert_eq!(cs.obstacles.len(), 2);
         assert_eq!(cs.obstacles[0].members, vec![0, 1]);
@@ -230,7 +238,10 @@ mod tests {
         assert_eq!(corner.members, vec![2]);
         let clip = corner.clipped[0].bounding_box().unwrap();
         assert!((clip.min.x - 0.5).abs() < 1e-6, "{clip:?}");
-        assert_eq!(cs.workspace, Rect::new(Point::splat(0.5), Point::new(19.5, 9.5)));
+        assert_eq!(
+            cs.workspace,
+            Rect::new(Point::splat(0.5), Point::new(19.5, 9.5))
+        );
     }
 
     #[test]

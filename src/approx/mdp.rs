@@ -174,9 +174,15 @@ impl ShiftedEdge {
 enum Source {
     Line(usize),
     /// The bevel line at the sharp corner between edges `prev` and `k` (where k starts).
-    Bevel { prev: usize, k: usize },
+    Bevel {
+        prev: usize,
+        k: usize,
+    },
     /// The step between nearly parallel edges `prev` and `k` at the DP vertex where k starts.
-    Step { prev: usize, k: usize },
+    Step {
+        prev: usize,
+        k: usize,
+    },
 }
 
 fn shifted_edges(contour: &[Point], dp: &[usize]) -> Vec<ShiftedEdge> {
@@ -224,12 +230,12 @@ fn intersect_edges(edges: &[ShiftedEdge]) -> (Vec<Point>, Vec<Source>) {
         let turn = cross(prev.t, cur.t).atan2(prev.t.dot(cur.t));
         let limit = MITRE_LIMIT * prev.offset.max(cur.offset) + EPS;
         let mitre = line_intersection(prev.base(), prev.t, cur.base(), cur.t);
-        if let Some(u) = mitre {
-            if u.distance(v) <= limit || turn < -std::f64::consts::FRAC_PI_2 {
-                ring.push(u);
-                sources.push(Source::Line(k));
-                continue;
-            }
+        if let Some(u) = mitre
+            && (u.distance(v) <= limit || turn < -std::f64::consts::FRAC_PI_2)
+        {
+            ring.push(u);
+            sources.push(Source::Line(k));
+            continue;
         }
         if turn > std::f64::consts::FRAC_PI_2 {
             // Bevel line b·x = b·v + depth, b the bisector of the two normals.
@@ -243,7 +249,10 @@ fn intersect_edges(edges: &[ShiftedEdge]) -> (Vec<Point>, Vec<Source>) {
                 let beyond_mitre = mitre.is_some_and(|u| b.dot(u - v) <= depth);
                 if !beyond_mitre {
                     ring.push(q1);
-                    sources.push(Source::Bevel { prev: live[(i + m - 1) % m], k });
+                    sources.push(Source::Bevel {
+                        prev: live[(i + m - 1) % m],
+                        k,
+                    });
                     ring.push(q2);
                     sources.push(Source::Line(k));
                     continue;
@@ -259,7 +268,10 @@ fn intersect_edges(edges: &[ShiftedEdge]) -> (Vec<Point>, Vec<Source>) {
         let (p1, p2) = (v + prev.n * prev.offset, v + cur.n * cur.offset);
         if p1.distance(p2) > EPS {
             ring.push(p1);
-            sources.push(Source::Step { prev: live[(i + m - 1) % m], k });
+            sources.push(Source::Step {
+                prev: live[(i + m - 1) % m],
+                k,
+            });
         }
         ring.push(p2);
         sources.push(Source::Line(k));
@@ -411,7 +423,12 @@ fn oriented_box(contour: &[Point]) -> Vec<Point> {
     }
     let (s0, s1, h0, h1) = (s0 - SAFETY, s1 + SAFETY, h0 - SAFETY, h1 + SAFETY);
     let corner = |s: f64, h: f64| o + t * s + n * h;
-    let ring = vec![corner(s0, h0), corner(s1, h0), corner(s1, h1), corner(s0, h1)];
+    let ring = vec![
+        corner(s0, h0),
+        corner(s1, h0),
+        corner(s1, h1),
+        corner(s0, h1),
+    ];
     debug_assert!(cross(t, n) > 0.0);
     ring
 }

@@ -190,7 +190,15 @@ mod tests {
         let r: EpsilonRange = "0.2..3:0.2".parse().unwrap();
         assert_eq!(r.values().len(), 15);
         assert_eq!("1".parse::<EpsilonRange>().unwrap().len(), 1);
-        for bad in ["0..1", "-1..1", "2..1", "a..b", "1..2:0", "nan..1", "1e-9..1e9:1e-9"] {
+        for bad in [
+            "0..1",
+            "-1..1",
+            "2..1",
+            "a..b",
+            "1..2:0",
+            "nan..1",
+            "1e-9..1e9:1e-9",
+        ] {
             assert!(bad.parse::<EpsilonRange>().is_err(), "{bad}");
         }
     }
@@ -206,6 +214,9 @@ mod tests {
         let rows = [mk(0.1, 9), mk(0.2, 9), mk(0.3, 7), mk(0.4, 7), mk(0.5, 7)];
         let iv = stable_intervals(&rows);
         assert_eq!(iv.len(), 2);
-        assert_eq!((iv[1].epsilon_from, iv[1].epsilon_to, iv[1].width), (0.3, 0.5, 0.2));
+        assert_eq!(
+            (iv[1].epsilon_from, iv[1].epsilon_to, iv[1].width),
+            (0.3, 0.5, 0.2)
+        );
     }
 }

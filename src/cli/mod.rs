@@ -1,1 +1,204 @@
+//! The `gullpath` command line: raw clap arguments, validated into a run in one step.
+//! Errors are one line on stderr; exit 2 for bad input, 1 for a planning failure.
 
+mod approx;
+mod plan;
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Args, Parser, Subcommand};
+
+use crate::map::{Epsilon, LoadOptions, OccupancyMap, Scenario, UnknownCells};
+
+/// Graph-based robot path planning after "Graph-based robot optimal path planning with
+/// bio-inspired algorithms": map → contours → mDP polygons → configuration space → …
+/// Without a subcommand, plans on the built-in default scenario and writes
+/// recordings/default.rrd.
+#[derive(Debug, Parser)]
+#[command(name = "gullpath", version)]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Run the pipeline on a scenario or map (the stages that exist: up to the c-space).
+    Plan(plan::PlanArgs),
+    /// The ε sweep of the paper's Tables 1–2: mDP vertices and redundant-area ratio per ε.
+    Approx(approx::ApproxArgs),
+}
+
+/// Map and robot options shared by the subcommands; each overrides the scenario's value.
+#[derive(Debug, Args)]
+struct MapArgs {
+    /// Scenario .toml, or a map: .png/.jpg/.pgm image, ROS .yaml, Moving AI .map.
+    input: PathBuf,
+    /// Metres per pixel (images, Moving AI maps; ROS maps carry their own).
+    #[arg(long)]
+    resolution: Option<f64>,
+    /// Robot radius R, metres.
+    #[arg(long, allow_hyphen_values = true)]
+    robot_radius: Option<f64>,
+    /// mDP tolerance ε in metres, or `auto` = the robot diameter (paper §6.1).
+    #[arg(long, allow_hyphen_values = true)]
+    epsilon: Option<String>,
+    /// Plain images: grey values below this are obstacles.
+    #[arg(long)]
+    threshold: Option<u8>,
+    /// ROS maps: how unknown cells count.
+    #[arg(long, value_enum)]
+    unknown: Option<UnknownCells>,
+}
+
+/// How a run failed, and so its exit code.
+#[derive(Debug)]
+pub enum Failure {
+    /// Exit 2: a file, flag or value is wrong.
+    BadInput(String),
+    /// Exit 1: the input is fine but planning failed.
+    Planning(String),
+}
+
+impl<E: std::error::Error> From<E> for Failure {
+    fn from(e: E) -> Self {
+        Failure::BadInput(e.to_string())
+    }
+}
+
+fn bad(msg: impl Into<String>) -> Failure {
+    Failure::BadInput(msg.into())
+}
+
+/// A scenario with the command line's overrides applied and checked.
+struct Resolved {
+    scenario: Scenario,
+    robot_radius: f64,
+    epsilon: Epsilon,
+    load: LoadOptions,
+}
+
+impl Resolved {
+    fn new(scenario: Scenario, args: Option<&MapArgs>) -> Result<Resolved, Failure> {
+        let robot_radius = args
+            .and_then(|a| a.robot_radius)
+            .unwrap_or(scenario.robot_radius);
+        if !(robot_radius.is_finite() && robot_radius >= 0.0) {
+            return Err(bad(format!(
+                "--robot-radius must be a finite number ≥ 0 m, got {robot_radius}"
+            )));
+        }
+        let epsilon = match args.and_then(|a| a.epsilon.as_deref()) {
+            Some(text) => text
+                .parse::<Epsilon>()
+                .map_err(|e| bad(format!("--epsilon: {e}")))?,
+            None => scenario.epsilon,
+        };
+        let eps = epsilon.resolve(robot_radius);
+        if !(eps.is_finite() && eps > 0.0) {
+            let why = if epsilon.is_auto() {
+                " (auto = robot diameter; give a length when the robot radius is 0)".to_string()
+            } else {
+                String::new()
+            };
+            return Err(bad(format!(
+                "--epsilon must be a finite number > 0 m, got {eps}{why}"
+            )));
+        }
+        let resolution = args.and_then(|a| a.resolution).or(scenario.resolution);
+        if let Some(r) = resolution
+            && !(r.is_finite() && r > 0.0)
+        {
+            return Err(bad(format!("--resolution must be > 0 m/px, got {r}")));
+        }
+        let load = LoadOptions {
+            threshold: args
+                .and_then(|a| a.threshold)
+                .or(scenario.threshold)
+                .unwrap_or(crate::map::DEFAULT_THRESHOLD),
+            unknown: args
+                .and_then(|a| a.unknown)
+                .or(scenario.unknown)
+                .unwrap_or_default(),
+            resolution,
+        };
+        Ok(Resolved {
+            scenario,
+            robot_radius,
+            epsilon,
+            load,
+        })
+    }
+
+    fn from_args(args: &MapArgs) -> Result<Resolved, Failure> {
+        let scenario = Scenario::load(&args.input)?;
+        Self::new(scenario, Some(args))
+    }
+
+    /// Loads and checks the map; returns it with the load time in ms.
+    fn load_map(&self) -> Result<(OccupancyMap, f64), Failure> {
+        let t = std::time::Instant::now();
+        let map = self.scenario.load_map(&self.load)?;
+        let ms = t.elapsed().as_secs_f64() * 1e3;
+        map.check_plannable(&self.scenario.map.label())?;
+        Ok((map, ms))
+    }
+}
+
+/// Parses the command line and runs it; the binary's whole `main`.
+pub fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            use clap::error::ErrorKind;
+            if matches!(
+                e.kind(),
+                ErrorKind::DisplayHelp
+                    | ErrorKind::DisplayVersion
+                    | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
+            ) {
+                e.exit();
+            }
+            let text = e.to_string();
+            let first = text.lines().next().unwrap_or("bad arguments");
+            eprintln!("{}", first.trim());
+            return ExitCode::from(2);
+        }
+    };
+    let result = match cli.command {
+        None => plan::run_default(),
+        Some(Command::Plan(args)) => plan::run(&args),
+        Some(Command::Approx(args)) => approx::run(&args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(Failure::BadInput(msg)) => {
+            eprintln!("error: {}", one_line(&msg));
+            ExitCode::from(2)
+        }
+        Err(Failure::Planning(msg)) => {
+            eprintln!("error: {}", one_line(&msg));
+            ExitCode::from(1)
+        }
+    }
+}
+
+fn one_line(s: &str) -> String {
+    s.split_whitespace().collect::<Vec<_>>().join(" ")
+}
+
+/// Parses `X,Y` in metres.
+fn parse_point(s: &str) -> Result<crate::geometry::Point, String> {
+    let (x, y) = s
+        .split_once(',')
+        .ok_or_else(|| format!("'{s}' is not a point X,Y"))?;
+    let num = |v: &str| {
+        v.trim()
+            .parse::<f64>()
+            .ok()
+            .filter(|v| v.is_finite())
+            .ok_or_else(|| format!("'{s}' is not a point X,Y of finite numbers"))
+    };
+    Ok(crate::geometry::Point::new(num(x)?, num(y)?))
+}

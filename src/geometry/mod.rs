@@ -233,7 +233,10 @@ mod tests {
             p.containment(Point::new(1.5, 1.5), EPS),
             Containment::Outside
         );
-        assert_eq!(p.containment(Point::new(3.0, 3.0), EPS), Containment::Inside);
+        assert_eq!(
+            p.containment(Point::new(3.0, 3.0), EPS),
+            Containment::Inside
+        );
         assert_eq!(
             p.containment(Point::new(1.0, 1.5), EPS),
             Containment::Boundary

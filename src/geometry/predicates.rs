@@ -41,7 +41,11 @@ pub fn line_intersection(p: Point, d: Point, q: Point, e: Point) -> Option<Point
 pub fn segments_cross(a: Point, b: Point, c: Point, d: Point, tol: f64) -> bool {
     let side = |p: Point, q: Point, r: Point| {
         let len = (q - p).length();
-        let o = if len > 0.0 { orient(p, q, r) / len } else { 0.0 };
+        let o = if len > 0.0 {
+            orient(p, q, r) / len
+        } else {
+            0.0
+        };
         if o > tol {
             1
         } else if o < -tol {
@@ -105,7 +109,11 @@ pub fn segment_intersection(
         [p] => Some(SegmentIntersection::Point(*p)),
         pts => {
             // Collinear overlap: the two extreme points along the common direction.
-            let dir = if rl > 0.0 { r / rl } else { s / sl.max(f64::MIN_POSITIVE) };
+            let dir = if rl > 0.0 {
+                r / rl
+            } else {
+                s / sl.max(f64::MIN_POSITIVE)
+            };
             let key = |p: &Point| p.dot(dir);
             let lo = pts.iter().copied().min_by(|p, q| key(p).total_cmp(&key(q)));
             let hi = pts.iter().copied().max_by(|p, q| key(p).total_cmp(&key(q)));
@@ -152,15 +160,42 @@ mod tests {
     #[test]
     fn collinear_overlap_is_reported() {
         let hit = segment_intersection(p(0., 0.), p(2., 0.), p(1., 0.), p(3., 0.), 1e-9);
-        assert_eq!(hit, Some(SegmentIntersection::Overlap(p(1., 0.), p(2., 0.))));
+        assert_eq!(
+            hit,
+            Some(SegmentIntersection::Overlap(p(1., 0.), p(2., 0.)))
+        );
     }
 
     #[test]
     fn proper_crossings_exclude_touches() {
-        assert!(segments_cross(p(0., 0.), p(2., 2.), p(0., 2.), p(2., 0.), 1e-9));
-        assert!(!segments_cross(p(0., 0.), p(1., 0.), p(1., 0.), p(1., 1.), 1e-9));
-        assert!(!segments_cross(p(0., 0.), p(2., 0.), p(1., 0.), p(1., 1.), 1e-9));
-        assert!(!segments_cross(p(0., 0.), p(2., 0.), p(1., 0.), p(3., 0.), 1e-9));
+        assert!(segments_cross(
+            p(0., 0.),
+            p(2., 2.),
+            p(0., 2.),
+            p(2., 0.),
+            1e-9
+        ));
+        assert!(!segments_cross(
+            p(0., 0.),
+            p(1., 0.),
+            p(1., 0.),
+            p(1., 1.),
+            1e-9
+        ));
+        assert!(!segments_cross(
+            p(0., 0.),
+            p(2., 0.),
+            p(1., 0.),
+            p(1., 1.),
+            1e-9
+        ));
+        assert!(!segments_cross(
+            p(0., 0.),
+            p(2., 0.),
+            p(1., 0.),
+            p(3., 0.),
+            1e-9
+        ));
     }
 
     #[test]
@@ -173,7 +208,10 @@ mod tests {
     #[test]
     fn distance_to_segment_clamps_to_end_points() {
         assert_eq!(distance_point_segment(p(3., 4.), p(0., 0.), p(0., 0.)), 5.0);
-        assert_eq!(distance_point_segment(p(-3., 4.), p(0., 0.), p(2., 0.)), 5.0);
+        assert_eq!(
+            distance_point_segment(p(-3., 4.), p(0., 0.), p(2., 0.)),
+            5.0
+        );
         assert_eq!(distance_point_segment(p(1., 2.), p(0., 0.), p(2., 0.)), 2.0);
     }
 }

@@ -281,9 +281,18 @@ mod tests {
     #[test]
     fn point_in_ring_sees_inside_boundary_outside() {
         let s = square();
-        assert_eq!(point_in_ring(Point::new(0.5, 0.5), &s, 1e-9), Containment::Inside);
-        assert_eq!(point_in_ring(Point::new(1.0, 0.5), &s, 1e-9), Containment::Boundary);
-        assert_eq!(point_in_ring(Point::new(1.5, 0.5), &s, 1e-9), Containment::Outside);
+        assert_eq!(
+            point_in_ring(Point::new(0.5, 0.5), &s, 1e-9),
+            Containment::Inside
+        );
+        assert_eq!(
+            point_in_ring(Point::new(1.0, 0.5), &s, 1e-9),
+            Containment::Boundary
+        );
+        assert_eq!(
+            point_in_ring(Point::new(1.5, 0.5), &s, 1e-9),
+            Containment::Outside
+        );
     }
 
     #[test]

@@ -67,7 +67,11 @@ pub fn trace_contours(map: &OccupancyMap) -> Vec<TracedObstacle> {
     let cw = w + 1;
     let mut out = vec![0u8; cw * (h + 1)];
     let at = |r: isize, c: isize| -> bool {
-        r >= 0 && c >= 0 && (r as usize) < h && (c as usize) < w && solid[r as usize * w + c as usize]
+        r >= 0
+            && c >= 0
+            && (r as usize) < h
+            && (c as usize) < w
+            && solid[r as usize * w + c as usize]
     };
     for r in 0..h {
         for c in 0..w {

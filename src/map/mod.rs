@@ -199,11 +199,7 @@ impl OccupancyMap {
     /// The closed square of pixel (row, col) in world metres.
     pub fn pixel_square(&self, row: usize, col: usize) -> Rect {
         let res = self.resolution;
-        let min = self.origin
-            + Point::new(
-                col as f64 * res,
-                (self.height - row - 1) as f64 * res,
-            );
+        let min = self.origin + Point::new(col as f64 * res, (self.height - row - 1) as f64 * res);
         Rect::new(min, min + Point::splat(res))
     }
 
@@ -247,7 +243,13 @@ impl OccupancyMap {
         for from_bottom in b0..=b1 {
             let row = self.height - 1 - from_bottom;
             let line = &self.occupied[row * self.width..(row + 1) * self.width];
-            for (col, _) in line.iter().enumerate().take(c1 + 1).skip(c0).filter(|(_, o)| **o) {
+            for (col, _) in line
+                .iter()
+                .enumerate()
+                .take(c1 + 1)
+                .skip(c0)
+                .filter(|(_, o)| **o)
+            {
                 let lo = Point::new(col as f64, from_bottom as f64);
                 let gap = (lo - q).max(q - (lo + Point::ONE)).max(Point::ZERO);
                 best = best.min(gap.length() * res);

@@ -27,8 +27,18 @@ pub(crate) fn parse_movingai(
         let mut words = line.split_whitespace();
         match (words.next(), words.next()) {
             (Some("type"), Some(_)) => {}
-            (Some("height"), Some(v)) => height = Some(parse_dim(v).ok_or_else(|| bad(i + 1, format!("height '{v}' is not a whole number")))?),
-            (Some("width"), Some(v)) => width = Some(parse_dim(v).ok_or_else(|| bad(i + 1, format!("width '{v}' is not a whole number")))?),
+            (Some("height"), Some(v)) => {
+                height = Some(
+                    parse_dim(v)
+                        .ok_or_else(|| bad(i + 1, format!("height '{v}' is not a whole number")))?,
+                )
+            }
+            (Some("width"), Some(v)) => {
+                width = Some(
+                    parse_dim(v)
+                        .ok_or_else(|| bad(i + 1, format!("width '{v}' is not a whole number")))?,
+                )
+            }
             (Some("map"), None) => break,
             (None, _) => {}
             _ => return Err(bad(i + 1, format!("unexpected header line '{line}'"))),
@@ -44,12 +54,18 @@ pub(crate) fn parse_movingai(
             if line.trim().is_empty() {
                 continue;
             }
-            return Err(bad(i + 1, format!("more than the {height} rows the header declares")));
+            return Err(bad(
+                i + 1,
+                format!("more than the {height} rows the header declares"),
+            ));
         }
         if line.chars().count() != width {
             return Err(bad(
                 i + 1,
-                format!("row has {} cells, the header says width {width}", line.chars().count()),
+                format!(
+                    "row has {} cells, the header says width {width}",
+                    line.chars().count()
+                ),
             ));
         }
         for ch in line.chars() {
@@ -96,9 +112,17 @@ mod tests {
 
     #[test]
     fn missing_rows_and_bad_characters() {
-        let e = parse_movingai(Path::new("t.map"), b"type octile\nheight 3\nwidth 2\nmap\n..\n", 1.0);
+        let e = parse_movingai(
+            Path::new("t.map"),
+            b"type octile\nheight 3\nwidth 2\nmap\n..\n",
+            1.0,
+        );
         assert!(e.unwrap_err().to_string().contains("only 1 rows"));
-        let e = parse_movingai(Path::new("t.map"), b"type octile\nheight 1\nwidth 2\nmap\n.x\n", 1.0);
+        let e = parse_movingai(
+            Path::new("t.map"),
+            b"type octile\nheight 1\nwidth 2\nmap\n.x\n",
+            1.0,
+        );
         assert!(e.unwrap_err().to_string().contains("'x'"));
     }
 }

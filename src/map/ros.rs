@@ -59,7 +59,10 @@ pub(crate) fn load_ros_map(path: &Path, unknown: UnknownCells) -> Result<Occupan
         Flag::Int(n) => return Err(bad(format!("negate must be 0 or 1, got {n}"))),
     };
     if y.origin.len() < 2 || y.origin.iter().any(|v| !v.is_finite()) {
-        return Err(bad(format!("origin must be [x, y, yaw], got {:?}", y.origin)));
+        return Err(bad(format!(
+            "origin must be [x, y, yaw], got {:?}",
+            y.origin
+        )));
     }
     if y.origin.get(2).is_some_and(|yaw| yaw.abs() > 1e-12) {
         return Err(bad(format!(
@@ -91,7 +94,11 @@ pub(crate) fn load_ros_map(path: &Path, unknown: UnknownCells) -> Result<Occupan
         .iter()
         .map(|&v| {
             let v = f64::from(v);
-            let p = if negate { v / 255.0 } else { (255.0 - v) / 255.0 };
+            let p = if negate {
+                v / 255.0
+            } else {
+                (255.0 - v) / 255.0
+            };
             if p > y.occupied_thresh {
                 true
             } else if p < y.free_thresh {

@@ -197,7 +197,9 @@ impl Scenario {
         let epsilon = match file.epsilon {
             None => Epsilon::Auto,
             Some(EpsilonField::Metres(e)) => Epsilon::Metres(e),
-            Some(EpsilonField::Word(w)) => w.parse().map_err(|e: String| bad(format!("epsilon: {e}")))?,
+            Some(EpsilonField::Word(w)) => w
+                .parse()
+                .map_err(|e: String| bad(format!("epsilon: {e}")))?,
         };
         let point = |xy: [f64; 2], what: &str| -> Result<Point, MapError> {
             let p = Point::new(xy[0], xy[1]);
@@ -228,7 +230,10 @@ impl Scenario {
                         o.polygon.len()
                     )));
                 }
-                o.polygon.iter().map(|&xy| point(xy, "added_obstacle point")).collect()
+                o.polygon
+                    .iter()
+                    .map(|&xy| point(xy, "added_obstacle point"))
+                    .collect()
             })
             .collect::<Result<Vec<_>, MapError>>()?;
         Ok(Scenario {

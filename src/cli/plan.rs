@@ -1,0 +1,220 @@
+//! `gullpath plan` and the default run.
+
+use std::path::{Path, PathBuf};
+
+use clap::Args;
+
+use super::{Failure, MapArgs, Resolved, bad, parse_point};
+use crate::geometry::Point;
+use crate::map::{OccupancyMap, Scenario};
+use crate::pipeline::{Prepared, prepare};
+use crate::record::{self, Recording};
+use crate::report::{PlanReport, write_atomic};
+
+/// Where the default run writes its recording (relative to the working directory).
+pub const DEFAULT_RECORDING: &str = "recordings/default.rrd";
+
+#[derive(Debug, Args)]
+pub(super) struct PlanArgs {
+    #[command(flatten)]
+    map: MapArgs,
+    /// Which of the scenario's queries to plan (0-based).
+    #[arg(long, conflicts_with_all = ["start", "goal"])]
+    query: Option<usize>,
+    /// Start X,Y in metres (with --goal).
+    #[arg(long, requires = "goal", allow_hyphen_values = true)]
+    start: Option<String>,
+    /// Goal X,Y in metres (with --start).
+    #[arg(long, requires = "start", allow_hyphen_values = true)]
+    goal: Option<String>,
+    /// Write a Rerun recording of the stages here.
+    #[arg(long)]
+    rrd: Option<PathBuf>,
+    /// Write the JSON result (design.md §5) here; `-` for stdout.
+    #[arg(long)]
+    json: Option<PathBuf>,
+}
+
+/// The default run: the built-in scenario, recorded to `recordings/default.rrd`.
+pub(super) fn run_default() -> Result<(), Failure> {
+    let resolved = Resolved::new(Scenario::builtin(), None)?;
+    let query = resolved.scenario.queries.first().map(|q| (q.start, q.goal));
+    execute(&resolved, query, Some(Path::new(DEFAULT_RECORDING)), None)
+}
+
+pub(super) fn run(args: &PlanArgs) -> Result<(), Failure> {
+    let resolved = Resolved::from_args(&args.map)?;
+    let query = match (&args.start, &args.goal, args.query) {
+        (Some(s), Some(g), _) => Some((
+            parse_point(s).map_err(|e| bad(format!("--start: {e}")))?,
+            parse_point(g).map_err(|e| bad(format!("--goal: {e}")))?,
+        )),
+        (_, _, Some(i)) => {
+            let n = resolved.scenario.queries.len();
+            let q = resolved.scenario.queries.get(i).ok_or_else(|| {
+                bad(format!(
+                    "--query {i}: the scenario has {n} queries (0..{n})"
+                ))
+            })?;
+            Some((q.start, q.goal))
+        }
+        _ => resolved.scenario.queries.first().map(|q| (q.start, q.goal)),
+    };
+    execute(&resolved, query, args.rrd.as_deref(), args.json.as_deref())
+}
+
+/// Checks that `p` is a valid robot position: inside the map and ≥ R from every obstacle.
+fn check_position(map: &OccupancyMap, p: Point, r: f64, what: &str) -> Result<(), Failure> {
+    let b = map.bounds();
+    if !b.contains(p) {
+        return Err(bad(format!(
+            "{what} ({}, {}) is outside the map [{}, {}] × [{}, {}] m",
+            p.x, p.y, b.min.x, b.max.x, b.min.y, b.max.y
+        )));
+    }
+    let clearance = map.clearance(p, r.max(map.resolution()));
+    if clearance == 0.0 || clearance < r {
+        return Err(bad(format!(
+            "{what} ({}, {}) is inside an obstacle or the wall for robot radius {r} m (clearance {clearance:.3} m)",
+            p.x, p.y
+        )));
+    }
+    Ok(())
+}
+
+fn execute(
+    resolved: &Resolved,
+    query: Option<(Point, Point)>,
+    rrd: Option<&Path>,
+    json: Option<&Path>,
+) -> Result<(), Failure> {
+    let (map, load_ms) = resolved.load_map()?;
+    let r = resolved.robot_radius;
+    if let Some((s, g)) = query {
+        check_position(&map, s, r, "start")?;
+        check_position(&map, g, r, "goal")?;
+    }
+    let eps = resolved.epsilon.resolve(r);
+    let mut prepared = prepare(&map, eps, r)?;
+    prepared.timing.load = load_ms;
+    prepared.timing.total += load_ms;
+
+    let report = PlanReport::new(
+        &resolved.scenario.name,
+        &map,
+        &prepared,
+        resolved.epsilon.is_auto(),
+        query,
+    );
+    if let Some(path) = json {
+        let text = serde_json::to_vec_pretty(&report)?;
+        write_atomic(path, &text)
+            .map_err(|e| bad(format!("cannot write {}: {e}", path.display())))?;
+    }
+    if let Some(path) = rrd {
+        record_plan(path, &map, &prepared, query)?;
+    }
+    if json.is_none_or(|p| p.as_os_str() != "-") {
+        print_summary(&resolved.scenario.name, &map, &prepared, query, rrd);
+    }
+    Ok(())
+}
+
+fn record_plan(
+    path: &Path,
+    map: &OccupancyMap,
+    prepared: &Prepared,
+    query: Option<(Point, Point)>,
+) -> Result<(), Failure> {
+    let rec = Recording::create(path)?;
+    let write = |rec: &rerun::RecordingStream| -> rerun::RecordingStreamResult<()> {
+        record::send_blueprint(rec)?;
+        record::log_prepared(rec, map, prepared)?;
+        if let Some((s, g)) = query {
+            record::log_query(rec, s, g)?;
+        }
+        Ok(())
+    };
+    write(rec.stream()).map_err(|e| bad(format!("cannot record to {}: {e}", path.display())))?;
+    rec.finish()?;
+    Ok(())
+}
+
+fn print_summary(
+    name: &str,
+    map: &OccupancyMap,
+    p: &Prepared,
+    query: Option<(Point, Point)>,
+    rrd: Option<&Path>,
+) {
+    let (mdp, ratio) = crate::approx::totals(&p.approx);
+    let dp: usize = p.approx.iter().map(|a| a.dp_vertices()).sum();
+    let points: usize = p.obstacles.iter().map(|o| o.contour_points()).sum();
+    let t = &p.timing;
+    println!(
+        "gullpath {} — scenario '{name}': {}×{} px, {:.1} × {:.1} m at {} m/px",
+        env!("CARGO_PKG_VERSION"),
+        map.width(),
+        map.height(),
+        map.width_m(),
+        map.height_m(),
+        map.resolution()
+    );
+    if let Some((s, g)) = query {
+        println!("query: start ({}, {}) → goal ({}, {})", s.x, s.y, g.x, g.y);
+    }
+    println!(
+        "robot radius {} m, ε = {} m{}",
+        p.cspace.robot_radius,
+        p.epsilon,
+        if (p.epsilon - 2.0 * p.cspace.robot_radius).abs() < 1e-12 {
+            " (robot diameter)"
+        } else {
+            ""
+        }
+    );
+    println!("{:<12} {:>10} {:>12}", "stage", "time (ms)", "result");
+    println!(
+        "{:<12} {:>10.2} {:>12}",
+        "load",
+        t.load,
+        format!("{} px", map.occupied_count())
+    );
+    println!(
+        "{:<12} {:>10.2} {:>12}",
+        "contours",
+        t.contours,
+        format!("{} obst.", p.obstacles.len())
+    );
+    println!("{:<12} {:>10} {:>12}", "", "", format!("{points} points"));
+    println!(
+        "{:<12} {:>10.2} {:>12}",
+        "approx",
+        t.approx,
+        format!("{mdp} vert.")
+    );
+    println!("{:<12} {:>10} {:>12}", "", "", format!("DP {dp} vert."));
+    println!(
+        "{:<12} {:>10} {:>12}",
+        "",
+        "",
+        format!("+{:.1} % area", ratio * 100.0)
+    );
+    println!(
+        "{:<12} {:>10.2} {:>12}",
+        "inflate",
+        t.inflate,
+        format!("{} c-obst.", p.cspace.obstacles.len())
+    );
+    println!("{:<12} {:>10.2}", "total", t.total);
+    println!(
+        "stages after the configuration space (Maklink, route, iSOA, smoothing) are not built yet"
+    );
+    if let Some(path) = rrd {
+        println!(
+            "recording: {} (open with `rerun {}`)",
+            path.display(),
+            path.display()
+        );
+    }
+}
