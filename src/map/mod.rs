@@ -225,21 +225,32 @@ impl OccupancyMap {
     }
 
     /// Exact clearance of `p` (design.md §1): the Euclidean distance to the nearest occupied
-    /// pixel square or to the border wall, capped at `max` (only pixels within `max` are
-    /// examined, so the cost is O((max/res)²)). 0 outside the map or inside an obstacle.
+    /// pixel square or to the border wall, capped at `max`. 0 outside the map or inside an
+    /// obstacle.
     pub fn clearance(&self, p: Point, max: f64) -> f64 {
-        let bounds = self.bounds();
-        let mut best = bounds.inner_distance(p).min(max);
-        if best <= 0.0 {
+        let wall = self.bounds().inner_distance(p).min(max);
+        if wall <= 0.0 {
             return 0.0;
         }
+        self.distance_to_occupied(p, wall)
+    }
+
+    /// Euclidean distance from `p` (anywhere, also outside the map) to the nearest occupied
+    /// pixel square, capped at `max`; only pixels within `max` are examined, so the cost is
+    /// O((max/res)²).
+    pub fn distance_to_occupied(&self, p: Point, max: f64) -> f64 {
+        let mut best = max;
         let res = self.resolution;
         let q = (p - self.origin) / res;
-        let reach = best / res;
-        let c0 = (q.x - reach).floor().max(0.0) as usize;
-        let c1 = ((q.x + reach).floor() as usize).min(self.width - 1);
-        let b0 = (q.y - reach).floor().max(0.0) as usize;
-        let b1 = ((q.y + reach).floor() as usize).min(self.height - 1);
+        let reach = max / res;
+        let (w, h) = (self.width as f64, self.height as f64);
+        if q.x + reach < 0.0 || q.y + reach < 0.0 || q.x - reach > w || q.y - reach > h {
+            return best;
+        }
+        let c0 = (q.x - reach).floor().clamp(0.0, w - 1.0) as usize;
+        let c1 = (q.x + reach).floor().clamp(0.0, w - 1.0) as usize;
+        let b0 = (q.y - reach).floor().clamp(0.0, h - 1.0) as usize;
+        let b1 = (q.y + reach).floor().clamp(0.0, h - 1.0) as usize;
         for from_bottom in b0..=b1 {
             let row = self.height - 1 - from_bottom;
             let line = &self.occupied[row * self.width..(row + 1) * self.width];
@@ -355,6 +366,9 @@ mod tests {
         assert!((c - 0.1).abs() < 1e-12, "{c}");
         assert_eq!(m.clearance(Point::new(1.2, 2.8), 10.0), 0.0);
         assert_eq!(m.clearance(Point::new(0.0, 0.0), 10.0), 0.0);
+        // Outside the map, only the squares count.
+        let d = m.distance_to_occupied(Point::new(0.5, 2.75), 10.0);
+        assert!((d - 0.5).abs() < 1e-12, "{d}");
     }
 
     #[test]

@@ -1,0 +1,207 @@
+//! The command line on bad input: one line on stderr naming the problem, exit code 2, no panic;
+//! and on good input: exit 0 with the JSON of design.md §5.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn gullpath(args: &[&str], dir: &Path) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_gullpath"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("binary runs");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn png(path: &Path, w: u32, h: u32, grey: u8) {
+    image::GrayImage::from_pixel(w, h, image::Luma([grey]))
+        .save(path)
+        .unwrap();
+}
+
+fn assert_bad(args: &[&str], dir: &Path, mentions: &str) {
+    let (code, _, err) = gullpath(args, dir);
+    assert_eq!(code, 2, "{args:?}: exit {code}, stderr {err}");
+    assert_eq!(
+        err.trim_end().lines().count(),
+        1,
+        "{args:?}: stderr not one line: {err}"
+    );
+    assert!(!err.contains("panicked"), "{args:?}: {err}");
+    assert!(
+        err.contains(mentions),
+        "{args:?}: '{err}' does not mention '{mentions}'"
+    );
+}
+
+#[test]
+fn bad_files_are_one_line_errors() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    std::fs::write(d.join("text.png"), "not an image").unwrap();
+    png(&d.join("one.png"), 1, 1, 0);
+    png(&d.join("black.png"), 10, 10, 0);
+    png(&d.join("white.png"), 10, 10, 255);
+    std::fs::write(
+        d.join("lost.yaml"),
+        "image: gone.pgm\nresolution: 0.05\norigin: [0, 0, 0]\n",
+    )
+    .unwrap();
+    std::fs::write(
+        d.join("wide.map"),
+        "type octile\nheight 2\nwidth 3\nmap\n...\n....\n",
+    )
+    .unwrap();
+    std::fs::write(
+        d.join("bad.toml"),
+        "map = \"white.png\"\nrobot_radios = 1\n",
+    )
+    .unwrap();
+    assert_bad(&["plan", "missing.png"], d, "missing.png");
+    assert_bad(&["plan", "text.png"], d, "text.png");
+    assert_bad(&["plan", "one.png"], d, "1×1");
+    assert_bad(&["plan", "black.png"], d, "no free space");
+    assert_bad(&["plan", "white.png"], d, "no obstacle");
+    assert_bad(&["plan", "lost.yaml"], d, "gone.pgm");
+    assert_bad(&["plan", "wide.map"], d, "width 3");
+    assert_bad(&["plan", "bad.toml"], d, "robot_radios");
+    assert_bad(
+        &["approx", "missing.png", "--eps", "1..2"],
+        d,
+        "missing.png",
+    );
+}
+
+#[test]
+fn bad_parameters_are_one_line_errors() {
+    let r = root();
+    let map = "maps/generated/map_s1.png";
+    assert_bad(&["plan", map, "--epsilon", "0"], &r, "epsilon");
+    assert_bad(&["plan", map, "--epsilon", "-1"], &r, "epsilon");
+    assert_bad(&["plan", map, "--epsilon", "nan"], &r, "epsilon");
+    assert_bad(&["plan", map, "--epsilon", "big"], &r, "epsilon");
+    assert_bad(&["plan", map, "--robot-radius", "-1"], &r, "robot-radius");
+    assert_bad(
+        &["plan", map, "--robot-radius", "0", "--epsilon", "auto"],
+        &r,
+        "epsilon",
+    );
+    assert_bad(&["plan", map, "--resolution", "0"], &r, "resolution");
+    assert_bad(
+        &["plan", map, "--start", "500,500", "--goal", "10,10"],
+        &r,
+        "outside",
+    );
+    // (15, 45) lies in the large obstacle at the top left of map_s1.
+    assert_bad(
+        &["plan", map, "--start", "15,45", "--goal", "60,10"],
+        &r,
+        "inside an obstacle",
+    );
+    assert_bad(
+        &["plan", map, "--start", "1,x", "--goal", "60,10"],
+        &r,
+        "--start",
+    );
+    assert_bad(
+        &["plan", "maps/generated/map_s1.toml", "--query", "9"],
+        &r,
+        "--query",
+    );
+    assert_bad(&["approx", map, "--eps", "2..1"], &r, "--eps");
+    assert_bad(
+        &["approx", map, "--eps", "1..2", "--obstacle", "99"],
+        &r,
+        "--obstacle",
+    );
+    assert_bad(&["plan", map, "--no-such-flag"], &r, "no-such-flag");
+}
+
+#[test]
+fn plan_writes_the_design_json() {
+    let dir = tempfile::tempdir().unwrap();
+    let json = dir.path().join("out.json");
+    let rrd = dir.path().join("out.rrd");
+    let (code, out, err) = gullpath(
+        &[
+            "plan",
+            "maps/generated/map_s2.toml",
+            "--json",
+            json.to_str().unwrap(),
+            "--rrd",
+            rrd.to_str().unwrap(),
+        ],
+        &root(),
+    );
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("contours"), "{out}");
+    let v: serde_json::Value = serde_json::from_slice(&std::fs::read(&json).unwrap()).unwrap();
+    assert_eq!(v["status"], "ok");
+    assert_eq!(v["map"]["width_m"], 110.0);
+    assert_eq!(v["epsilon"], 1.0);
+    assert_eq!(v["epsilon_auto"], true);
+    let obstacles = v["obstacles"].as_array().unwrap();
+    assert!(obstacles.len() >= 5);
+    for o in obstacles {
+        assert!(o["polygon"].as_array().unwrap().len() >= 3);
+        assert!(o["dp_vertices"].as_u64().unwrap() >= 2);
+        assert!(o["redundant_area_ratio"].as_f64().unwrap() > 0.0);
+    }
+    for key in ["load", "contours", "approx", "total"] {
+        assert!(v["timing_ms"][key].as_f64().unwrap() >= 0.0, "{key}");
+    }
+    assert!(std::fs::metadata(&rrd).unwrap().len() > 10_000);
+    // Nothing half-written is left behind.
+    let leftovers: Vec<_> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().contains(".part"))
+        .collect();
+    assert!(leftovers.is_empty());
+}
+
+#[test]
+fn approx_sweep_writes_csv_and_json() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("s.csv");
+    let json = dir.path().join("s.json");
+    let (code, out, err) = gullpath(
+        &[
+            "approx",
+            "maps/generated/map_s1.toml",
+            "--eps",
+            "0.5..1.5:0.5",
+            "--obstacle",
+            "0",
+            "--csv",
+            csv.to_str().unwrap(),
+            "--json",
+            json.to_str().unwrap(),
+        ],
+        &root(),
+    );
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("stable mDP vertex count"), "{out}");
+    let text = std::fs::read_to_string(&csv).unwrap();
+    assert_eq!(text.lines().count(), 1 + 3 * 2);
+    let v: serde_json::Value = serde_json::from_slice(&std::fs::read(&json).unwrap()).unwrap();
+    assert_eq!(v["rows"].as_array().unwrap().len(), 3);
+    assert_eq!(v["obstacle"], 0);
+}
+
+#[test]
+fn default_run_works_from_any_directory() {
+    let dir = tempfile::tempdir().unwrap();
+    let (code, out, err) = gullpath(&[], dir.path());
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("recordings/default.rrd"), "{out}");
+    assert!(dir.path().join("recordings/default.rrd").exists());
+}
