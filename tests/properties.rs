@@ -28,6 +28,11 @@ fn blob_map(blobs: &[(f64, f64, f64, f64, f64)]) -> OccupancyMap {
     OccupancyMap::new(Path::new("blobs"), w, h, res, Point::ZERO, occ).unwrap()
 }
 
+/// 48 cases per property unless `PROPTEST_CASES` asks for more (e.g. a long local run).
+fn cases() -> u32 {
+    std::env::var("PROPTEST_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(48)
+}
+
 fn blobs() -> impl Strategy<Value = Vec<(f64, f64, f64, f64, f64)>> {
     prop::collection::vec(
         (
@@ -41,8 +46,32 @@ fn blobs() -> impl Strategy<Value = Vec<(f64, f64, f64, f64, f64)>> {
     )
 }
 
+/// A random map of thick polylines (thin, bent obstacles: hooks, slivers, narrow notches),
+/// on the same grid as [`blob_map`].
+fn stroke_map(strokes: &[(Vec<(f64, f64)>, f64)]) -> OccupancyMap {
+    let (w, h, res) = (48usize, 36usize, 0.25);
+    let mut occ = vec![false; w * h];
+    for row in 0..h {
+        for col in 0..w {
+            let p = Point::new((col as f64 + 0.5) * res, ((h - row) as f64 - 0.5) * res);
+            occ[row * w + col] = strokes.iter().any(|(pts, width)| {
+                pts.windows(2).any(|s| {
+                    let (a, b) = (Point::new(s[0].0, s[0].1), Point::new(s[1].0, s[1].1));
+                    gullpath::geometry::distance_point_segment(p, a, b) < *width
+                })
+            });
+        }
+    }
+    OccupancyMap::new(Path::new("strokes"), w, h, res, Point::ZERO, occ).unwrap()
+}
+
+fn strokes() -> impl Strategy<Value = Vec<(Vec<(f64, f64)>, f64)>> {
+    let stroke = (prop::collection::vec((0.0..12.0f64, 0.0..9.0f64), 2..7), 0.1..0.6f64);
+    prop::collection::vec(stroke, 1..4)
+}
+
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(48))]
+    #![proptest_config(ProptestConfig::with_cases(cases()))]
 
     #[test]
     fn contours_are_simple_rings_without_repeats(b in blobs()) {
@@ -68,6 +97,19 @@ proptest! {
             for hole in &a.mdp.holes {
                 prop_assert!(ring_is_simple(hole, EPS));
                 // A kept hole lies within one of the obstacle's traced holes (free space only shrinks).
+                prop_assert!(o.holes.iter().any(|h| region_within(hole, h, EPS)));
+            }
+        }
+    }
+
+    #[test]
+    fn mdp_encloses_thin_bent_obstacles(st in strokes(), eps in 0.05..3.0f64) {
+        let m = stroke_map(&st);
+        for o in trace_contours(&m) {
+            let a = approximate_obstacle(&o, eps, &m.bounds()).unwrap();
+            prop_assert!(ring_is_simple(&a.mdp.exterior, EPS), "not simple at ε {}", eps);
+            prop_assert!(region_within(&o.outer, &a.mdp.exterior, EPS), "{:?} misses the contour", a.construction);
+            for hole in &a.mdp.holes {
                 prop_assert!(o.holes.iter().any(|h| region_within(hole, h, EPS)));
             }
         }

@@ -4,7 +4,9 @@
 //! recursively, keeping a chain as one edge when no point deviates from the line through its
 //! end points by more than ε (perpendicular distance to the *line*, Eq. 2).
 
-use crate::geometry::{Point, cross, farthest_pair};
+use crate::geometry::{
+    EPS, Point, SegmentIntersection, cross, farthest_pair, segment_intersection,
+};
 
 /// Indices (ascending, starting at the first split point) of the contour points the closed
 /// Douglas–Peucker simplification keeps. At least two for any ring of two or more points;
@@ -19,6 +21,71 @@ pub fn douglas_peucker_closed(ring: &[Point], epsilon: f64) -> Vec<usize> {
     kept.push(j);
     simplify_chain(ring, j, i + n, epsilon, &mut kept);
     kept
+}
+
+/// [`douglas_peucker_closed`], refined until the kept points form a simple ring: while two
+/// simplified edges cross (thin curved obstacles, where the two sides are simplified apart), each
+/// crossing edge is split at its farthest contour point, as DP would at a smaller ε (the
+/// topology-preserving variant of Saalfeld 1999). Ends with the plain result if no split helps.
+pub fn douglas_peucker_closed_simple(ring: &[Point], epsilon: f64) -> Vec<usize> {
+    let n = ring.len();
+    let mut kept = douglas_peucker_closed(ring, epsilon);
+    for _ in 0..n {
+        let m = kept.len();
+        if m < 3 {
+            return kept;
+        }
+        let poly: Vec<Point> = kept.iter().map(|&k| ring[k]).collect();
+        let mut crossing = vec![false; m];
+        for i in 0..m {
+            for j in i + 1..m {
+                let adjacent = j == i + 1 || (i == 0 && j == m - 1);
+                let (a, b, c, d) = (poly[i], poly[(i + 1) % m], poly[j], poly[(j + 1) % m]);
+                let meets = if adjacent {
+                    segment_intersection(a, b, c, d, EPS).is_some_and(
+                        |x| !matches!(x, SegmentIntersection::Point(p) if p == b || p == a),
+                    )
+                } else {
+                    segment_intersection(a, b, c, d, EPS).is_some()
+                };
+                if meets {
+                    crossing[i] = true;
+                    crossing[j] = true;
+                }
+            }
+        }
+        if !crossing.contains(&true) {
+            return kept;
+        }
+        let mut splits: Vec<usize> = Vec::new();
+        for (e, _) in crossing.iter().enumerate().filter(|(_, c)| **c) {
+            let (from, to) = (kept[e], kept[(e + 1) % m]);
+            let span = (to + n - from) % n;
+            let (pa, pb) = (ring[from], ring[to]);
+            let far = (1..span).map(|s| (from + s) % n).max_by(|&x, &y| {
+                line_distance(ring[x], pa, pb).total_cmp(&line_distance(ring[y], pa, pb))
+            });
+            splits.extend(far);
+        }
+        if splits.is_empty() {
+            return kept;
+        }
+        kept.extend(splits);
+        let start = kept[0];
+        kept.sort_unstable_by_key(|&k| (k + n - start) % n);
+        kept.dedup();
+    }
+    kept
+}
+
+fn line_distance(p: Point, a: Point, b: Point) -> f64 {
+    let d = b - a;
+    let len = d.length();
+    if len > 0.0 {
+        cross(d, p - a).abs() / len
+    } else {
+        p.distance(a)
+    }
 }
 
 /// The contour's DP polygon: the kept points in ring order.
@@ -95,6 +162,31 @@ mod tests {
             Point::new(0., 0.1),
         ];
         assert_eq!(douglas_peucker_closed(&ring, 0.5).len(), 2);
+    }
+
+    #[test]
+    fn thin_hook_is_refined_until_simple() {
+        // A thin crescent: classic DP at a large ε crosses its own sides.
+        let outer: Vec<Point> = (0..=60)
+            .map(|k| {
+                let a = std::f64::consts::PI * k as f64 / 60.0;
+                Point::new(10.0 * a.cos(), 4.0 * a.sin())
+            })
+            .collect();
+        let inner: Vec<Point> = (0..=60)
+            .rev()
+            .map(|k| {
+                let a = std::f64::consts::PI * k as f64 / 60.0;
+                Point::new(9.6 * a.cos(), 3.3 * a.sin())
+            })
+            .collect();
+        let mut ring: Vec<Point> = outer;
+        ring.extend(inner);
+        ring.reverse(); // counter-clockwise
+        let simple = douglas_peucker_closed_simple(&ring, 2.0);
+        let poly: Vec<Point> = simple.iter().map(|&k| ring[k]).collect();
+        assert!(crate::geometry::ring_is_simple(&poly, EPS), "{poly:?}");
+        assert!(simple.len() >= douglas_peucker_closed(&ring, 2.0).len());
     }
 
     #[test]

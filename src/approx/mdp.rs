@@ -25,7 +25,7 @@
 //! so their edges shift into the hole and the free region only shrinks. A hole whose shrunken
 //! polygon is not valid is filled (dropped), which keeps the result conservative.
 
-use super::douglas_peucker::douglas_peucker_closed;
+use super::douglas_peucker::douglas_peucker_closed_simple;
 use crate::geometry::{
     Containment, EPS, Point, cross, distance_point_segment, farthest_pair, line_intersection,
     point_in_ring, region_within, remove_collinear, ring_edges, ring_is_simple, segments_cross,
@@ -66,7 +66,8 @@ pub enum Construction {
 #[derive(Debug, Clone, PartialEq)]
 pub struct MdpRing {
     pub ring: Vec<Point>,
-    /// Indices of the contour points classic DP kept (the DP polygon's vertices).
+    /// Indices of the contour points the (simple-ring) DP kept: the vertices the shifted edges
+    /// start from.
     pub dp: Vec<usize>,
     pub construction: Construction,
 }
@@ -75,7 +76,7 @@ pub struct MdpRing {
 /// `epsilon` > 0 is the DP tolerance in metres. The result is simple and contains the region
 /// of `contour`.
 pub fn mdp_outer(contour: &[Point], epsilon: f64) -> MdpRing {
-    let dp = douglas_peucker_closed(contour, epsilon);
+    let dp = douglas_peucker_closed_simple(contour, epsilon);
     if dp.len() < 3 {
         return MdpRing {
             ring: oriented_box(contour),
@@ -83,63 +84,74 @@ pub fn mdp_outer(contour: &[Point], epsilon: f64) -> MdpRing {
             construction: Construction::Box,
         };
     }
-    let mut edges = shifted_edges(contour, &dp);
+    match shifted_ring(contour, &dp) {
+        Ok(m) => m,
+        Err(ring) => MdpRing {
+            ring: union_with_contour(&ring, contour),
+            dp,
+            construction: Construction::Union,
+        },
+    }
+}
+
+/// The mDP ring of a hole contour (clockwise, obstacle on the left): the edges shift into the
+/// hole, so the free region only shrinks. `None` when no valid shrunken hole is found (then the
+/// hole is filled).
+pub fn mdp_hole(contour: &[Point], epsilon: f64) -> Option<MdpRing> {
+    let dp = douglas_peucker_closed_simple(contour, epsilon);
+    if dp.len() < 3 {
+        return None;
+    }
+    shifted_ring(contour, &dp).ok()
+}
+
+/// Steps 2–3 with the repairs, for a ring of either orientation; `Err` carries the last shifted
+/// ring when none of them gives a valid result.
+fn shifted_ring(contour: &[Point], dp: &[usize]) -> Result<MdpRing, Vec<Point>> {
+    let outer = signed_area(contour) > 0.0;
+    let mut edges = shifted_edges(contour, dp);
     for round in 0..=REPAIR_ROUNDS {
         let (ring, sources) = intersect_edges(&edges);
         if collapse_flipped(&mut edges, &ring, &sources) {
             continue;
         }
-        if ring_is_simple(&ring, EPS) && signed_area(&ring) > 0.0 {
-            let strays = stray_points(contour, &ring);
-            if strays.is_empty() {
-                let construction = if round == 0 {
-                    Construction::ShiftedEdges
-                } else {
-                    Construction::Repaired { rounds: round }
-                };
-                return MdpRing {
-                    ring,
-                    dp,
-                    construction,
-                };
-            }
-            push_edges(&mut edges, &ring, &sources, &strays);
-        } else {
+        if !(ring_is_simple(&ring, EPS) && (signed_area(&ring) > 0.0) == outer) {
             break;
         }
+        let strays = stray_points(contour, &ring, outer);
+        if strays.is_empty() {
+            let construction = if round == 0 {
+                Construction::ShiftedEdges
+            } else {
+                Construction::Repaired { rounds: round }
+            };
+            return Ok(MdpRing {
+                ring,
+                dp: dp.to_vec(),
+                construction,
+            });
+        }
+        push_edges(&mut edges, &ring, &sources, &strays);
     }
     let (ring, _) = intersect_edges(&edges);
-    if let Some(resolved) = resolve_self_intersections(&ring, contour) {
-        return MdpRing {
+    match resolve_self_intersections(&ring, contour, outer) {
+        Some(resolved) => Ok(MdpRing {
             ring: resolved,
-            dp,
+            dp: dp.to_vec(),
             construction: Construction::Resolved,
-        };
-    }
-    MdpRing {
-        ring: union_with_contour(&ring, contour),
-        dp,
-        construction: Construction::Union,
+        }),
+        None => Err(ring),
     }
 }
 
-/// The mDP ring of a hole contour (clockwise, obstacle on the left): the edges shift into the
-/// hole. `None` when the shrunken hole is not a valid free region (then the hole is filled).
-pub fn mdp_hole(contour: &[Point], epsilon: f64) -> Option<MdpRing> {
-    let dp = douglas_peucker_closed(contour, epsilon);
-    if dp.len() < 3 {
-        return None;
+/// Whether `ring` (same orientation as `contour`) keeps the contour region on its obstacle
+/// side: an outer ring contains it, a hole ring lies within it.
+fn keeps_contour(ring: &[Point], contour: &[Point], outer: bool) -> bool {
+    if outer {
+        region_within(contour, ring, EPS)
+    } else {
+        region_within(ring, contour, EPS)
     }
-    let edges = shifted_edges(contour, &dp);
-    let (ring, _) = intersect_edges(&edges);
-    let valid = ring_is_simple(&ring, EPS)
-        && signed_area(&ring) < 0.0
-        && region_within(&ring, contour, EPS);
-    valid.then_some(MdpRing {
-        ring,
-        dp,
-        construction: Construction::ShiftedEdges,
-    })
 }
 
 /// A simplified edge on its shifted line `n·x = n·a + offset`.
@@ -299,18 +311,34 @@ fn collapse_flipped(edges: &mut [ShiftedEdge], ring: &[Point], sources: &[Source
     changed
 }
 
-/// Contour points outside the ring, and end points of contour edges that cross it.
-fn stray_points(contour: &[Point], ring: &[Point]) -> Vec<Point> {
-    let mut strays: Vec<Point> = contour
+/// A contour point the ring does not contain, and the ring edge to push out for it (`None`:
+/// the nearest one).
+type Stray = (Point, Option<usize>);
+
+/// Contour points on the free side of the ring; or, when there are none but a contour edge still
+/// crosses the ring (it leaves and re-enters), the crossing points: each ring edge crossed must
+/// move out past the edge's other crossings, where the contour is farthest outside it.
+fn stray_points(contour: &[Point], ring: &[Point], outer: bool) -> Vec<Stray> {
+    // Outside an outer ring, or inside a hole ring, is the free side.
+    let free_side = if outer {
+        Containment::Outside
+    } else {
+        Containment::Inside
+    };
+    let mut strays: Vec<Stray> = contour
         .iter()
-        .copied()
-        .filter(|&p| point_in_ring(p, ring, EPS) == Containment::Outside)
+        .filter(|&&p| point_in_ring(p, ring, EPS) == free_side)
+        .map(|&p| (p, None))
         .collect();
     if strays.is_empty() {
         for (a, b) in ring_edges(contour) {
-            if ring_edges(ring).any(|(c, d)| segments_cross(a, b, c, d, EPS)) {
-                strays.push(a);
-                strays.push(b);
+            let hits: Vec<(usize, Point)> = ring_edges(ring)
+                .enumerate()
+                .filter(|&(_, (c, d))| segments_cross(a, b, c, d, EPS))
+                .filter_map(|(e, (c, d))| line_intersection(a, b - a, c, d - c).map(|x| (e, x)))
+                .collect();
+            for &(e, _) in &hits {
+                strays.extend(hits.iter().map(|&(_, x)| (x, Some(e))));
             }
         }
     }
@@ -319,7 +347,7 @@ fn stray_points(contour: &[Point], ring: &[Point]) -> Vec<Point> {
 
 /// Pushes out the shifted edge nearest to each stray point so the point ends up on its inner
 /// side; when the nearest boundary point is a corner, both edges meeting there are pushed.
-fn push_edges(edges: &mut [ShiftedEdge], ring: &[Point], sources: &[Source], strays: &[Point]) {
+fn push_edges(edges: &mut [ShiftedEdge], ring: &[Point], sources: &[Source], strays: &[Stray]) {
     let r = ring.len();
     let mut include = |source: Source, p: Point| match source {
         Source::Line(k) => edges[k].include(p),
@@ -334,7 +362,11 @@ fn push_edges(edges: &mut [ShiftedEdge], ring: &[Point], sources: &[Source], str
             edges[prev].include(p);
         }
     };
-    for &p in strays {
+    for &(p, edge) in strays {
+        if let Some(e) = edge {
+            include(sources[e], p);
+            continue;
+        }
         let nearest = ring_edges(ring)
             .enumerate()
             .map(|(e, (a, b))| (e, distance_point_segment(p, a, b)))
@@ -350,19 +382,26 @@ fn push_edges(edges: &mut [ShiftedEdge], ring: &[Point], sources: &[Source], str
     }
 }
 
-/// The outer boundary of the region the self-intersecting `shifted` ring winds around
-/// positively, if it is one simple ring containing the contour region.
-fn resolve_self_intersections(shifted: &[Point], contour: &[Point]) -> Option<Vec<Point>> {
+/// The boundary of the region the self-intersecting `shifted` ring winds around (the largest
+/// piece), in the contour's orientation, if it is simple and keeps the contour region on its
+/// obstacle side.
+fn resolve_self_intersections(
+    shifted: &[Point],
+    contour: &[Point],
+    outer: bool,
+) -> Option<Vec<Point>> {
     use crate::geometry::geo_bridge::{from_geo, ring_to_geo};
     let union = geo::unary_union(&[ring_to_geo(shifted)]);
-    let probe = contour[0];
-    let poly = union
+    let piece = union
         .0
         .iter()
         .map(from_geo)
-        .find(|p| point_in_ring(probe, &p.exterior, EPS) != Containment::Outside)?;
-    let ring = remove_collinear(&poly.exterior, EPS);
-    (ring_is_simple(&ring, EPS) && region_within(contour, &ring, EPS)).then_some(ring)
+        .max_by(|a, b| a.area().total_cmp(&b.area()))?;
+    let mut ring = remove_collinear(&piece.exterior, EPS);
+    if !outer {
+        ring.reverse();
+    }
+    (ring_is_simple(&ring, EPS) && keeps_contour(&ring, contour, outer)).then_some(ring)
 }
 
 /// Outer boundary of the union of `shifted` (self-intersections resolved by positive winding)
@@ -455,7 +494,7 @@ mod tests {
     #[test]
     fn mdp_encloses_and_dp_does_not() {
         let c = blob(200, 1.0);
-        let dp: Vec<Point> = douglas_peucker_closed(&c, 0.5)
+        let dp: Vec<Point> = super::super::douglas_peucker_closed(&c, 0.5)
             .into_iter()
             .map(|k| c[k])
             .collect();

@@ -10,7 +10,9 @@ pub mod inflate;
 pub mod mdp;
 pub mod sweep;
 
-pub use douglas_peucker::{douglas_peucker_closed, douglas_peucker_ring};
+pub use douglas_peucker::{
+    douglas_peucker_closed, douglas_peucker_closed_simple, douglas_peucker_ring,
+};
 pub use inflate::{Cspace, CspaceObstacle, InflateError, InflateParams, inflate};
 pub use mdp::{Construction, MdpRing, mdp_hole, mdp_outer};
 
@@ -75,7 +77,7 @@ pub fn approximate_obstacle(
 ) -> Result<ApproxObstacle, ApproxError> {
     check_epsilon(epsilon)?;
     let outer = mdp_outer(&obstacle.outer, epsilon);
-    let dp = outer.dp.iter().map(|&k| obstacle.outer[k]).collect();
+    let dp = douglas_peucker_ring(&obstacle.outer, epsilon);
     let mut holes = Vec::new();
     let mut filled_holes = 0;
     for hole in &obstacle.holes {

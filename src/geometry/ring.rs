@@ -39,7 +39,11 @@ pub enum Containment {
 pub fn point_in_ring(p: Point, ring: &[Point], tol: f64) -> Containment {
     let mut inside = false;
     for (a, b) in ring_edges(ring) {
-        if distance_point_segment(p, a, b) <= tol {
+        let near = p.x >= a.x.min(b.x) - tol
+            && p.x <= a.x.max(b.x) + tol
+            && p.y >= a.y.min(b.y) - tol
+            && p.y <= a.y.max(b.y) + tol;
+        if near && distance_point_segment(p, a, b) <= tol {
             return Containment::Boundary;
         }
         if (a.y > p.y) != (b.y > p.y) {
