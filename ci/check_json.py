@@ -70,11 +70,35 @@ def check_plan(doc: object) -> list[str]:
                 errs.append("... (stopping)")
                 return errs
 
+    mk = doc.get("maklink")
+    if not isinstance(mk, dict):
+        errs.append("maklink is not an object")
+    else:
+        lines = mk.get("lines")
+        if not isinstance(lines, list) or not lines:
+            errs.append("maklink.lines is not a non-empty list")
+        for key in ("cells", "nodes", "edges"):
+            if not is_count(mk.get(key)):
+                errs.append(f"maklink.{key} is {mk.get(key)!r}, want an integer >= 0")
+    route = doc.get("route")
+    if not isinstance(route, dict):
+        errs.append("route is not an object")
+    else:
+        pts = route.get("points")
+        if not isinstance(pts, list) or len(pts) < 2:
+            errs.append("route.points is not a list of >= 2 points")
+        elif pts[0] != doc.get("start") or pts[-1] != doc.get("goal"):
+            errs.append("route.points does not run from start to goal")
+        if not (is_num(route.get("length_m")) and route["length_m"] > 0):
+            errs.append(f"route.length_m is {route.get('length_m')!r}, want a number > 0")
+        if not isinstance(route.get("lines"), list):
+            errs.append("route.lines is not a list")
+
     timing = doc.get("timing_ms")
     if not isinstance(timing, dict):
         errs.append("timing_ms is not an object")
     else:
-        for key in ("load", "contours", "approx", "total"):
+        for key in ("load", "contours", "approx", "maklink", "route", "total"):
             if not (is_num(timing.get(key)) and timing[key] >= 0):
                 errs.append(f"timing_ms.{key} is {timing.get(key)!r}, want a number >= 0")
     return errs

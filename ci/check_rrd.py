@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Check gullpath .rrd recordings with the real rerun-sdk (0.36.3) Python reader.
 
-Usage: check_rrd.py [--expect plan|approx|auto] FILE...
+Usage: check_rrd.py [--expect plan|route|approx|auto] FILE...
 
 For each file: read every recording store in it with
 `rerun.experimental.RrdReader(path).stream(store=...).collect()`, list
@@ -29,6 +29,19 @@ REQUIRED = {
         "/world/dp/0",
         "/world/mdp/0",
         "/world/cspace/0",
+        "/world/maklink/lines",
+        "/world/maklink/cells",
+        "/world/maklink/graph",
+    ],
+    "route": [
+        "/world/map",
+        "/log",
+        "/world/mdp/0",
+        "/world/cspace/0",
+        "/world/maklink/lines",
+        "/world/route",
+        "/world/start",
+        "/world/goal",
     ],
     "approx": [
         "/world/map",
@@ -97,7 +110,7 @@ def check_file(path: Path, kind: str) -> tuple[bool, str]:
 
 def main(argv: list[str]) -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--expect", choices=["plan", "approx", "auto"], default="auto")
+    parser.add_argument("--expect", choices=["plan", "route", "approx", "auto"], default="auto")
     parser.add_argument("files", nargs="+", type=Path)
     args = parser.parse_args(argv)
 

@@ -8,7 +8,9 @@
 pub mod approx;
 pub mod cli;
 pub mod geometry;
+pub mod maklink;
 pub mod map;
 pub mod pipeline;
 pub mod record;
 pub mod report;
+pub mod route;

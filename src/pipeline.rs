@@ -1,12 +1,16 @@
 //! The stages that exist so far, run in order with their timings: map → contours → DP/mDP →
-//! configuration space. Pure: no I/O besides what the caller already loaded.
+//! configuration space ([`prepare`]), then the Maklink model and the routes ([`plan_routes`]).
+//! Pure: no I/O besides what the caller already loaded.
 
 use std::time::Instant;
 
 use crate::approx::{
     ApproxError, ApproxObstacle, Cspace, InflateError, InflateParams, approximate, inflate,
 };
+use crate::geometry::Point;
+use crate::maklink::{Maklink, MaklinkError, decompose};
 use crate::map::{OccupancyMap, TracedObstacle, trace_contours};
+use crate::route::{Corridor, RouteError, k_best_routes};
 
 /// Wall-clock time per stage, ms.
 #[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
@@ -15,6 +19,10 @@ pub struct Timing {
     pub contours: f64,
     pub approx: f64,
     pub inflate: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub maklink: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub route: Option<f64>,
     pub total: f64,
 }
 
@@ -35,6 +43,56 @@ pub enum PrepareError {
     Approx(#[from] ApproxError),
     #[error(transparent)]
     Inflate(#[from] InflateError),
+    #[error(transparent)]
+    Maklink(#[from] MaklinkError),
+}
+
+/// Stages 3–4 for one query: the Maklink model and the routes.
+#[derive(Debug, Clone)]
+pub struct Planned {
+    pub maklink: Maklink,
+    /// The query and its routes, shortest first (the first is the Dijkstra route); empty when
+    /// start and goal are not connected.
+    pub query: Option<(Point, Point)>,
+    pub routes: Vec<Corridor>,
+}
+
+/// Builds the Maklink model of `prepared` (adding its time to the timing) and, with a query,
+/// the `k` best routes (at least the shortest).
+pub fn plan_routes(
+    prepared: &mut Prepared,
+    query: Option<(Point, Point)>,
+    k: usize,
+) -> Result<Planned, PlanError> {
+    let t0 = Instant::now();
+    let maklink = decompose(&prepared.cspace).map_err(PrepareError::from)?;
+    let t1 = Instant::now();
+    let routes = match query {
+        Some((s, g)) => k_best_routes(&maklink, s, g, k.max(1))?,
+        None => Vec::new(),
+    };
+    let t2 = Instant::now();
+    let ms = |a: Instant, b: Instant| (b - a).as_secs_f64() * 1e3;
+    prepared.timing.maklink = Some(ms(t0, t1));
+    prepared.timing.total += ms(t0, t1);
+    if query.is_some() {
+        prepared.timing.route = Some(ms(t1, t2));
+        prepared.timing.total += ms(t1, t2);
+    }
+    Ok(Planned {
+        maklink,
+        query,
+        routes,
+    })
+}
+
+/// Why stages 3–4 failed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PlanError {
+    #[error(transparent)]
+    Prepare(#[from] PrepareError),
+    #[error(transparent)]
+    Route(#[from] RouteError),
 }
 
 /// Traces, approximates (tolerance `epsilon`, m) and inflates (robot radius `robot_radius`, m).
@@ -64,6 +122,8 @@ pub fn prepare(
             contours: ms(t0, t1),
             approx: ms(t1, t2),
             inflate: ms(t2, t3),
+            maklink: None,
+            route: None,
             total: ms(t0, t3),
         },
     })

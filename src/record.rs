@@ -12,8 +12,10 @@ use rerun::{RecordingStream, RecordingStreamBuilder};
 
 use crate::approx::ApproxObstacle;
 use crate::geometry::{Point, Polygon};
+use crate::maklink::Maklink;
 use crate::map::{OccupancyMap, TracedObstacle};
-use crate::pipeline::Prepared;
+use crate::pipeline::{Planned, Prepared};
+use crate::route::Corridor;
 
 /// Entity paths of design.md §6, defined once.
 pub mod entity {
@@ -24,6 +26,11 @@ pub mod entity {
     pub const MDP: &str = "world/mdp";
     pub const CSPACE: &str = "world/cspace";
     pub const CSPACE_WORKSPACE: &str = "world/cspace/workspace";
+    pub const MAKLINK_LINES: &str = "world/maklink/lines";
+    pub const MAKLINK_CELLS: &str = "world/maklink/cells";
+    pub const MAKLINK_GRAPH: &str = "world/maklink/graph";
+    pub const ROUTE: &str = "world/route";
+    pub const ROUTE_ALTERNATIVES: &str = "world/route/alternatives";
     pub const START: &str = "world/start";
     pub const GOAL: &str = "world/goal";
     pub const LOG: &str = "log";
@@ -113,6 +120,11 @@ const DP: [u8; 3] = [170, 60, 200];
 const MDP: [u8; 3] = [0, 170, 220];
 const CSPACE: [u8; 3] = [240, 140, 20];
 const WORKSPACE: [u8; 3] = [150, 150, 150];
+const LINES: [u8; 3] = [40, 170, 60];
+const CELLS: [u8; 3] = [190, 210, 190];
+const GRAPH: [u8; 3] = [90, 120, 230];
+const ROUTE: [u8; 3] = [20, 60, 220];
+const ALTERNATIVE: [u8; 3] = [120, 200, 120];
 
 fn color([r, g, b]: [u8; 3]) -> rerun::Color {
     rerun::Color::from_rgb(r, g, b)
@@ -305,6 +317,85 @@ pub fn log_prepared(
             t.inflate
         ),
     )
+}
+
+fn xy32(p: Point) -> [f32; 2] {
+    [p.x as f32, p.y as f32]
+}
+
+/// Stage 3: the free Maklink lines, the convex cells, and the midpoint graph.
+pub fn log_maklink(rec: &RecordingStream, m: &Maklink) -> rerun::RecordingStreamResult<()> {
+    rec.set_time_sequence(timeline::STAGE, 3);
+    let lines: Vec<Vec<[f32; 2]>> = m.lines.iter().map(|l| vec![xy32(l.a), xy32(l.b)]).collect();
+    rec.log(entity::MAKLINK_LINES, &strips(lines, LINES, 1.0))?;
+    let cells: Vec<Vec<[f32; 2]>> = m.cells.iter().map(|c| closed_strip(&c.ring)).collect();
+    rec.log(entity::MAKLINK_CELLS, &strips(cells, CELLS, 0.5))?;
+    let edges: Vec<Vec<[f32; 2]>> = m
+        .edges
+        .iter()
+        .map(|&(i, j, _)| vec![xy32(m.lines[i].midpoint()), xy32(m.lines[j].midpoint())])
+        .collect();
+    rec.log(entity::MAKLINK_GRAPH, &strips(edges, GRAPH, 0.7))?;
+    rec.log(
+        format!("{}/nodes", entity::MAKLINK_GRAPH),
+        &rerun::Points2D::new(m.lines.iter().map(|l| xy32(l.midpoint())))
+            .with_colors([color(GRAPH)])
+            .with_radii([rerun::Radius::new_ui_points(2.5)]),
+    )
+}
+
+/// Stage 4: the Dijkstra route and the next best corridors.
+pub fn log_routes(rec: &RecordingStream, routes: &[Corridor]) -> rerun::RecordingStreamResult<()> {
+    rec.set_time_sequence(timeline::STAGE, 4);
+    if let Some(best) = routes.first() {
+        let strip: Vec<[f32; 2]> = best.waypoints.iter().map(|&p| xy32(p)).collect();
+        rec.log(entity::ROUTE, &strips(vec![strip], ROUTE, 2.0))?;
+    }
+    if routes.len() > 1 {
+        let alts: Vec<Vec<[f32; 2]>> = routes[1..]
+            .iter()
+            .map(|c| c.waypoints.iter().map(|&p| xy32(p)).collect())
+            .collect();
+        rec.log(entity::ROUTE_ALTERNATIVES, &strips(alts, ALTERNATIVE, 1.2))?;
+    }
+    Ok(())
+}
+
+/// Stages 3–4 with their log lines.
+pub fn log_planned(
+    rec: &RecordingStream,
+    prepared: &Prepared,
+    planned: &Planned,
+) -> rerun::RecordingStreamResult<()> {
+    let m = &planned.maklink;
+    log_maklink(rec, m)?;
+    log_text(
+        rec,
+        &format!(
+            "stage 3 maklink: {} free lines, {} convex cells, {} graph edges, free area {:.1} m² ({:.2} ms)",
+            m.lines.len(),
+            m.cells.len(),
+            m.edges.len(),
+            m.free_area(),
+            prepared.timing.maklink.unwrap_or(0.0)
+        ),
+    )?;
+    if planned.query.is_some() {
+        log_routes(rec, &planned.routes)?;
+        let text = match planned.routes.first() {
+            Some(best) => format!(
+                "stage 4 route: {:.3} m across {} lines; {} alternatives up to {:.3} m ({:.2} ms)",
+                best.length,
+                best.lines.len(),
+                planned.routes.len() - 1,
+                planned.routes.last().map_or(0.0, |c| c.length),
+                prepared.timing.route.unwrap_or(0.0)
+            ),
+            None => "stage 4 route: start and goal are not connected (no path)".to_string(),
+        };
+        log_text(rec, &text)?;
+    }
+    Ok(())
 }
 
 /// The blueprint stored in every recording: the map view beside the log.

@@ -8,7 +8,7 @@ use serde::Serialize;
 
 use crate::geometry::{Point, Polygon};
 use crate::map::OccupancyMap;
-use crate::pipeline::{Prepared, Timing};
+use crate::pipeline::{Planned, Prepared, Timing};
 
 /// The JSON document; fields of stages not reached are omitted.
 #[derive(Debug, Serialize)]
@@ -31,7 +31,48 @@ pub struct PlanReport {
     /// The configuration-space obstacles (grown, merged) the planner uses.
     pub cspace: CspaceReport,
     pub totals: TotalsReport,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub maklink: Option<MaklinkReport>,
+    /// The Dijkstra route (stage 4).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub route: Option<RouteReport>,
+    /// The next best corridors (Yen), shortest first.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub alternatives: Vec<RouteReport>,
     pub timing_ms: Timing,
+}
+
+/// Stage 3: the free Maklink lines, the convex cells and the midpoint graph.
+#[derive(Debug, Serialize)]
+pub struct MaklinkReport {
+    pub lines: Vec<[[f64; 2]; 2]>,
+    pub cells: usize,
+    /// Graph nodes: the line midpoints, plus S and T when there is a query.
+    pub nodes: usize,
+    /// Graph edges between midpoints of adjacent lines (S and T edges not counted).
+    pub edges: usize,
+    /// The cells, counter-clockwise.
+    pub cell_polygons: Vec<Vec<[f64; 2]>>,
+    /// Area of the free space, m² (= the sum of the cell areas).
+    pub free_area_m2: f64,
+}
+
+/// A route: waypoints from start to goal and the indices of the Maklink lines crossed.
+#[derive(Debug, Serialize)]
+pub struct RouteReport {
+    pub points: Vec<[f64; 2]>,
+    pub length_m: f64,
+    pub lines: Vec<usize>,
+}
+
+impl RouteReport {
+    fn new(c: &crate::route::Corridor) -> Self {
+        Self {
+            points: ring(&c.waypoints),
+            length_m: c.length,
+            lines: c.lines.clone(),
+        }
+    }
 }
 
 #[derive(Debug, Serialize)]
@@ -122,6 +163,7 @@ impl PlanReport {
         prepared: &Prepared,
         epsilon_auto: bool,
         query: Option<(Point, Point)>,
+        planned: Option<&Planned>,
     ) -> Self {
         let cs = &prepared.cspace;
         let owner = |k: usize| {
@@ -182,8 +224,20 @@ impl PlanReport {
             epsilon_auto,
             start: query.map(|q| xy(&q.0)),
             goal: query.map(|q| xy(&q.1)),
-            status: "ok",
-            stages: vec!["map", "contours", "approx", "inflate"],
+            status: match planned {
+                Some(p) if p.query.is_some() && p.routes.is_empty() => "no_path",
+                _ => "ok",
+            },
+            stages: {
+                let mut s = vec!["map", "contours", "approx", "inflate"];
+                if let Some(p) = planned {
+                    s.push("maklink");
+                    if p.query.is_some() {
+                        s.push("route");
+                    }
+                }
+                s
+            },
             obstacles,
             cspace: CspaceReport {
                 workspace: [xy(&cs.workspace.min), xy(&cs.workspace.max)],
@@ -199,6 +253,23 @@ impl PlanReport {
                     .collect(),
             },
             totals,
+            maklink: planned.map(|p| MaklinkReport {
+                lines: p
+                    .maklink
+                    .lines
+                    .iter()
+                    .map(|l| [xy(&l.a), xy(&l.b)])
+                    .collect(),
+                cells: p.maklink.cells.len(),
+                nodes: p.maklink.lines.len() + if p.query.is_some() { 2 } else { 0 },
+                edges: p.maklink.edges.len(),
+                cell_polygons: p.maklink.cells.iter().map(|c| ring(&c.ring)).collect(),
+                free_area_m2: p.maklink.free_area(),
+            }),
+            route: planned.and_then(|p| p.routes.first()).map(RouteReport::new),
+            alternatives: planned
+                .map(|p| p.routes.iter().skip(1).map(RouteReport::new).collect())
+                .unwrap_or_default(),
             timing_ms: prepared.timing,
         }
     }

@@ -30,7 +30,10 @@ fn blob_map(blobs: &[(f64, f64, f64, f64, f64)]) -> OccupancyMap {
 
 /// 48 cases per property unless `PROPTEST_CASES` asks for more (e.g. a long local run).
 fn cases() -> u32 {
-    std::env::var("PROPTEST_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(48)
+    std::env::var("PROPTEST_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(48)
 }
 
 fn blobs() -> impl Strategy<Value = Vec<(f64, f64, f64, f64, f64)>> {
@@ -66,7 +69,10 @@ fn stroke_map(strokes: &[(Vec<(f64, f64)>, f64)]) -> OccupancyMap {
 }
 
 fn strokes() -> impl Strategy<Value = Vec<(Vec<(f64, f64)>, f64)>> {
-    let stroke = (prop::collection::vec((0.0..12.0f64, 0.0..9.0f64), 2..7), 0.1..0.6f64);
+    let stroke = (
+        prop::collection::vec((0.0..12.0f64, 0.0..9.0f64), 2..7),
+        0.1..0.6f64,
+    );
     prop::collection::vec(stroke, 1..4)
 }
 
@@ -137,6 +143,77 @@ proptest! {
         // Every mDP polygon is inside the c-space obstacles.
         for p in &polys {
             prop_assert!(cs.obstacles.iter().any(|o| region_within(&p.exterior, &o.polygon.exterior, 1e-6)));
+        }
+    }
+}
+
+/// Random polygon sets for the Maklink decomposition: boxes, triangles and L shapes (concave),
+/// some touching or overlapping (merged by the union), some nearly collinear, some on the walls.
+fn polygon_set() -> impl Strategy<Value = Vec<Polygon>> {
+    let shape = (
+        0u8..3,
+        0.0..20.0f64,
+        0.0..12.0f64,
+        0.3..4.0f64,
+        0.3..4.0f64,
+        -0.2..0.2f64,
+    );
+    prop::collection::vec(shape, 0..14).prop_map(|shapes| {
+        shapes
+            .into_iter()
+            .map(|(kind, x, y, w, h, skew)| {
+                let p = |dx: f64, dy: f64| Point::new(x + dx + skew * dy, y + dy);
+                let ring = match kind {
+                    0 => vec![p(0., 0.), p(w, 0.), p(w, h), p(0., h)],
+                    1 => vec![p(0., 0.), p(w, 0.), p(w * 0.5, h)],
+                    _ => vec![
+                        p(0., 0.),
+                        p(w, 0.),
+                        p(w, h * 0.3),
+                        p(w * 0.3, h * 0.3),
+                        p(w * 0.3, h),
+                        p(0., h),
+                    ],
+                };
+                Polygon::new(ring, vec![])
+            })
+            .collect()
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(cases()))]
+
+    #[test]
+    fn maklink_cells_are_convex_and_tile_and_lines_are_free(polys in polygon_set(), r in 0.0..0.4f64) {
+        use gullpath::geometry::{Rect, segments_cross};
+        let ws = Rect::new(Point::ZERO, Point::new(24.0, 16.0));
+        let cs = inflate(&polys, ws, &InflateParams::new(r)).unwrap();
+        let m = match gullpath::maklink::decompose(&cs) {
+            Ok(m) => m,
+            Err(gullpath::maklink::MaklinkError::NoFreeSpace) => return Ok(()),
+            Err(e) => return Err(TestCaseError::fail(e.to_string())),
+        };
+        prop_assert!(m.check(1e-9, 1e-6).is_ok(), "{:?}", m.check(1e-9, 1e-6));
+        let edges: Vec<(Point, Point)> = cs
+            .free
+            .iter()
+            .flat_map(|p| p.edges().collect::<Vec<_>>())
+            .collect();
+        for (i, l) in m.lines.iter().enumerate() {
+            for o in &m.lines[i + 1..] {
+                prop_assert!(!segments_cross(l.a, l.b, o.a, o.b, 1e-9), "lines cross");
+            }
+            for &(c, d) in &edges {
+                prop_assert!(!segments_cross(l.a, l.b, c, d, 1e-9), "line crosses an obstacle edge");
+            }
+            // The line runs through free space: its midpoint is in a free component.
+            let mid = l.midpoint();
+            let free = cs
+                .free
+                .iter()
+                .any(|p| p.containment(mid, 1e-9) != gullpath::geometry::Containment::Outside);
+            prop_assert!(free, "line midpoint outside the free space");
         }
     }
 }

@@ -50,10 +50,14 @@ pub struct CspaceObstacle {
 /// The configuration space of a disc robot.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Cspace {
-    /// The map rectangle shrunk by R: where the robot centre may be.
+    /// The map rectangle shrunk by R (plus the margin): where the robot centre may be.
     pub workspace: Rect,
     pub obstacles: Vec<CspaceObstacle>,
     pub robot_radius: f64,
+    /// The free space: `workspace` minus the obstacles, one polygon per connected component
+    /// (exterior counter-clockwise, holes clockwise). Planners take the free space from here,
+    /// so they all see exactly the same boundary coordinates.
+    pub free: Vec<Polygon>,
 }
 
 /// Why the configuration space cannot be built.
@@ -80,12 +84,14 @@ pub fn inflate(
     if !(r.is_finite() && r >= 0.0) {
         return Err(InflateError::BadRadius(r));
     }
-    let inner = workspace.shrunk(r).ok_or(InflateError::NoRoom {
+    // The walls keep the same margin as the obstacles, so round-off cannot bring the free
+    // space closer than R to either.
+    let grow = if r > 0.0 { r + params.margin } else { 0.0 };
+    let inner = workspace.shrunk(grow).ok_or(InflateError::NoRoom {
         radius: r,
         width: workspace.width(),
         height: workspace.height(),
     })?;
-    let grow = if r > 0.0 { r + params.margin } else { 0.0 };
     let mut pieces: Vec<geo::Polygon<f64>> = Vec::new();
     for poly in polygons {
         pieces.push(to_geo(poly));
@@ -126,10 +132,17 @@ pub fn inflate(
         })
         .collect();
     obstacles.sort_by_key(|o| o.members.first().copied().unwrap_or(usize::MAX));
+    let free = geo::BooleanOps::difference(&inner_geo, &merged)
+        .0
+        .iter()
+        .map(|g| tidy(from_geo(g)))
+        .filter(|p| p.area() > EPS)
+        .collect();
     Ok(Cspace {
         workspace: inner,
         obstacles,
         robot_radius: r,
+        free,
     })
 }
 
@@ -238,9 +251,10 @@ mod tests {
         assert_eq!(corner.members, vec![2]);
         let clip = corner.clipped[0].bounding_box().unwrap();
         assert!((clip.min.x - 0.5).abs() < 1e-6, "{clip:?}");
+        let m = 0.5 + InflateParams::new(0.5).margin;
         assert_eq!(
             cs.workspace,
-            Rect::new(Point::splat(0.5), Point::new(19.5, 9.5))
+            Rect::new(Point::splat(m), Point::new(20.0 - m, 10.0 - m))
         );
     }
 

@@ -7,7 +7,7 @@ use clap::Args;
 use super::{Failure, MapArgs, Resolved, bad, parse_point};
 use crate::geometry::Point;
 use crate::map::{OccupancyMap, Scenario};
-use crate::pipeline::{Prepared, prepare};
+use crate::pipeline::{PlanError, Planned, Prepared, plan_routes, prepare};
 use crate::record::{self, Recording};
 use crate::report::{PlanReport, write_atomic};
 
@@ -33,13 +33,25 @@ pub(super) struct PlanArgs {
     /// Write the JSON result (design.md §5) here; `-` for stdout.
     #[arg(long)]
     json: Option<PathBuf>,
+    /// How many best corridors (Yen's k shortest routes) to compute, the Dijkstra route first.
+    #[arg(long, default_value_t = DEFAULT_CORRIDORS)]
+    corridors: usize,
 }
+
+/// Corridors computed by default: the Dijkstra route and two alternatives.
+pub const DEFAULT_CORRIDORS: usize = 3;
 
 /// The default run: the built-in scenario, recorded to `recordings/default.rrd`.
 pub(super) fn run_default() -> Result<(), Failure> {
     let resolved = Resolved::new(Scenario::builtin(), None)?;
     let query = resolved.scenario.queries.first().map(|q| (q.start, q.goal));
-    execute(&resolved, query, Some(Path::new(DEFAULT_RECORDING)), None)
+    execute(
+        &resolved,
+        query,
+        DEFAULT_CORRIDORS,
+        Some(Path::new(DEFAULT_RECORDING)),
+        None,
+    )
 }
 
 pub(super) fn run(args: &PlanArgs) -> Result<(), Failure> {
@@ -60,7 +72,16 @@ pub(super) fn run(args: &PlanArgs) -> Result<(), Failure> {
         }
         _ => resolved.scenario.queries.first().map(|q| (q.start, q.goal)),
     };
-    execute(&resolved, query, args.rrd.as_deref(), args.json.as_deref())
+    if args.corridors == 0 {
+        return Err(bad("--corridors must be at least 1"));
+    }
+    execute(
+        &resolved,
+        query,
+        args.corridors,
+        args.rrd.as_deref(),
+        args.json.as_deref(),
+    )
 }
 
 /// Checks that `p` is a valid robot position: inside the map and ≥ R from every obstacle.
@@ -85,6 +106,7 @@ fn check_position(map: &OccupancyMap, p: Point, r: f64, what: &str) -> Result<()
 fn execute(
     resolved: &Resolved,
     query: Option<(Point, Point)>,
+    corridors: usize,
     rrd: Option<&Path>,
     json: Option<&Path>,
 ) -> Result<(), Failure> {
@@ -98,6 +120,12 @@ fn execute(
     let mut prepared = prepare(&map, eps, r)?;
     prepared.timing.load = load_ms;
     prepared.timing.total += load_ms;
+    let planned = plan_routes(&mut prepared, query, corridors).map_err(|e| match e {
+        PlanError::Route(e) => bad(format!(
+            "{e}; at ε = {eps} m the mDP polygons may cover it: try a smaller --epsilon"
+        )),
+        other => bad(other.to_string()),
+    })?;
 
     let report = PlanReport::new(
         &resolved.scenario.name,
@@ -105,6 +133,7 @@ fn execute(
         &prepared,
         resolved.epsilon.is_auto(),
         query,
+        Some(&planned),
     );
     if let Some(path) = json {
         let text = serde_json::to_vec_pretty(&report)?;
@@ -112,10 +141,15 @@ fn execute(
             .map_err(|e| bad(format!("cannot write {}: {e}", path.display())))?;
     }
     if let Some(path) = rrd {
-        record_plan(path, &map, &prepared, query)?;
+        record_plan(path, &map, &prepared, &planned)?;
     }
     if json.is_none_or(|p| p.as_os_str() != "-") {
-        print_summary(&resolved.scenario.name, &map, &prepared, query, rrd);
+        print_summary(&resolved.scenario.name, &map, &prepared, &planned, rrd);
+    }
+    if query.is_some() && planned.routes.is_empty() {
+        return Err(Failure::Planning(
+            "no path: the start and goal are in different components of the free space".into(),
+        ));
     }
     Ok(())
 }
@@ -124,16 +158,16 @@ fn record_plan(
     path: &Path,
     map: &OccupancyMap,
     prepared: &Prepared,
-    query: Option<(Point, Point)>,
+    planned: &Planned,
 ) -> Result<(), Failure> {
     let rec = Recording::create(path)?;
     let write = |rec: &rerun::RecordingStream| -> rerun::RecordingStreamResult<()> {
         record::send_blueprint(rec)?;
         record::log_prepared(rec, map, prepared)?;
-        if let Some((s, g)) = query {
+        if let Some((s, g)) = planned.query {
             record::log_query(rec, s, g)?;
         }
-        Ok(())
+        record::log_planned(rec, prepared, planned)
     };
     write(rec.stream()).map_err(|e| bad(format!("cannot record to {}: {e}", path.display())))?;
     rec.finish()?;
@@ -144,9 +178,10 @@ fn print_summary(
     name: &str,
     map: &OccupancyMap,
     p: &Prepared,
-    query: Option<(Point, Point)>,
+    planned: &Planned,
     rrd: Option<&Path>,
 ) {
+    let query = planned.query;
     let (mdp, ratio) = crate::approx::totals(&p.approx);
     let dp: usize = p.approx.iter().map(|a| a.dp_vertices()).sum();
     let points: usize = p.obstacles.iter().map(|o| o.contour_points()).sum();
@@ -206,10 +241,41 @@ fn print_summary(
         t.inflate,
         format!("{} c-obst.", p.cspace.obstacles.len())
     );
-    println!("{:<12} {:>10.2}", "total", t.total);
+    let m = &planned.maklink;
     println!(
-        "stages after the configuration space (Maklink, route, iSOA, smoothing) are not built yet"
+        "{:<12} {:>10.2} {:>12}",
+        "maklink",
+        t.maklink.unwrap_or(0.0),
+        format!("{} lines", m.lines.len())
     );
+    println!(
+        "{:<12} {:>10} {:>12}",
+        "",
+        "",
+        format!("{} cells", m.cells.len())
+    );
+    if query.is_some() {
+        let result = match planned.routes.first() {
+            Some(c) => format!("{:.2} m", c.length),
+            None => "no path".to_string(),
+        };
+        println!(
+            "{:<12} {:>10.2} {:>12}",
+            "route",
+            t.route.unwrap_or(0.0),
+            result
+        );
+        for (k, c) in planned.routes.iter().enumerate().skip(1) {
+            println!(
+                "{:<12} {:>10} {:>12}",
+                format!("  corridor {k}"),
+                "",
+                format!("{:.2} m", c.length)
+            );
+        }
+    }
+    println!("{:<12} {:>10.2}", "total", t.total);
+    println!("stages after the route (iSOA, smoothing, certification) are not built yet");
     if let Some(path) = rrd {
         println!(
             "recording: {} (open with `rerun {}`)",

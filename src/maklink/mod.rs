@@ -1,0 +1,231 @@
+//! Stage 3: the Maklink free-space model (paper §2, §4.1): free Maklink lines, the convex cells
+//! they cut the free space into, and the graph of their midpoints.
+//!
+//! Construction (provably complete, not approximately):
+//! 1. The free space: the robot centre's workspace minus the configuration-space obstacles
+//!    ([`Cspace::free`]).
+//! 2. [`triangulation`]: a constrained Delaunay triangulation of it, with the walls' feet of
+//!    every vertex's perpendicular inserted, so every candidate line is free and none cross.
+//! 3. [`convex_cells`]: candidate lines are removed longest first while the cells stay convex;
+//!    the survivors are the free Maklink lines, shortest first, splitting every vertex's free
+//!    angle into angles ≤ 180°.
+//!
+//! "Adjacent" lines (§2, step 3) are the lines on the boundary of the same cell; the graph joins
+//! their midpoints, weighted by Euclidean length.
+
+pub mod convex_cells;
+pub mod triangulation;
+
+use crate::approx::Cspace;
+use crate::geometry::{Containment, Point, Polygon, cross, point_in_ring, signed_area};
+
+pub use triangulation::TriangulationError;
+
+/// A free Maklink line.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MaklinkLine {
+    pub a: Point,
+    pub b: Point,
+    /// The two cells it separates.
+    pub cells: [usize; 2],
+}
+
+impl MaklinkLine {
+    /// The paper's node V_i.
+    pub fn midpoint(&self) -> Point {
+        (self.a + self.b) / 2.0
+    }
+    pub fn length(&self) -> f64 {
+        self.a.distance(self.b)
+    }
+}
+
+/// A convex free cell.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Cell {
+    /// Counter-clockwise; may contain collinear vertices (line ends on its sides).
+    pub ring: Vec<Point>,
+    /// Indices of the lines on its boundary.
+    pub lines: Vec<usize>,
+}
+
+/// The decomposition and its midpoint graph.
+#[derive(Debug, Clone)]
+pub struct Maklink {
+    /// The free space it decomposes.
+    pub free: Vec<Polygon>,
+    pub lines: Vec<MaklinkLine>,
+    pub cells: Vec<Cell>,
+    /// Graph edges between midpoints of adjacent lines: (line i, line j, length).
+    pub edges: Vec<(usize, usize, f64)>,
+}
+
+/// Why the decomposition failed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum MaklinkError {
+    #[error(transparent)]
+    Triangulation(#[from] TriangulationError),
+    #[error("the configuration space has no free space")]
+    NoFreeSpace,
+}
+
+/// Builds the Maklink decomposition of the configuration space.
+pub fn decompose(cspace: &Cspace) -> Result<Maklink, MaklinkError> {
+    let free = cspace.free.clone();
+    if free.is_empty() {
+        return Err(MaklinkError::NoFreeSpace);
+    }
+    let mesh = triangulation::triangulate(&free, &cspace.workspace)?;
+    let cc = convex_cells::convex_cells(&mesh);
+    let mut cells: Vec<Cell> = cc
+        .cells
+        .iter()
+        .map(|r| Cell {
+            ring: r.iter().map(|&v| mesh.points[v]).collect(),
+            lines: Vec::new(),
+        })
+        .collect();
+    let lines: Vec<MaklinkLine> = cc
+        .lines
+        .iter()
+        .enumerate()
+        .map(|(i, l)| {
+            for &c in &l.cells {
+                cells[c].lines.push(i);
+            }
+            MaklinkLine {
+                a: mesh.points[l.a],
+                b: mesh.points[l.b],
+                cells: l.cells,
+            }
+        })
+        .collect();
+    let mut edges = Vec::new();
+    for cell in &cells {
+        for (x, &i) in cell.lines.iter().enumerate() {
+            for &j in &cell.lines[x + 1..] {
+                let (p, q) = (lines[i].midpoint(), lines[j].midpoint());
+                edges.push((i.min(j), i.max(j), p.distance(q)));
+            }
+        }
+    }
+    Ok(Maklink {
+        free,
+        lines,
+        cells,
+        edges,
+    })
+}
+
+impl Maklink {
+    /// The cells containing `p` (several when `p` is on a line or at a vertex); empty when `p`
+    /// is not in the free space.
+    pub fn cells_at(&self, p: Point, tol: f64) -> Vec<usize> {
+        self.cells
+            .iter()
+            .enumerate()
+            .filter(|(_, c)| point_in_ring(p, &c.ring, tol) != Containment::Outside)
+            .map(|(k, _)| k)
+            .collect()
+    }
+
+    /// Area of the free space, m².
+    pub fn free_area(&self) -> f64 {
+        self.free.iter().map(Polygon::area).sum()
+    }
+
+    /// Checks the invariants: every cell convex (counter-clockwise, no reflex turn beyond
+    /// `tol`), and the cells' areas summing to the free area within `rel_tol`. Returns the first
+    /// violation found.
+    pub fn check(&self, tol: f64, rel_tol: f64) -> Result<(), String> {
+        for (k, c) in self.cells.iter().enumerate() {
+            let n = c.ring.len();
+            if n < 3 || signed_area(&c.ring) <= 0.0 {
+                return Err(format!("cell {k} is degenerate or clockwise"));
+            }
+            for i in 0..n {
+                let (p, v, q) = (c.ring[(i + n - 1) % n], c.ring[i], c.ring[(i + 1) % n]);
+                let (u, w) = (v - p, q - v);
+                if cross(u, w) < -tol * u.length() * w.length() {
+                    return Err(format!("cell {k} is not convex at {v:?}"));
+                }
+            }
+        }
+        let cells: f64 = self.cells.iter().map(|c| signed_area(&c.ring)).sum();
+        let free = self.free_area();
+        if (cells - free).abs() > rel_tol * free {
+            return Err(format!("cells cover {cells} m² of {free} m² free space"));
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::approx::{InflateParams, inflate};
+    use crate::geometry::{Rect, segments_cross};
+
+    fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> Polygon {
+        Polygon::new(
+            Rect::new(Point::new(x0, y0), Point::new(x1, y1)).ring(),
+            vec![],
+        )
+    }
+
+    fn room(obstacles: &[Polygon]) -> Maklink {
+        let ws = Rect::new(Point::ZERO, Point::new(10.0, 6.0));
+        let cs = inflate(obstacles, ws, &InflateParams::new(0.0)).unwrap();
+        decompose(&cs).unwrap()
+    }
+
+    #[test]
+    fn empty_room_is_one_cell() {
+        let m = room(&[]);
+        assert_eq!(m.cells.len(), 1);
+        assert!(m.lines.is_empty());
+        m.check(1e-9, 1e-9).unwrap();
+    }
+
+    #[test]
+    fn two_rectangles_in_a_room() {
+        // A 10 × 6 m room with two 2 × 2 m boxes, 2 m apart and 2 m from the walls. Every box
+        // corner has a 270° free angle that one line splits; the shortest lines all have length
+        // 2 (to a wall or across the gap), so 8 lines of 2 m cut the room into 7 convex cells.
+        let m = room(&[rect(2.0, 2.0, 4.0, 4.0), rect(6.0, 2.0, 8.0, 4.0)]);
+        m.check(1e-9, 1e-9).unwrap();
+        assert!((m.free_area() - (60.0 - 8.0)).abs() < 1e-6);
+        assert_eq!(m.lines.len(), 8);
+        assert_eq!(m.cells.len(), 7);
+        for l in &m.lines {
+            assert!((l.length() - 2.0).abs() < 1e-9, "{l:?}");
+            let axis_aligned = (l.a.x - l.b.x).abs() < 1e-9 || (l.a.y - l.b.y).abs() < 1e-9;
+            assert!(axis_aligned, "{l:?}");
+        }
+        for corner in [
+            (2., 2.),
+            (2., 4.),
+            (4., 2.),
+            (4., 4.),
+            (6., 2.),
+            (6., 4.),
+            (8., 2.),
+            (8., 4.),
+        ] {
+            let c = Point::new(corner.0, corner.1);
+            let touching = m
+                .lines
+                .iter()
+                .filter(|l| l.a.distance(c) < 1e-9 || l.b.distance(c) < 1e-9)
+                .count();
+            assert_eq!(touching, 1, "corner {corner:?}");
+        }
+        // Adjacent lines (same cell) are joined in the graph: the middle cell holds 4 lines.
+        assert!(m.cells.iter().any(|c| c.lines.len() == 4));
+        for (i, l) in m.lines.iter().enumerate() {
+            for k in &m.lines[i + 1..] {
+                assert!(!segments_cross(l.a, l.b, k.a, k.b, 1e-9));
+            }
+        }
+    }
+}

@@ -1,0 +1,231 @@
+//! Stage 4: the initial route (paper §4.1): Dijkstra's shortest path from S to T over the
+//! midpoints of the free Maklink lines, as a [`Corridor`] — the lines crossed in order, and the
+//! waypoints on them — plus the k best corridors (Yen's algorithm) for the optimizer.
+//!
+//! Costs are Euclidean lengths counted in whole nanometres, so path costs are exact integers
+//! (the graph algorithms need a totally ordered cost) while lengths stay far below 1 nm off.
+
+use std::collections::HashSet;
+
+use crate::geometry::Point;
+use crate::maklink::Maklink;
+
+/// A node of the route graph.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Node {
+    Start,
+    Goal,
+    /// The midpoint of free Maklink line i.
+    Line(usize),
+}
+
+/// A route through the free space: S, the midpoints W1..Wd of the lines L1..Ld it crosses, T.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Corridor {
+    /// Indices of the lines L1..Ld, in order.
+    pub lines: Vec<usize>,
+    /// W0 = S, W1..Wd (midpoints), Wd+1 = T.
+    pub waypoints: Vec<Point>,
+    /// Length of the waypoint polyline, m.
+    pub length: f64,
+}
+
+/// Why no route could be asked for.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum RouteError {
+    #[error(
+        "{what} ({x}, {y}) is not in the free space of the configuration space (inside an inflated obstacle polygon or outside the workspace)"
+    )]
+    NotFree { what: &'static str, x: f64, y: f64 },
+}
+
+/// Tolerance for a point on a cell's boundary, m.
+const ON_BOUNDARY: f64 = 1e-9;
+
+fn cost(d: f64) -> u64 {
+    (d * 1e9).round() as u64
+}
+
+/// The graph of one query: line adjacency plus the lines S and T see.
+struct QueryGraph<'a> {
+    maklink: &'a Maklink,
+    adjacent: Vec<Vec<usize>>,
+    start: Point,
+    goal: Point,
+    start_lines: Vec<usize>,
+    goal_lines: HashSet<usize>,
+    direct: bool,
+}
+
+impl<'a> QueryGraph<'a> {
+    fn new(maklink: &'a Maklink, start: Point, goal: Point) -> Result<Self, RouteError> {
+        let s_cells = maklink.cells_at(start, ON_BOUNDARY);
+        let t_cells = maklink.cells_at(goal, ON_BOUNDARY);
+        for (cells, what, p) in [(&s_cells, "start", start), (&t_cells, "goal", goal)] {
+            if cells.is_empty() {
+                return Err(RouteError::NotFree {
+                    what,
+                    x: p.x,
+                    y: p.y,
+                });
+            }
+        }
+        let mut adjacent = vec![Vec::new(); maklink.lines.len()];
+        for &(i, j, _) in &maklink.edges {
+            adjacent[i].push(j);
+            adjacent[j].push(i);
+        }
+        let lines_of = |cells: &[usize]| -> Vec<usize> {
+            let mut v: Vec<usize> = cells
+                .iter()
+                .flat_map(|&c| maklink.cells[c].lines.iter().copied())
+                .collect();
+            v.sort_unstable();
+            v.dedup();
+            v
+        };
+        let direct = s_cells.iter().any(|c| t_cells.contains(c));
+        Ok(Self {
+            maklink,
+            adjacent,
+            start,
+            goal,
+            start_lines: lines_of(&s_cells),
+            goal_lines: lines_of(&t_cells).into_iter().collect(),
+            direct,
+        })
+    }
+
+    fn position(&self, n: Node) -> Point {
+        match n {
+            Node::Start => self.start,
+            Node::Goal => self.goal,
+            Node::Line(i) => self.maklink.lines[i].midpoint(),
+        }
+    }
+
+    fn successors(&self, n: &Node) -> Vec<(Node, u64)> {
+        let from = self.position(*n);
+        let mut out: Vec<Node> = match *n {
+            Node::Start => {
+                let mut v: Vec<Node> = self.start_lines.iter().map(|&i| Node::Line(i)).collect();
+                if self.direct {
+                    v.push(Node::Goal);
+                }
+                v
+            }
+            Node::Line(i) => {
+                let mut v: Vec<Node> = self.adjacent[i].iter().map(|&j| Node::Line(j)).collect();
+                if self.goal_lines.contains(&i) {
+                    v.push(Node::Goal);
+                }
+                v
+            }
+            Node::Goal => Vec::new(),
+        };
+        out.dedup();
+        out.into_iter()
+            .map(|m| (m, cost(from.distance(self.position(m)))))
+            .collect()
+    }
+
+    fn corridor(&self, nodes: &[Node]) -> Corridor {
+        let waypoints: Vec<Point> = nodes.iter().map(|&n| self.position(n)).collect();
+        let lines = nodes
+            .iter()
+            .filter_map(|n| match n {
+                Node::Line(i) => Some(*i),
+                _ => None,
+            })
+            .collect();
+        let length = waypoints.windows(2).map(|w| w[0].distance(w[1])).sum();
+        Corridor {
+            lines,
+            waypoints,
+            length,
+        }
+    }
+}
+
+/// The Dijkstra route from `start` to `goal`; `Ok(None)` when they are not connected.
+pub fn shortest_route(
+    maklink: &Maklink,
+    start: Point,
+    goal: Point,
+) -> Result<Option<Corridor>, RouteError> {
+    let g = QueryGraph::new(maklink, start, goal)?;
+    let found = pathfinding::directed::dijkstra::dijkstra(
+        &Node::Start,
+        |n| g.successors(n),
+        |n| *n == Node::Goal,
+    );
+    Ok(found.map(|(nodes, _)| g.corridor(&nodes)))
+}
+
+/// Up to `k` shortest loop-free routes (Yen), shortest first.
+pub fn k_best_routes(
+    maklink: &Maklink,
+    start: Point,
+    goal: Point,
+    k: usize,
+) -> Result<Vec<Corridor>, RouteError> {
+    let g = QueryGraph::new(maklink, start, goal)?;
+    let found =
+        pathfinding::directed::yen::yen(&Node::Start, |n| g.successors(n), |n| *n == Node::Goal, k);
+    Ok(found.iter().map(|(nodes, _)| g.corridor(nodes)).collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::approx::{InflateParams, inflate};
+    use crate::geometry::{Polygon, Rect};
+    use crate::maklink::decompose;
+
+    fn room() -> Maklink {
+        let ws = Rect::new(Point::ZERO, Point::new(10.0, 6.0));
+        let boxes = [
+            Polygon::new(
+                Rect::new(Point::new(2., 2.), Point::new(4., 4.)).ring(),
+                vec![],
+            ),
+            Polygon::new(
+                Rect::new(Point::new(6., 2.), Point::new(8., 4.)).ring(),
+                vec![],
+            ),
+        ];
+        decompose(&inflate(&boxes, ws, &InflateParams::new(0.0)).unwrap()).unwrap()
+    }
+
+    #[test]
+    fn route_crosses_lines_between_start_and_goal() {
+        let m = room();
+        let c = shortest_route(&m, Point::new(1.0, 3.0), Point::new(9.0, 3.0))
+            .unwrap()
+            .expect("connected");
+        assert_eq!(c.waypoints.first(), Some(&Point::new(1.0, 3.0)));
+        assert_eq!(c.waypoints.last(), Some(&Point::new(9.0, 3.0)));
+        assert_eq!(c.waypoints.len(), c.lines.len() + 2);
+        assert!(c.length >= 8.0);
+    }
+
+    #[test]
+    fn same_cell_is_a_straight_route_and_k_best_are_sorted() {
+        let m = room();
+        let c = shortest_route(&m, Point::new(0.5, 0.5), Point::new(0.5, 5.5))
+            .unwrap()
+            .unwrap();
+        assert!(c.lines.is_empty());
+        assert!((c.length - 5.0).abs() < 1e-12);
+        let k = k_best_routes(&m, Point::new(1.0, 3.0), Point::new(9.0, 3.0), 4).unwrap();
+        assert!(k.len() >= 2);
+        assert!(k.windows(2).all(|w| w[0].length <= w[1].length + 1e-9));
+    }
+
+    #[test]
+    fn points_in_obstacles_are_refused() {
+        let m = room();
+        let e = shortest_route(&m, Point::new(3.0, 3.0), Point::new(9.0, 3.0)).unwrap_err();
+        assert!(e.to_string().contains("start (3, 3)"), "{e}");
+    }
+}
