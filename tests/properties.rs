@@ -217,3 +217,31 @@ proptest! {
         }
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(cases()))]
+
+    #[test]
+    fn local_update_gives_a_valid_decomposition(
+        polys in polygon_set(),
+        (x, y, w, h) in (1.0..22.0f64, 1.0..14.0f64, 0.2..3.0f64, 0.2..3.0f64),
+    ) {
+        use gullpath::geometry::{Rect, segments_cross};
+        let ws = Rect::new(Point::ZERO, Point::new(24.0, 16.0));
+        let cs = inflate(&polys, ws, &InflateParams::new(0.0)).unwrap();
+        let Ok(before) = gullpath::maklink::decompose(&cs) else { return Ok(()) };
+        let extra = Polygon::new(Rect::new(Point::new(x, y), Point::new(x + w, y + h)).ring(), vec![]);
+        let (after, _) = before.insert_obstacle(&extra, &cs.workspace).unwrap();
+        prop_assert!(after.check(1e-9, 1e-6).is_ok(), "{:?}", after.check(1e-9, 1e-6));
+        for (i, l) in after.lines.iter().enumerate() {
+            for o in &after.lines[i + 1..] {
+                prop_assert!(!segments_cross(l.a, l.b, o.a, o.b, 1e-9), "lines cross: {:?}-{:?} and {:?}-{:?}", l.a, l.b, o.a, o.b);
+            }
+            // The boolean operations snap coordinates to ~1e-7 m (absorbed by the 1e-6 m margin
+            // of the inflation in real use), so the added obstacle is checked to 1e-6 m.
+            for (c, d) in extra.edges() {
+                prop_assert!(!segments_cross(l.a, l.b, c, d, 1e-6), "line crosses the added obstacle");
+            }
+        }
+    }
+}

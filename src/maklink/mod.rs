@@ -15,11 +15,13 @@
 
 pub mod convex_cells;
 pub mod triangulation;
+pub mod update;
 
 use crate::approx::Cspace;
 use crate::geometry::{Containment, Point, Polygon, cross, point_in_ring, signed_area};
 
 pub use triangulation::TriangulationError;
+pub use update::UpdateStats;
 
 /// A free Maklink line.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -52,8 +54,10 @@ pub struct Cell {
 /// The decomposition and its midpoint graph.
 #[derive(Debug, Clone)]
 pub struct Maklink {
-    /// The free space it decomposes.
+    /// The free space it decomposes (before any added obstacle).
     pub free: Vec<Polygon>,
+    /// Obstacles inserted later by [`Maklink::insert_obstacle`].
+    pub added: Vec<Polygon>,
     pub lines: Vec<MaklinkLine>,
     pub cells: Vec<Cell>,
     /// Graph edges between midpoints of adjacent lines: (line i, line j, length).
@@ -100,8 +104,20 @@ pub fn decompose(cspace: &Cspace) -> Result<Maklink, MaklinkError> {
             }
         })
         .collect();
+    let edges = graph_edges(&cells, &lines);
+    Ok(Maklink {
+        free,
+        added: Vec::new(),
+        lines,
+        cells,
+        edges,
+    })
+}
+
+/// The midpoint graph: an edge between every two lines on the boundary of the same cell.
+fn graph_edges(cells: &[Cell], lines: &[MaklinkLine]) -> Vec<(usize, usize, f64)> {
     let mut edges = Vec::new();
-    for cell in &cells {
+    for cell in cells {
         for (x, &i) in cell.lines.iter().enumerate() {
             for &j in &cell.lines[x + 1..] {
                 let (p, q) = (lines[i].midpoint(), lines[j].midpoint());
@@ -109,12 +125,7 @@ pub fn decompose(cspace: &Cspace) -> Result<Maklink, MaklinkError> {
             }
         }
     }
-    Ok(Maklink {
-        free,
-        lines,
-        cells,
-        edges,
-    })
+    edges
 }
 
 impl Maklink {
@@ -129,9 +140,16 @@ impl Maklink {
             .collect()
     }
 
-    /// Area of the free space, m².
+    /// Area of the free space, m², less what the added obstacles cover.
     pub fn free_area(&self) -> f64 {
-        self.free.iter().map(Polygon::area).sum()
+        use crate::geometry::geo_bridge::to_geo;
+        let free = geo::MultiPolygon::new(self.free.iter().map(to_geo).collect());
+        if self.added.is_empty() {
+            return self.free.iter().map(Polygon::area).sum();
+        }
+        let added = geo::MultiPolygon::new(self.added.iter().map(to_geo).collect());
+        let left = geo::BooleanOps::difference(&free, &added);
+        geo::Area::unsigned_area(&left)
     }
 
     /// Checks the invariants: every cell convex (counter-clockwise, no reflex turn beyond
@@ -177,6 +195,29 @@ mod tests {
         let ws = Rect::new(Point::ZERO, Point::new(10.0, 6.0));
         let cs = inflate(obstacles, ws, &InflateParams::new(0.0)).unwrap();
         decompose(&cs).unwrap()
+    }
+
+    #[test]
+    fn added_obstacle_updates_only_the_cells_it_touches() {
+        let ws = Rect::new(Point::ZERO, Point::new(10.0, 6.0));
+        let boxes = [rect(2.0, 2.0, 4.0, 4.0), rect(6.0, 2.0, 8.0, 4.0)];
+        let cs = inflate(&boxes, ws, &InflateParams::new(0.0)).unwrap();
+        let before = decompose(&cs).unwrap();
+        let extra = rect(4.6, 0.5, 5.4, 1.5);
+        let (after, stats) = before.insert_obstacle(&extra, &cs.workspace).unwrap();
+        after.check(1e-9, 1e-9).unwrap();
+        assert!((after.free_area() - (52.0 - 0.8)).abs() < 1e-6);
+        assert!(stats.cancelled_cells >= 1 && stats.cancelled_cells < before.cells.len());
+        assert!(stats.new_cells > stats.cancelled_cells);
+        // The same as building from scratch with the obstacle, up to how lines are chosen.
+        let all = [boxes[0].clone(), boxes[1].clone(), extra];
+        let full = decompose(&inflate(&all, ws, &InflateParams::new(0.0)).unwrap()).unwrap();
+        assert!((full.free_area() - after.free_area()).abs() < 1e-6);
+        for (i, l) in after.lines.iter().enumerate() {
+            for k in &after.lines[i + 1..] {
+                assert!(!segments_cross(l.a, l.b, k.a, k.b, 1e-9));
+            }
+        }
     }
 
     #[test]

@@ -35,10 +35,11 @@ const WALL_TOL: f64 = 1e-6;
 
 /// Triangulates the free components inside `workspace`.
 pub fn triangulate(free: &[Polygon], workspace: &Rect) -> Result<FreeMesh, TriangulationError> {
+    let feet = wall_feet(free, workspace);
     let rings: Vec<Vec<Point>> = free
         .iter()
         .flat_map(|p| std::iter::once(&p.exterior).chain(&p.holes))
-        .map(|r| with_wall_feet(r, free, workspace))
+        .map(|r| with_wall_feet(r, &feet, workspace))
         .collect();
     let mut cdt = ConstrainedDelaunayTriangulation::<Point2<f64>>::new();
     let mut handles = Vec::with_capacity(rings.len());
@@ -146,50 +147,161 @@ pub fn triangulate(free: &[Polygon], workspace: &Rect) -> Result<FreeMesh, Trian
     })
 }
 
-/// The ring with the perpendicular feet of all free-space vertices inserted into its wall edges.
-fn with_wall_feet(ring: &[Point], free: &[Polygon], ws: &Rect) -> Vec<Point> {
-    let on_wall = |p: Point| {
-        (p.x - ws.min.x).abs() < WALL_TOL
-            || (p.x - ws.max.x).abs() < WALL_TOL
-            || (p.y - ws.min.y).abs() < WALL_TOL
-            || (p.y - ws.max.y).abs() < WALL_TOL
-    };
-    let vertices: Vec<Point> = free
+/// The feet of the free perpendicular drops to each wall, as coordinates along the wall, sorted:
+/// `[bottom (x), top (x), left (y), right (y)]`. A vertex's drop is free when no free-space
+/// boundary edge other than its own meets it before the wall; edges are looked up in a uniform
+/// grid, walking away from the vertex and stopping at the first hit, so a vertex deep among
+/// obstacles costs only a few cells.
+fn wall_feet(free: &[Polygon], ws: &Rect) -> [Vec<f64>; 4] {
+    let rings: Vec<&Vec<Point>> = free
         .iter()
         .flat_map(|p| std::iter::once(&p.exterior).chain(&p.holes))
-        .flatten()
-        .copied()
-        .filter(|&p| !on_wall(p))
         .collect();
+    let edges: Vec<(Point, Point)> = rings
+        .iter()
+        .flat_map(|r| crate::geometry::ring_edges(r))
+        .collect();
+    let grid = EdgeGrid::new(&edges, ws);
+    let mut feet: [Vec<f64>; 4] = Default::default();
+    for v in rings
+        .iter()
+        .flat_map(|r| r.iter())
+        .copied()
+        .filter(|&p| !on_wall(p, ws))
+    {
+        let drops = [
+            (Point::new(v.x, ws.min.y), 0, v.x),
+            (Point::new(v.x, ws.max.y), 1, v.x),
+            (Point::new(ws.min.x, v.y), 2, v.y),
+            (Point::new(ws.max.x, v.y), 3, v.y),
+        ];
+        for (foot, wall, t) in drops {
+            if !grid.blocked(&edges, v, foot) {
+                feet[wall].push(t);
+            }
+        }
+    }
+    for v in &mut feet {
+        v.sort_by(f64::total_cmp);
+        v.dedup_by(|x, y| (*x - *y).abs() < WALL_TOL);
+    }
+    feet
+}
+
+/// Free-space boundary edges bucketed in a uniform grid.
+struct EdgeGrid {
+    min: Point,
+    size: f64,
+    nx: usize,
+    ny: usize,
+    buckets: Vec<Vec<usize>>,
+}
+
+impl EdgeGrid {
+    fn new(edges: &[(Point, Point)], ws: &Rect) -> Self {
+        let n = edges.len().max(1) as f64;
+        let size = ((ws.area() / n).sqrt() * 2.0).max(1e-3);
+        let nx = ((ws.width() / size).ceil() as usize).clamp(1, 4096);
+        let ny = ((ws.height() / size).ceil() as usize).clamp(1, 4096);
+        let mut g = Self {
+            min: ws.min,
+            size,
+            nx,
+            ny,
+            buckets: vec![Vec::new(); nx * ny],
+        };
+        for (k, &(a, b)) in edges.iter().enumerate() {
+            let (c0, r0) = g.cell(a.min(b));
+            let (c1, r1) = g.cell(a.max(b));
+            for r in r0..=r1 {
+                for c in c0..=c1 {
+                    g.buckets[r * nx + c].push(k);
+                }
+            }
+        }
+        g
+    }
+
+    fn cell(&self, p: Point) -> (usize, usize) {
+        let q = (p - self.min) / self.size;
+        (
+            (q.x.floor().max(0.0) as usize).min(self.nx - 1),
+            (q.y.floor().max(0.0) as usize).min(self.ny - 1),
+        )
+    }
+
+    /// Whether an edge not incident to `v` meets the axis-aligned segment from `v` to the wall
+    /// point `foot` anywhere but at `foot`.
+    fn blocked(&self, edges: &[(Point, Point)], v: Point, foot: Point) -> bool {
+        let (c0, r0) = self.cell(v);
+        let (c1, r1) = self.cell(foot);
+        let cols: Vec<usize> = if c0 <= c1 {
+            (c0..=c1).collect()
+        } else {
+            (c1..=c0).rev().collect()
+        };
+        let rows: Vec<usize> = if r0 <= r1 {
+            (r0..=r1).collect()
+        } else {
+            (r1..=r0).rev().collect()
+        };
+        for &r in &rows {
+            for &c in &cols {
+                for &k in &self.buckets[r * self.nx + c] {
+                    let (a, b) = edges[k];
+                    if a == v || b == v {
+                        continue;
+                    }
+                    let hit = crate::geometry::segment_intersection(v, foot, a, b, 1e-9);
+                    let at_foot = |x: Point| x.distance(foot) <= WALL_TOL;
+                    match hit {
+                        None => {}
+                        Some(crate::geometry::SegmentIntersection::Point(x)) if at_foot(x) => {}
+                        Some(crate::geometry::SegmentIntersection::Overlap(x, y))
+                            if at_foot(x) && at_foot(y) => {}
+                        Some(_) => return true,
+                    }
+                }
+            }
+        }
+        false
+    }
+}
+
+fn on_wall(p: Point, ws: &Rect) -> bool {
+    (p.x - ws.min.x).abs() < WALL_TOL
+        || (p.x - ws.max.x).abs() < WALL_TOL
+        || (p.y - ws.min.y).abs() < WALL_TOL
+        || (p.y - ws.max.y).abs() < WALL_TOL
+}
+
+/// The ring with the feet (see [`wall_feet`]) inserted into its edges that lie on a wall.
+fn with_wall_feet(ring: &[Point], feet: &[Vec<f64>; 4], ws: &Rect) -> Vec<Point> {
     let mut out = Vec::with_capacity(ring.len());
     for k in 0..ring.len() {
         let (a, b) = (ring[k], ring[(k + 1) % ring.len()]);
         out.push(a);
-        // Which wall, if any, the edge lies on: (axis along the wall, fixed coordinate).
-        let wall = if (a.x - b.x).abs() < WALL_TOL
-            && ((a.x - ws.min.x).abs() < WALL_TOL || (a.x - ws.max.x).abs() < WALL_TOL)
-        {
-            Some(1)
-        } else if (a.y - b.y).abs() < WALL_TOL
-            && ((a.y - ws.min.y).abs() < WALL_TOL || (a.y - ws.max.y).abs() < WALL_TOL)
-        {
-            Some(0)
+        let level = |u: f64, w: f64| (u - w).abs() < WALL_TOL;
+        let (axis, wall) = if level(a.y, b.y) && level(a.y, ws.min.y) {
+            (0, 0)
+        } else if level(a.y, b.y) && level(a.y, ws.max.y) {
+            (0, 1)
+        } else if level(a.x, b.x) && level(a.x, ws.min.x) {
+            (1, 2)
+        } else if level(a.x, b.x) && level(a.x, ws.max.x) {
+            (1, 3)
         } else {
-            None
+            continue;
         };
-        let Some(axis) = wall else { continue };
         let (lo, hi) = (a[axis].min(b[axis]), a[axis].max(b[axis]));
-        let mut feet: Vec<f64> = vertices
-            .iter()
-            .map(|v| v[axis])
-            .filter(|&t| t > lo + WALL_TOL && t < hi - WALL_TOL)
-            .collect();
-        feet.sort_by(f64::total_cmp);
-        feet.dedup_by(|x, y| (*x - *y).abs() < WALL_TOL);
+        let along = &feet[wall];
+        let start = along.partition_point(|&t| t <= lo + WALL_TOL);
+        let end = along.partition_point(|&t| t < hi - WALL_TOL);
+        let mut inner: Vec<f64> = along[start..end.max(start)].to_vec();
         if a[axis] > b[axis] {
-            feet.reverse();
+            inner.reverse();
         }
-        for t in feet {
+        for t in inner {
             let mut p = a;
             p[axis] = t;
             out.push(p);
