@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Check gullpath .rrd recordings with the real rerun-sdk (0.36.3) Python reader.
 
-Usage: check_rrd.py [--expect plan|route|approx|auto] FILE...
+Usage: check_rrd.py [--expect plan|route|replan|approx|auto] FILE...
 
 For each file: read every recording store in it with
 `rerun.experimental.RrdReader(path).stream(store=...).collect()`, list
@@ -42,6 +42,12 @@ REQUIRED = {
         "/world/route",
         "/world/start",
         "/world/goal",
+    ],
+    "replan": [
+        "/world/maklink/lines",
+        "/world/route",
+        "/world/added_obstacles",
+        "/log",
     ],
     "approx": [
         "/world/map",
@@ -110,7 +116,7 @@ def check_file(path: Path, kind: str) -> tuple[bool, str]:
 
 def main(argv: list[str]) -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--expect", choices=["plan", "route", "approx", "auto"], default="auto")
+    parser.add_argument("--expect", choices=["plan", "route", "replan", "approx", "auto"], default="auto")
     parser.add_argument("files", nargs="+", type=Path)
     args = parser.parse_args(argv)
 

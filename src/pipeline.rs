@@ -128,3 +128,107 @@ pub fn prepare(
         },
     })
 }
+
+/// Stage 3–4 again after obstacles appear (paper §6.2, Scenario 3).
+#[derive(Debug, Clone)]
+pub struct Replanned {
+    /// The added obstacles as given (counter-clockwise).
+    pub added: Vec<crate::geometry::Polygon>,
+    /// The updated decomposition (local update).
+    pub maklink: Maklink,
+    pub stats: crate::maklink::UpdateStats,
+    pub routes: Vec<Corridor>,
+    pub timing: ReplanTiming,
+}
+
+/// Replanning times, ms: the local update (growing the new obstacles by R and re-decomposing
+/// the cells they touch), a full rebuild of the configuration space and decomposition for
+/// comparison, and the new route search.
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
+pub struct ReplanTiming {
+    pub local_update: f64,
+    pub full_rebuild: f64,
+    pub route: f64,
+}
+
+/// Why an added obstacle cannot be used.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ReplanError {
+    #[error("added obstacle {0} is not a simple polygon with at least 3 distinct points")]
+    BadObstacle(usize),
+    #[error(transparent)]
+    Plan(#[from] PlanError),
+}
+
+/// Inserts `added` obstacles (world polygons) into `planned`'s decomposition by local update,
+/// times a full rebuild for comparison, and plans the `k` best routes again.
+pub fn replan(
+    prepared: &Prepared,
+    planned: &Planned,
+    map_bounds: crate::geometry::Rect,
+    added: &[Vec<Point>],
+    k: usize,
+) -> Result<Replanned, ReplanError> {
+    use crate::geometry::{EPS, Polygon, ring_is_simple, signed_area};
+    let mut polys = Vec::with_capacity(added.len());
+    for (i, ring) in added.iter().enumerate() {
+        let mut ring = ring.clone();
+        if signed_area(&ring) < 0.0 {
+            ring.reverse();
+        }
+        if !ring_is_simple(&ring, EPS) {
+            return Err(ReplanError::BadObstacle(i));
+        }
+        polys.push(Polygon::new(ring, vec![]));
+    }
+    let params = InflateParams::new(prepared.cspace.robot_radius);
+    let ms = |a: Instant| a.elapsed().as_secs_f64() * 1e3;
+
+    let t = Instant::now();
+    let grown = inflate(&polys, map_bounds, &params)
+        .map_err(PrepareError::from)
+        .map_err(PlanError::from)?;
+    let mut maklink = planned.maklink.clone();
+    let mut stats = crate::maklink::UpdateStats::default();
+    for o in &grown.obstacles {
+        let (m, s) = maklink
+            .insert_obstacle(&o.polygon, &prepared.cspace.workspace)
+            .map_err(PrepareError::from)
+            .map_err(PlanError::from)?;
+        maklink = m;
+        stats.cancelled_cells += s.cancelled_cells;
+        stats.cancelled_lines += s.cancelled_lines;
+        stats.new_cells += s.new_cells;
+        stats.new_lines += s.new_lines;
+    }
+    let local_update = ms(t);
+
+    let t = Instant::now();
+    let mut all: Vec<Polygon> = prepared.approx.iter().map(|a| a.mdp.clone()).collect();
+    all.extend(polys.iter().cloned());
+    let rebuilt = inflate(&all, map_bounds, &params)
+        .map_err(PrepareError::from)
+        .map_err(PlanError::from)?;
+    decompose(&rebuilt)
+        .map_err(PrepareError::from)
+        .map_err(PlanError::from)?;
+    let full_rebuild = ms(t);
+
+    let t = Instant::now();
+    let routes = match planned.query {
+        Some((s, g)) => k_best_routes(&maklink, s, g, k.max(1)).map_err(PlanError::from)?,
+        None => Vec::new(),
+    };
+    let route = ms(t);
+    Ok(Replanned {
+        added: polys,
+        maklink,
+        stats,
+        routes,
+        timing: ReplanTiming {
+            local_update,
+            full_rebuild,
+            route,
+        },
+    })
+}

@@ -14,7 +14,7 @@ use crate::approx::ApproxObstacle;
 use crate::geometry::{Point, Polygon};
 use crate::maklink::Maklink;
 use crate::map::{OccupancyMap, TracedObstacle};
-use crate::pipeline::{Planned, Prepared};
+use crate::pipeline::{Planned, Prepared, Replanned};
 use crate::route::Corridor;
 
 /// Entity paths of design.md §6, defined once.
@@ -31,6 +31,7 @@ pub mod entity {
     pub const MAKLINK_GRAPH: &str = "world/maklink/graph";
     pub const ROUTE: &str = "world/route";
     pub const ROUTE_ALTERNATIVES: &str = "world/route/alternatives";
+    pub const ADDED_OBSTACLES: &str = "world/added_obstacles";
     pub const START: &str = "world/start";
     pub const GOAL: &str = "world/goal";
     pub const LOG: &str = "log";
@@ -38,7 +39,8 @@ pub mod entity {
 
 /// Timelines.
 pub mod timeline {
-    /// 0 map, 1 contours, 2 polygons, 3 maklink, 4 route, 5 optimize, 6 trajectory.
+    /// 0 map, 1 contours, 2 polygons, 3 maklink, 4 route, 5 optimize, 6 trajectory; a replan
+    /// run adds 7 (the Maklink model after the added obstacles) and 8 (the new route).
     pub const STAGE: &str = "stage";
     /// Index of the ε value in an `approx` sweep.
     pub const EPSILON_STEP: &str = "epsilon_step";
@@ -326,6 +328,11 @@ fn xy32(p: Point) -> [f32; 2] {
 /// Stage 3: the free Maklink lines, the convex cells, and the midpoint graph.
 pub fn log_maklink(rec: &RecordingStream, m: &Maklink) -> rerun::RecordingStreamResult<()> {
     rec.set_time_sequence(timeline::STAGE, 3);
+    draw_maklink(rec, m)
+}
+
+/// The Maklink entities on the current time.
+fn draw_maklink(rec: &RecordingStream, m: &Maklink) -> rerun::RecordingStreamResult<()> {
     let lines: Vec<Vec<[f32; 2]>> = m.lines.iter().map(|l| vec![xy32(l.a), xy32(l.b)]).collect();
     rec.log(entity::MAKLINK_LINES, &strips(lines, LINES, 1.0))?;
     let cells: Vec<Vec<[f32; 2]>> = m.cells.iter().map(|c| closed_strip(&c.ring)).collect();
@@ -347,11 +354,21 @@ pub fn log_maklink(rec: &RecordingStream, m: &Maklink) -> rerun::RecordingStream
 /// Stage 4: the Dijkstra route and the next best corridors.
 pub fn log_routes(rec: &RecordingStream, routes: &[Corridor]) -> rerun::RecordingStreamResult<()> {
     rec.set_time_sequence(timeline::STAGE, 4);
+    draw_routes(rec, routes)
+}
+
+/// The route entities on the current time (cleared when there is no route).
+fn draw_routes(rec: &RecordingStream, routes: &[Corridor]) -> rerun::RecordingStreamResult<()> {
+    if routes.is_empty() {
+        rec.log(entity::ROUTE, &rerun::Clear::recursive())?;
+    }
     if let Some(best) = routes.first() {
         let strip: Vec<[f32; 2]> = best.waypoints.iter().map(|&p| xy32(p)).collect();
         rec.log(entity::ROUTE, &strips(vec![strip], ROUTE, 2.0))?;
     }
-    if routes.len() > 1 {
+    if routes.len() <= 1 {
+        rec.log(entity::ROUTE_ALTERNATIVES, &rerun::Clear::flat())?;
+    } else {
         let alts: Vec<Vec<[f32; 2]>> = routes[1..]
             .iter()
             .map(|c| c.waypoints.iter().map(|&p| xy32(p)).collect())
@@ -396,6 +413,42 @@ pub fn log_planned(
         log_text(rec, &text)?;
     }
     Ok(())
+}
+
+/// A replan run: the added obstacles and the updated model at stage 7, the new routes at 8.
+pub fn log_replanned(rec: &RecordingStream, r: &Replanned) -> rerun::RecordingStreamResult<()> {
+    rec.set_time_sequence(timeline::STAGE, 7);
+    let rings: Vec<Vec<[f32; 2]>> = r.added.iter().map(|p| closed_strip(&p.exterior)).collect();
+    rec.log(entity::ADDED_OBSTACLES, &strips(rings, [200, 0, 0], 2.0))?;
+    draw_maklink(rec, &r.maklink)?;
+    log_text(
+        rec,
+        &format!(
+            "stage 7 replan: {} obstacles added; {} cells and {} lines cancelled, {} cells and {} lines new; \
+             local update {:.3} ms vs full rebuild {:.3} ms",
+            r.added.len(),
+            r.stats.cancelled_cells,
+            r.stats.cancelled_lines,
+            r.stats.new_cells,
+            r.stats.new_lines,
+            r.timing.local_update,
+            r.timing.full_rebuild
+        ),
+    )?;
+    rec.set_time_sequence(timeline::STAGE, 8);
+    draw_routes(rec, &r.routes)?;
+    log_text(
+        rec,
+        &match r.routes.first() {
+            Some(c) => format!(
+                "stage 8 new route: {:.3} m across {} lines ({:.3} ms)",
+                c.length,
+                c.lines.len(),
+                r.timing.route
+            ),
+            None => "stage 8 new route: none, the added obstacles cut start from goal".to_string(),
+        },
+    )
 }
 
 /// The blueprint stored in every recording: the map view beside the log.

@@ -39,7 +39,37 @@ pub struct PlanReport {
     /// The next best corridors (Yen), shortest first.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub alternatives: Vec<RouteReport>,
+    /// After obstacles were added (`gullpath replan`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub replan: Option<ReplanReport>,
     pub timing_ms: Timing,
+}
+
+/// The state after the added obstacles: the updated Maklink model and the new routes.
+#[derive(Debug, Serialize)]
+pub struct ReplanReport {
+    pub status: &'static str,
+    pub added_obstacles: Vec<Vec<[f64; 2]>>,
+    pub update: crate::maklink::UpdateStats,
+    pub maklink: MaklinkReport,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub route: Option<RouteReport>,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub alternatives: Vec<RouteReport>,
+    pub timing_ms: crate::pipeline::ReplanTiming,
+}
+
+impl MaklinkReport {
+    fn new(m: &crate::maklink::Maklink, with_query: bool) -> Self {
+        MaklinkReport {
+            lines: m.lines.iter().map(|l| [xy(&l.a), xy(&l.b)]).collect(),
+            cells: m.cells.len(),
+            nodes: m.lines.len() + if with_query { 2 } else { 0 },
+            edges: m.edges.len(),
+            cell_polygons: m.cells.iter().map(|c| ring(&c.ring)).collect(),
+            free_area_m2: m.free_area(),
+        }
+    }
 }
 
 /// Stage 3: the free Maklink lines, the convex cells and the midpoint graph.
@@ -270,8 +300,27 @@ impl PlanReport {
             alternatives: planned
                 .map(|p| p.routes.iter().skip(1).map(RouteReport::new).collect())
                 .unwrap_or_default(),
+            replan: None,
             timing_ms: prepared.timing,
         }
+    }
+
+    /// Adds the state after `gullpath replan`'s added obstacles.
+    pub fn add_replan(&mut self, r: &crate::pipeline::Replanned) {
+        let with_query = self.start.is_some();
+        self.replan = Some(ReplanReport {
+            status: if with_query && r.routes.is_empty() {
+                "no_path"
+            } else {
+                "ok"
+            },
+            added_obstacles: r.added.iter().map(|p| ring(&p.exterior)).collect(),
+            update: r.stats,
+            maklink: MaklinkReport::new(&r.maklink, with_query),
+            route: r.routes.first().map(RouteReport::new),
+            alternatives: r.routes.iter().skip(1).map(RouteReport::new).collect(),
+            timing_ms: r.timing,
+        });
     }
 }
 

@@ -205,3 +205,49 @@ fn default_run_works_from_any_directory() {
     assert!(out.contains("recordings/default.rrd"), "{out}");
     assert!(dir.path().join("recordings/default.rrd").exists());
 }
+
+#[test]
+fn replan_updates_the_model_locally_and_avoids_the_new_obstacle() {
+    let dir = tempfile::tempdir().unwrap();
+    let json = dir.path().join("r.json");
+    let (code, out, err) = gullpath(
+        &[
+            "replan",
+            "maps/generated/map_s2_added.toml",
+            "--json",
+            json.to_str().unwrap(),
+        ],
+        &root(),
+    );
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("local update"), "{out}");
+    let v: serde_json::Value = serde_json::from_slice(&std::fs::read(&json).unwrap()).unwrap();
+    let r = &v["replan"];
+    assert_eq!(r["status"], "ok");
+    let cancelled = r["update"]["cancelled_cells"].as_u64().unwrap();
+    assert!(cancelled > 0 && cancelled < v["maklink"]["cells"].as_u64().unwrap() / 4);
+    // The new route keeps R = 0.5 m from the added 3 × 3.5 m box at (47, 35).
+    let pts: Vec<(f64, f64)> = r["route"]["points"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| (p[0].as_f64().unwrap(), p[1].as_f64().unwrap()))
+        .collect();
+    for w in pts.windows(2) {
+        for s in 0..=100 {
+            let t = s as f64 / 100.0;
+            let (x, y) = (
+                w[0].0 + (w[1].0 - w[0].0) * t,
+                w[0].1 + (w[1].1 - w[0].1) * t,
+            );
+            let dx = (47.0 - x).max(x - 50.0).max(0.0);
+            let dy = (35.0 - y).max(y - 38.5).max(0.0);
+            assert!(
+                (dx * dx + dy * dy).sqrt() >= 0.5,
+                "route point ({x}, {y}) too close"
+            );
+        }
+    }
+    // The first route went through the box; the new one is longer.
+    assert!(r["route"]["length_m"].as_f64().unwrap() > v["route"]["length_m"].as_f64().unwrap());
+}

@@ -28,6 +28,8 @@ enum Command {
     Plan(plan::PlanArgs),
     /// The ε sweep of the paper's Tables 1–2: mDP vertices and redundant-area ratio per ε.
     Approx(approx::ApproxArgs),
+    /// Plan, add obstacles discovered later, update the Maklink model locally, plan again.
+    Replan(plan::ReplanArgs),
 }
 
 /// Map and robot options shared by the subcommands; each overrides the scenario's value.
@@ -170,6 +172,7 @@ pub fn main() -> ExitCode {
         None => plan::run_default(),
         Some(Command::Plan(args)) => plan::run(&args),
         Some(Command::Approx(args)) => approx::run(&args),
+        Some(Command::Replan(args)) => plan::run_replan(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -7,7 +7,9 @@ use clap::Args;
 use super::{Failure, MapArgs, Resolved, bad, parse_point};
 use crate::geometry::Point;
 use crate::map::{OccupancyMap, Scenario};
-use crate::pipeline::{PlanError, Planned, Prepared, plan_routes, prepare};
+use crate::pipeline::{
+    PlanError, Planned, Prepared, ReplanError, Replanned, plan_routes, prepare, replan,
+};
 use crate::record::{self, Recording};
 use crate::report::{PlanReport, write_atomic};
 
@@ -38,6 +40,17 @@ pub(super) struct PlanArgs {
     corridors: usize,
 }
 
+/// `gullpath replan`: plan, then add obstacles (the scenario's `[[added_obstacle]]` and
+/// `--add-obstacle`), update the Maklink model locally and plan again (paper Scenario 3).
+#[derive(Debug, Args)]
+pub(super) struct ReplanArgs {
+    #[command(flatten)]
+    plan: PlanArgs,
+    /// An obstacle appearing after the first plan: X1,Y1;X2,Y2;X3,Y3;… in metres (repeatable).
+    #[arg(long = "add-obstacle", allow_hyphen_values = true)]
+    add_obstacle: Vec<String>,
+}
+
 /// Corridors computed by default: the Dijkstra route and two alternatives.
 pub const DEFAULT_CORRIDORS: usize = 3;
 
@@ -51,10 +64,42 @@ pub(super) fn run_default() -> Result<(), Failure> {
         DEFAULT_CORRIDORS,
         Some(Path::new(DEFAULT_RECORDING)),
         None,
+        None,
     )
 }
 
 pub(super) fn run(args: &PlanArgs) -> Result<(), Failure> {
+    run_with(args, None)
+}
+
+pub(super) fn run_replan(args: &ReplanArgs) -> Result<(), Failure> {
+    let mut added = Resolved::from_args(&args.plan.map)?
+        .scenario
+        .added_obstacles;
+    for (i, text) in args.add_obstacle.iter().enumerate() {
+        let ring = text
+            .split(';')
+            .filter(|t| !t.trim().is_empty())
+            .map(parse_point)
+            .collect::<Result<Vec<Point>, String>>()
+            .map_err(|e| bad(format!("--add-obstacle {i}: {e}")))?;
+        if ring.len() < 3 {
+            return Err(bad(format!(
+                "--add-obstacle {i}: a polygon needs at least 3 points X,Y;X,Y;X,Y, got {}",
+                ring.len()
+            )));
+        }
+        added.push(ring);
+    }
+    if added.is_empty() {
+        return Err(bad(
+            "replan needs obstacles to add: [[added_obstacle]] in the scenario or --add-obstacle",
+        ));
+    }
+    run_with(&args.plan, Some(added))
+}
+
+fn run_with(args: &PlanArgs, added: Option<Vec<Vec<Point>>>) -> Result<(), Failure> {
     let resolved = Resolved::from_args(&args.map)?;
     let query = match (&args.start, &args.goal, args.query) {
         (Some(s), Some(g), _) => Some((
@@ -81,6 +126,7 @@ pub(super) fn run(args: &PlanArgs) -> Result<(), Failure> {
         args.corridors,
         args.rrd.as_deref(),
         args.json.as_deref(),
+        added,
     )
 }
 
@@ -109,6 +155,7 @@ fn execute(
     corridors: usize,
     rrd: Option<&Path>,
     json: Option<&Path>,
+    added: Option<Vec<Vec<Point>>>,
 ) -> Result<(), Failure> {
     let (map, load_ms) = resolved.load_map()?;
     let r = resolved.robot_radius;
@@ -127,7 +174,18 @@ fn execute(
         other => bad(other.to_string()),
     })?;
 
-    let report = PlanReport::new(
+    let replanned = match &added {
+        Some(added) => Some(
+            replan(&prepared, &planned, map.bounds(), added, corridors).map_err(|e| match e {
+                ReplanError::Plan(PlanError::Route(e)) => {
+                    bad(format!("after adding the obstacles, {e}"))
+                }
+                other => bad(other.to_string()),
+            })?,
+        ),
+        None => None,
+    };
+    let mut report = PlanReport::new(
         &resolved.scenario.name,
         &map,
         &prepared,
@@ -135,16 +193,30 @@ fn execute(
         query,
         Some(&planned),
     );
+    if let Some(r) = &replanned {
+        report.add_replan(r);
+    }
     if let Some(path) = json {
         let text = serde_json::to_vec_pretty(&report)?;
         write_atomic(path, &text)
             .map_err(|e| bad(format!("cannot write {}: {e}", path.display())))?;
     }
     if let Some(path) = rrd {
-        record_plan(path, &map, &prepared, &planned)?;
+        record_plan(path, &map, &prepared, &planned, replanned.as_ref())?;
     }
     if json.is_none_or(|p| p.as_os_str() != "-") {
         print_summary(&resolved.scenario.name, &map, &prepared, &planned, rrd);
+        if let Some(r) = &replanned {
+            print_replan(r, query.is_some());
+        }
+    }
+    let replan_lost = replanned
+        .as_ref()
+        .is_some_and(|r| query.is_some() && r.routes.is_empty());
+    if replan_lost {
+        return Err(Failure::Planning(
+            "no path after adding the obstacles: they cut the start off from the goal".into(),
+        ));
     }
     if query.is_some() && planned.routes.is_empty() {
         return Err(Failure::Planning(
@@ -159,6 +231,7 @@ fn record_plan(
     map: &OccupancyMap,
     prepared: &Prepared,
     planned: &Planned,
+    replanned: Option<&Replanned>,
 ) -> Result<(), Failure> {
     let rec = Recording::create(path)?;
     let write = |rec: &rerun::RecordingStream| -> rerun::RecordingStreamResult<()> {
@@ -167,7 +240,11 @@ fn record_plan(
         if let Some((s, g)) = planned.query {
             record::log_query(rec, s, g)?;
         }
-        record::log_planned(rec, prepared, planned)
+        record::log_planned(rec, prepared, planned)?;
+        if let Some(r) = replanned {
+            record::log_replanned(rec, r)?;
+        }
+        Ok(())
     };
     write(rec.stream()).map_err(|e| bad(format!("cannot record to {}: {e}", path.display())))?;
     rec.finish()?;
@@ -282,5 +359,34 @@ fn print_summary(
             path.display(),
             path.display()
         );
+    }
+}
+
+fn print_replan(r: &Replanned, has_query: bool) {
+    let t = &r.timing;
+    println!(
+        "replan: {} obstacles added: {} cells and {} lines cancelled, {} cells and {} lines new",
+        r.added.len(),
+        r.stats.cancelled_cells,
+        r.stats.cancelled_lines,
+        r.stats.new_cells,
+        r.stats.new_lines
+    );
+    println!(
+        "  local update {:.3} ms vs full rebuild {:.3} ms ({:.0}× faster)",
+        t.local_update,
+        t.full_rebuild,
+        t.full_rebuild / t.local_update.max(1e-9)
+    );
+    if has_query {
+        match r.routes.first() {
+            Some(c) => println!(
+                "  new route {:.2} m across {} lines ({:.3} ms)",
+                c.length,
+                c.lines.len(),
+                t.route
+            ),
+            None => println!("  no route any more"),
+        }
     }
 }
