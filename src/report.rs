@@ -66,7 +66,12 @@ impl MaklinkReport {
             cells: m.cells.len(),
             nodes: m.lines.len() + if with_query { 2 } else { 0 },
             edges: m.edges.len(),
-            cell_polygons: m.cells.iter().map(|c| ring(&c.ring)).collect(),
+            // Line ends on a cell's side are straight-angle vertices: left out here.
+            cell_polygons: m
+                .cells
+                .iter()
+                .map(|c| ring(&crate::geometry::remove_collinear(&c.ring, 1e-9)))
+                .collect(),
             free_area_m2: m.free_area(),
         }
     }
@@ -81,7 +86,7 @@ pub struct MaklinkReport {
     pub nodes: usize,
     /// Graph edges between midpoints of adjacent lines (S and T edges not counted).
     pub edges: usize,
-    /// The cells, counter-clockwise.
+    /// The convex cells, counter-clockwise, without straight-angle vertices.
     pub cell_polygons: Vec<Vec<[f64; 2]>>,
     /// Area of the free space, m² (= the sum of the cell areas).
     pub free_area_m2: f64,

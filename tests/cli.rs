@@ -251,3 +251,39 @@ fn replan_updates_the_model_locally_and_avoids_the_new_obstacle() {
     // The first route went through the box; the new one is longer.
     assert!(r["route"]["length_m"].as_f64().unwrap() > v["route"]["length_m"].as_f64().unwrap());
 }
+
+#[test]
+fn disconnected_start_and_goal_is_no_path_exit_1() {
+    let dir = tempfile::tempdir().unwrap();
+    // 8 × 4 m at 0.1 m/px with a full-height wall in the middle.
+    let mut img = image::GrayImage::from_pixel(80, 40, image::Luma([255]));
+    for y in 0..40 {
+        for x in 38..42 {
+            img.put_pixel(x, y, image::Luma([0]));
+        }
+    }
+    let map = dir.path().join("split.png");
+    img.save(&map).unwrap();
+    let json = dir.path().join("out.json");
+    let (code, _, err) = gullpath(
+        &[
+            "plan",
+            map.to_str().unwrap(),
+            "--robot-radius",
+            "0.3",
+            "--start",
+            "1,2",
+            "--goal",
+            "7,2",
+            "--json",
+            json.to_str().unwrap(),
+        ],
+        dir.path(),
+    );
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("no path"), "{err}");
+    assert_eq!(err.trim_end().lines().count(), 1);
+    let v: serde_json::Value = serde_json::from_slice(&std::fs::read(&json).unwrap()).unwrap();
+    assert_eq!(v["status"], "no_path");
+    assert!(v.get("route").is_none());
+}

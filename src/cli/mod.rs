@@ -12,7 +12,8 @@ use clap::{Args, Parser, Subcommand};
 use crate::map::{Epsilon, LoadOptions, OccupancyMap, Scenario, UnknownCells};
 
 /// Graph-based robot path planning after "Graph-based robot optimal path planning with
-/// bio-inspired algorithms": map → contours → mDP polygons → configuration space → …
+/// bio-inspired algorithms": map → contours → mDP polygons → configuration space → Maklink
+/// graph → Dijkstra route → …
 /// Without a subcommand, plans on the built-in default scenario and writes
 /// recordings/default.rrd.
 #[derive(Debug, Parser)]
@@ -24,7 +25,7 @@ pub struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
-    /// Run the pipeline on a scenario or map (the stages that exist: up to the c-space).
+    /// Run the pipeline on a scenario or map (the stages that exist: up to the Dijkstra route).
     Plan(plan::PlanArgs),
     /// The ε sweep of the paper's Tables 1–2: mDP vertices and redundant-area ratio per ε.
     Approx(approx::ApproxArgs),
