@@ -76,6 +76,29 @@ fn strokes() -> impl Strategy<Value = Vec<(Vec<(f64, f64)>, f64)>> {
     prop::collection::vec(stroke, 1..4)
 }
 
+/// Every obstacle's mDP polygon is simple and contains its contour region; every kept hole is
+/// simple and lies within one of the obstacle's traced holes (free space only shrinks).
+fn check_mdp(m: &OccupancyMap, eps: f64) -> Result<(), TestCaseError> {
+    for o in trace_contours(m) {
+        let a = approximate_obstacle(&o, eps, &m.bounds()).unwrap();
+        prop_assert!(
+            ring_is_simple(&a.mdp.exterior, EPS),
+            "not simple at ε {}",
+            eps
+        );
+        prop_assert!(
+            region_within(&o.outer, &a.mdp.exterior, EPS),
+            "{:?} misses the contour",
+            a.construction
+        );
+        for hole in &a.mdp.holes {
+            prop_assert!(ring_is_simple(hole, EPS));
+            prop_assert!(o.holes.iter().any(|h| region_within(hole, h, EPS)));
+        }
+    }
+    Ok(())
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(cases()))]
 
@@ -95,30 +118,12 @@ proptest! {
 
     #[test]
     fn mdp_is_simple_and_encloses_every_contour_point(b in blobs(), eps in 0.05..3.0f64) {
-        let m = blob_map(&b);
-        for o in trace_contours(&m) {
-            let a = approximate_obstacle(&o, eps, &m.bounds()).unwrap();
-            prop_assert!(ring_is_simple(&a.mdp.exterior, EPS), "not simple at ε {}", eps);
-            prop_assert!(region_within(&o.outer, &a.mdp.exterior, EPS), "{:?} misses the contour", a.construction);
-            for hole in &a.mdp.holes {
-                prop_assert!(ring_is_simple(hole, EPS));
-                // A kept hole lies within one of the obstacle's traced holes (free space only shrinks).
-                prop_assert!(o.holes.iter().any(|h| region_within(hole, h, EPS)));
-            }
-        }
+        check_mdp(&blob_map(&b), eps)?;
     }
 
     #[test]
     fn mdp_encloses_thin_bent_obstacles(st in strokes(), eps in 0.05..3.0f64) {
-        let m = stroke_map(&st);
-        for o in trace_contours(&m) {
-            let a = approximate_obstacle(&o, eps, &m.bounds()).unwrap();
-            prop_assert!(ring_is_simple(&a.mdp.exterior, EPS), "not simple at ε {}", eps);
-            prop_assert!(region_within(&o.outer, &a.mdp.exterior, EPS), "{:?} misses the contour", a.construction);
-            for hole in &a.mdp.holes {
-                prop_assert!(o.holes.iter().any(|h| region_within(hole, h, EPS)));
-            }
-        }
+        check_mdp(&stroke_map(&st), eps)?;
     }
 
     #[test]
