@@ -6,10 +6,12 @@
 //! entities, [`report`] into the JSON of design.md §5, [`cli`] is the command line.
 
 pub mod approx;
+pub mod baselines;
 pub mod cli;
 pub mod geometry;
 pub mod maklink;
 pub mod map;
+pub mod optimize;
 pub mod pipeline;
 pub mod record;
 pub mod report;

@@ -23,6 +23,9 @@ pub struct Timing {
     pub maklink: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub route: Option<f64>,
+    /// The exact corridor optima and the visibility-graph reference (not part of the method).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub reference: Option<f64>,
     pub total: f64,
 }
 
@@ -55,6 +58,10 @@ pub struct Planned {
     /// start and goal are not connected.
     pub query: Option<(Point, Point)>,
     pub routes: Vec<Corridor>,
+    /// The exact optimum of Eq. (9) for each route.
+    pub optima: Vec<crate::optimize::CorridorOptimum>,
+    /// The global reference: the shortest path in the same free space.
+    pub reference: Option<crate::baselines::ShortestPath>,
 }
 
 /// Builds the Maklink model of `prepared` (adding its time to the timing) and, with a query,
@@ -72,17 +79,29 @@ pub fn plan_routes(
         None => Vec::new(),
     };
     let t2 = Instant::now();
+    let optima = routes
+        .iter()
+        .map(|c| crate::optimize::corridor_optimum(&maklink, c))
+        .collect();
+    let reference = query.and_then(|(s, g)| {
+        crate::baselines::VisibilityGraph::new(&prepared.cspace.free, &prepared.cspace.workspace)
+            .shortest_path(s, g)
+    });
+    let t3 = Instant::now();
     let ms = |a: Instant, b: Instant| (b - a).as_secs_f64() * 1e3;
     prepared.timing.maklink = Some(ms(t0, t1));
     prepared.timing.total += ms(t0, t1);
     if query.is_some() {
         prepared.timing.route = Some(ms(t1, t2));
+        prepared.timing.reference = Some(ms(t2, t3));
         prepared.timing.total += ms(t1, t2);
     }
     Ok(Planned {
         maklink,
         query,
         routes,
+        optima,
+        reference,
     })
 }
 
@@ -124,6 +143,7 @@ pub fn prepare(
             inflate: ms(t2, t3),
             maklink: None,
             route: None,
+            reference: None,
             total: ms(t0, t3),
         },
     })

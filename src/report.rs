@@ -39,6 +39,8 @@ pub struct PlanReport {
     /// The next best corridors (Yen), shortest first.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub alternatives: Vec<RouteReport>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub reference: Option<ReferenceReport>,
     /// After obstacles were added (`gullpath replan`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub replan: Option<ReplanReport>,
@@ -98,16 +100,28 @@ pub struct RouteReport {
     pub points: Vec<[f64; 2]>,
     pub length_m: f64,
     pub lines: Vec<usize>,
+    /// The exact minimum of Eq. (9) over this corridor's lines (what the optimiser can reach).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub corridor_optimum_m: Option<f64>,
 }
 
 impl RouteReport {
-    fn new(c: &crate::route::Corridor) -> Self {
+    fn new(c: &crate::route::Corridor, optimum: Option<&crate::optimize::CorridorOptimum>) -> Self {
         Self {
             points: ring(&c.waypoints),
             length_m: c.length,
             lines: c.lines.clone(),
+            corridor_optimum_m: optimum.map(|o| o.length),
         }
     }
+}
+
+/// The global reference (design.md §5 `reference`).
+#[derive(Debug, Serialize)]
+pub struct ReferenceReport {
+    /// The exact shortest path length in the same free space (visibility graph), m.
+    pub visibility_optimum_m: f64,
+    pub points: Vec<[f64; 2]>,
 }
 
 #[derive(Debug, Serialize)]
@@ -301,10 +315,27 @@ impl PlanReport {
                 cell_polygons: p.maklink.cells.iter().map(|c| ring(&c.ring)).collect(),
                 free_area_m2: p.maklink.free_area(),
             }),
-            route: planned.and_then(|p| p.routes.first()).map(RouteReport::new),
+            route: planned.and_then(|p| {
+                p.routes
+                    .first()
+                    .map(|c| RouteReport::new(c, p.optima.first()))
+            }),
             alternatives: planned
-                .map(|p| p.routes.iter().skip(1).map(RouteReport::new).collect())
+                .map(|p| {
+                    p.routes
+                        .iter()
+                        .zip(&p.optima)
+                        .skip(1)
+                        .map(|(c, o)| RouteReport::new(c, Some(o)))
+                        .collect()
+                })
                 .unwrap_or_default(),
+            reference: planned
+                .and_then(|p| p.reference.as_ref())
+                .map(|r| ReferenceReport {
+                    visibility_optimum_m: r.length,
+                    points: ring(&r.points),
+                }),
             replan: None,
             timing_ms: prepared.timing,
         }
@@ -322,8 +353,13 @@ impl PlanReport {
             added_obstacles: r.added.iter().map(|p| ring(&p.exterior)).collect(),
             update: r.stats,
             maklink: MaklinkReport::new(&r.maklink, with_query),
-            route: r.routes.first().map(RouteReport::new),
-            alternatives: r.routes.iter().skip(1).map(RouteReport::new).collect(),
+            route: r.routes.first().map(|c| RouteReport::new(c, None)),
+            alternatives: r
+                .routes
+                .iter()
+                .skip(1)
+                .map(|c| RouteReport::new(c, None))
+                .collect(),
             timing_ms: r.timing,
         });
     }

@@ -39,6 +39,9 @@ pub enum RouteError {
     NotFree { what: &'static str, x: f64, y: f64 },
 }
 
+/// Yen's routes asked for per corridor wanted (duplicates after [`proper_corridor`] are dropped).
+const YEN_CANDIDATES_PER_CORRIDOR: usize = 4;
+
 /// Tolerance for a point on a cell's boundary, m.
 const ON_BOUNDARY: f64 = 1e-9;
 
@@ -162,7 +165,8 @@ pub fn shortest_route(
     Ok(found.map(|(nodes, _)| g.corridor(&nodes)))
 }
 
-/// Up to `k` shortest loop-free routes (Yen), shortest first.
+/// Up to `k` shortest distinct corridors (Yen's loop-free routes, each made proper by
+/// [`proper_corridor`], duplicates dropped), shortest first.
 pub fn k_best_routes(
     maklink: &Maklink,
     start: Point,
@@ -170,9 +174,77 @@ pub fn k_best_routes(
     k: usize,
 ) -> Result<Vec<Corridor>, RouteError> {
     let g = QueryGraph::new(maklink, start, goal)?;
-    let found =
-        pathfinding::directed::yen::yen(&Node::Start, |n| g.successors(n), |n| *n == Node::Goal, k);
-    Ok(found.iter().map(|(nodes, _)| g.corridor(nodes)).collect())
+    // Several of Yen's routes often make the same proper corridor: ask for more candidates.
+    let found = pathfinding::directed::yen::yen(
+        &Node::Start,
+        |n| g.successors(n),
+        |n| *n == Node::Goal,
+        k.saturating_mul(YEN_CANDIDATES_PER_CORRIDOR),
+    );
+    let mut out: Vec<Corridor> = Vec::with_capacity(k);
+    for (nodes, _) in &found {
+        let c = g.corridor(nodes);
+        let c = proper_corridor(maklink, &c).unwrap_or(c);
+        if !out.iter().any(|o| o.lines == c.lines) {
+            out.push(c);
+        }
+    }
+    out.sort_by(|a, b| a.length.total_cmp(&b.length));
+    out.truncate(k);
+    Ok(out)
+}
+
+/// The corridor with the lines it only touches removed (entered and left from the same cell)
+/// and back-and-forth crossings cancelled, so that it crosses each remaining line from one cell
+/// into the other, from S's cell to T's — the shape the funnel needs. A route found by Dijkstra
+/// is already proper; Yen's detours may not be. `None` if it cannot be made proper.
+pub fn proper_corridor(maklink: &Maklink, corridor: &Corridor) -> Option<Corridor> {
+    let start = *corridor.waypoints.first()?;
+    let goal = *corridor.waypoints.last()?;
+    let t_cells = maklink.cells_at(goal, ON_BOUNDARY);
+    let Some(&first) = corridor.lines.first() else {
+        return Some(corridor.clone());
+    };
+    let s_cells = maklink.cells_at(start, ON_BOUNDARY);
+    let mut cell = *maklink.lines[first]
+        .cells
+        .iter()
+        .find(|c| s_cells.contains(c))?;
+    // Crossed lines with the cell each was entered from.
+    let mut stack: Vec<(usize, usize)> = Vec::new();
+    for &line in &corridor.lines {
+        loop {
+            let cells = maklink.lines[line].cells;
+            if cells.contains(&cell) {
+                if stack.last().is_some_and(|&(l, _)| l == line) {
+                    let (_, before) = stack.pop()?;
+                    cell = before;
+                } else {
+                    stack.push((line, cell));
+                    cell = if cells[0] == cell { cells[1] } else { cells[0] };
+                }
+                break;
+            }
+            // The previous line was only touched: undo its crossing and try again.
+            let (_, before) = stack.pop()?;
+            cell = before;
+        }
+    }
+    while !t_cells.contains(&cell) {
+        let (_, before) = stack.pop()?;
+        cell = before;
+    }
+    let lines: Vec<usize> = stack.iter().map(|&(l, _)| l).collect();
+    let mut waypoints = Vec::with_capacity(lines.len() + 2);
+    waypoints.push(start);
+    waypoints.extend(lines.iter().map(|&l| maklink.lines[l].midpoint()));
+    waypoints.push(goal);
+    let length = waypoints.windows(2).map(|w| w[0].distance(w[1])).sum();
+    Some(Corridor {
+        lines,
+        waypoints,
+        length,
+    })
 }
 
 #[cfg(test)]

@@ -83,3 +83,41 @@ fn lines_cells_and_routes_on_the_generated_maps() {
         }
     }
 }
+
+/// The visibility-graph reference on the configuration space is never shorter than the exact
+/// pixel-model optimum's lower bound (that would mean a collision), and no corridor's exact
+/// optimum is shorter than the reference.
+#[test]
+fn references_are_consistent_with_the_exact_optima() {
+    for k in 1..=3 {
+        let (s, map) = scenario(k);
+        let path = format!(
+            "{}/maps/generated/map_s{k}.json",
+            env!("CARGO_MANIFEST_DIR")
+        );
+        let exact: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(path).unwrap()).unwrap();
+        let r = s.robot_radius;
+        let mut prepared = prepare(&map, s.epsilon.resolve(r), r).unwrap();
+        for (qi, q) in s.queries.iter().enumerate() {
+            let planned = plan_routes(&mut prepared, Some((q.start, q.goal)), 3).unwrap();
+            let reference = planned.reference.as_ref().expect("connected").length;
+            let lower = exact["queries"][qi]["lower_bound_m"].as_f64().unwrap();
+            assert!(
+                reference >= lower,
+                "map {k} query {qi}: reference {reference} < {lower}"
+            );
+            for (c, o) in planned.routes.iter().zip(&planned.optima) {
+                assert!(
+                    o.length >= reference - 1e-9,
+                    "map {k} query {qi}: corridor below reference"
+                );
+                assert!(o.length <= c.length + 1e-12);
+            }
+            for w in planned.reference.as_ref().unwrap().points.windows(2) {
+                keeps_clearance(&map, w[0], w[1], r)
+                    .unwrap_or_else(|e| panic!("map {k} query {qi} reference: {e}"));
+            }
+        }
+    }
+}

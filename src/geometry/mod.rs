@@ -9,6 +9,7 @@
 
 mod predicates;
 mod ring;
+mod segment_grid;
 
 pub use predicates::{
     SegmentIntersection, cross, distance_point_segment, line_intersection, orient,
@@ -18,6 +19,7 @@ pub use ring::{
     Containment, clip_ring_to_rect, convex_hull, farthest_pair, point_in_ring, region_within,
     remove_collinear, ring_is_simple, ring_perimeter, signed_area,
 };
+pub use segment_grid::SegmentGrid;
 
 /// A point or vector in world metres.
 pub type Point = glam::DVec2;

@@ -11,7 +11,7 @@ use std::collections::HashMap;
 
 use spade::{ConstrainedDelaunayTriangulation, Point2, Triangulation};
 
-use crate::geometry::{Point, Polygon, Rect};
+use crate::geometry::{Point, Polygon, Rect, SegmentGrid};
 
 /// A triangle mesh of the free space.
 #[derive(Debug, Clone)]
@@ -149,9 +149,9 @@ pub fn triangulate(free: &[Polygon], workspace: &Rect) -> Result<FreeMesh, Trian
 
 /// The feet of the free perpendicular drops to each wall, as coordinates along the wall, sorted:
 /// `[bottom (x), top (x), left (y), right (y)]`. A vertex's drop is free when no free-space
-/// boundary edge other than its own meets it before the wall; edges are looked up in a uniform
-/// grid, walking away from the vertex and stopping at the first hit, so a vertex deep among
-/// obstacles costs only a few cells.
+/// boundary edge other than its own meets it before the wall; edges are looked up in a
+/// [`SegmentGrid`], walking away from the vertex and stopping at the first hit, so a vertex deep
+/// among obstacles costs only a few cells.
 fn wall_feet(free: &[Polygon], ws: &Rect) -> [Vec<f64>; 4] {
     let rings: Vec<&Vec<Point>> = free
         .iter()
@@ -161,7 +161,7 @@ fn wall_feet(free: &[Polygon], ws: &Rect) -> [Vec<f64>; 4] {
         .iter()
         .flat_map(|r| crate::geometry::ring_edges(r))
         .collect();
-    let grid = EdgeGrid::new(&edges, ws);
+    let grid = SegmentGrid::new(edges, ws);
     let mut feet: [Vec<f64>; 4] = Default::default();
     for v in rings
         .iter()
@@ -176,7 +176,7 @@ fn wall_feet(free: &[Polygon], ws: &Rect) -> [Vec<f64>; 4] {
             (Point::new(ws.max.x, v.y), 3, v.y),
         ];
         for (foot, wall, t) in drops {
-            if !grid.blocked(&edges, v, foot) {
+            if !drop_blocked(&grid, v, foot) {
                 feet[wall].push(t);
             }
         }
@@ -188,84 +188,22 @@ fn wall_feet(free: &[Polygon], ws: &Rect) -> [Vec<f64>; 4] {
     feet
 }
 
-/// Free-space boundary edges bucketed in a uniform grid.
-struct EdgeGrid {
-    min: Point,
-    size: f64,
-    nx: usize,
-    ny: usize,
-    buckets: Vec<Vec<usize>>,
-}
-
-impl EdgeGrid {
-    fn new(edges: &[(Point, Point)], ws: &Rect) -> Self {
-        let n = edges.len().max(1) as f64;
-        let size = ((ws.area() / n).sqrt() * 2.0).max(1e-3);
-        let nx = ((ws.width() / size).ceil() as usize).clamp(1, 4096);
-        let ny = ((ws.height() / size).ceil() as usize).clamp(1, 4096);
-        let mut g = Self {
-            min: ws.min,
-            size,
-            nx,
-            ny,
-            buckets: vec![Vec::new(); nx * ny],
-        };
-        for (k, &(a, b)) in edges.iter().enumerate() {
-            let (c0, r0) = g.cell(a.min(b));
-            let (c1, r1) = g.cell(a.max(b));
-            for r in r0..=r1 {
-                for c in c0..=c1 {
-                    g.buckets[r * nx + c].push(k);
-                }
-            }
+/// Whether a boundary edge not incident to `v` meets the segment from `v` to the wall point
+/// `foot` anywhere but at `foot`.
+fn drop_blocked(grid: &SegmentGrid, v: Point, foot: Point) -> bool {
+    use crate::geometry::{SegmentIntersection, segment_intersection};
+    let at_foot = |x: Point| x.distance(foot) <= WALL_TOL;
+    grid.any_near(v, foot, |k| {
+        let (a, b) = grid.segments[k];
+        if a == v || b == v {
+            return false;
         }
-        g
-    }
-
-    fn cell(&self, p: Point) -> (usize, usize) {
-        let q = (p - self.min) / self.size;
-        (
-            (q.x.floor().max(0.0) as usize).min(self.nx - 1),
-            (q.y.floor().max(0.0) as usize).min(self.ny - 1),
-        )
-    }
-
-    /// Whether an edge not incident to `v` meets the axis-aligned segment from `v` to the wall
-    /// point `foot` anywhere but at `foot`.
-    fn blocked(&self, edges: &[(Point, Point)], v: Point, foot: Point) -> bool {
-        let (c0, r0) = self.cell(v);
-        let (c1, r1) = self.cell(foot);
-        let cols: Vec<usize> = if c0 <= c1 {
-            (c0..=c1).collect()
-        } else {
-            (c1..=c0).rev().collect()
-        };
-        let rows: Vec<usize> = if r0 <= r1 {
-            (r0..=r1).collect()
-        } else {
-            (r1..=r0).rev().collect()
-        };
-        for &r in &rows {
-            for &c in &cols {
-                for &k in &self.buckets[r * self.nx + c] {
-                    let (a, b) = edges[k];
-                    if a == v || b == v {
-                        continue;
-                    }
-                    let hit = crate::geometry::segment_intersection(v, foot, a, b, 1e-9);
-                    let at_foot = |x: Point| x.distance(foot) <= WALL_TOL;
-                    match hit {
-                        None => {}
-                        Some(crate::geometry::SegmentIntersection::Point(x)) if at_foot(x) => {}
-                        Some(crate::geometry::SegmentIntersection::Overlap(x, y))
-                            if at_foot(x) && at_foot(y) => {}
-                        Some(_) => return true,
-                    }
-                }
-            }
+        match segment_intersection(v, foot, a, b, 1e-9) {
+            None => false,
+            Some(SegmentIntersection::Point(x)) => !at_foot(x),
+            Some(SegmentIntersection::Overlap(x, y)) => !(at_foot(x) && at_foot(y)),
         }
-        false
-    }
+    })
 }
 
 fn on_wall(p: Point, ws: &Rect) -> bool {

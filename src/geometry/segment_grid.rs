@@ -1,0 +1,145 @@
+//! A uniform grid of segments: the spatial index for "which edges may meet this segment"
+//! (visibility, free drops to the walls). Cells are walked along the query segment (Amanatides
+//! & Woo 1987), so a short query costs a few cells whatever the map size.
+
+use super::{Point, Rect};
+
+/// Segments bucketed by the grid cells their bounding boxes overlap.
+#[derive(Debug, Clone)]
+pub struct SegmentGrid {
+    pub segments: Vec<(Point, Point)>,
+    min: Point,
+    size: f64,
+    nx: usize,
+    ny: usize,
+    buckets: Vec<Vec<usize>>,
+}
+
+impl SegmentGrid {
+    /// Indexes `segments` over `area` with about two segments' spacing per cell.
+    pub fn new(segments: Vec<(Point, Point)>, area: &Rect) -> Self {
+        let n = segments.len().max(1) as f64;
+        let size = ((area.area() / n).sqrt() * 2.0).max(1e-3);
+        let nx = ((area.width() / size).ceil() as usize).clamp(1, 4096);
+        let ny = ((area.height() / size).ceil() as usize).clamp(1, 4096);
+        let mut g = Self {
+            segments: Vec::new(),
+            min: area.min,
+            size,
+            nx,
+            ny,
+            buckets: vec![Vec::new(); nx * ny],
+        };
+        for (k, &(a, b)) in segments.iter().enumerate() {
+            let (c0, r0) = g.cell(a.min(b));
+            let (c1, r1) = g.cell(a.max(b));
+            for r in r0..=r1 {
+                for c in c0..=c1 {
+                    g.buckets[r * nx + c].push(k);
+                }
+            }
+        }
+        g.segments = segments;
+        g
+    }
+
+    fn cell(&self, p: Point) -> (usize, usize) {
+        let q = (p - self.min) / self.size;
+        (
+            (q.x.floor().max(0.0) as usize).min(self.nx - 1),
+            (q.y.floor().max(0.0) as usize).min(self.ny - 1),
+        )
+    }
+
+    /// Calls `visit(k)` for the segments in the cells the segment `a → b` passes through, in
+    /// order from `a`, until `visit` returns true (then returns true). A segment may be visited
+    /// more than once.
+    pub fn any_near(&self, a: Point, b: Point, mut visit: impl FnMut(usize) -> bool) -> bool {
+        let (mut c, mut r) = self.cell(a);
+        let (c1, r1) = self.cell(b);
+        let d = b - a;
+        let step_x: isize = if d.x > 0.0 { 1 } else { -1 };
+        let step_y: isize = if d.y > 0.0 { 1 } else { -1 };
+        let q = (a - self.min) / self.size;
+        let next_boundary = |pos: f64, cell: usize, step: isize| {
+            if step > 0 {
+                (cell + 1) as f64 - pos
+            } else {
+                pos - cell as f64
+            }
+        };
+        let dx = d.x.abs() / self.size;
+        let dy = d.y.abs() / self.size;
+        let mut t_max_x = if dx > 0.0 {
+            next_boundary(q.x, c, step_x) / dx
+        } else {
+            f64::INFINITY
+        };
+        let mut t_max_y = if dy > 0.0 {
+            next_boundary(q.y, r, step_y) / dy
+        } else {
+            f64::INFINITY
+        };
+        let t_dx = if dx > 0.0 { 1.0 / dx } else { f64::INFINITY };
+        let t_dy = if dy > 0.0 { 1.0 / dy } else { f64::INFINITY };
+        for _ in 0..(self.nx + self.ny + 2) {
+            if self.buckets[r * self.nx + c].iter().any(|&k| visit(k)) {
+                return true;
+            }
+            if (c, r) == (c1, r1) {
+                return false;
+            }
+            if t_max_x < t_max_y {
+                let nc = c as isize + step_x;
+                if nc < 0 || nc >= self.nx as isize {
+                    return false;
+                }
+                c = nc as usize;
+                t_max_x += t_dx;
+            } else {
+                let nr = r as isize + step_y;
+                if nr < 0 || nr >= self.ny as isize {
+                    return false;
+                }
+                r = nr as usize;
+                t_max_y += t_dy;
+            }
+        }
+        false
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn walks_the_cells_along_a_segment() {
+        let area = Rect::new(Point::ZERO, Point::new(100.0, 100.0));
+        let segs: Vec<(Point, Point)> = (0..100)
+            .map(|k| {
+                let x = (k % 10) as f64 * 10.0 + 5.0;
+                let y = (k / 10) as f64 * 10.0 + 5.0;
+                (Point::new(x - 1.0, y), Point::new(x + 1.0, y))
+            })
+            .collect();
+        let g = SegmentGrid::new(segs, &area);
+        // Every segment found by a brute-force test is visited by the walk.
+        for (a, b) in [
+            (Point::new(0.5, 0.5), Point::new(99.5, 99.5)),
+            (Point::new(99.0, 3.0), Point::new(2.0, 97.0)),
+            (Point::new(5.0, 0.0), Point::new(5.0, 100.0)),
+        ] {
+            let mut seen = std::collections::HashSet::new();
+            g.any_near(a, b, |k| {
+                seen.insert(k);
+                false
+            });
+            for (k, &(c, d)) in g.segments.iter().enumerate() {
+                if crate::geometry::segment_intersection(a, b, c, d, 1e-9).is_some() {
+                    assert!(seen.contains(&k), "missed segment {k}");
+                }
+            }
+        }
+    }
+}
