@@ -112,7 +112,7 @@ impl Recording {
             .map_err(|e| err(e.to_string()))?;
         drop(self.stream);
         tmp.persist(&path).map_err(|e| err(e.error.to_string()))?;
-        Ok(())
+        crate::report::make_readable(&path).map_err(|e| err(e.to_string()))
     }
 }
 
