@@ -123,6 +123,26 @@ fn bad_parameters_are_one_line_errors() {
         "--obstacle",
     );
     assert_bad(&["plan", map, "--no-such-flag"], &r, "no-such-flag");
+    assert_bad(
+        &["plan", "maps/generated/map_s1.toml", "--corridors", "0"],
+        &r,
+        "--corridors",
+    );
+    assert_bad(
+        &[
+            "plan",
+            "maps/generated/map_s1.toml",
+            "--corridors",
+            "100000",
+        ],
+        &r,
+        "--corridors",
+    );
+    assert_bad(
+        &["replan", "maps/generated/map_s1.toml"],
+        &r,
+        "obstacles to add",
+    );
 }
 
 #[test]

@@ -51,6 +51,9 @@ pub(super) struct ReplanArgs {
     add_obstacle: Vec<String>,
 }
 
+/// Most corridors one run may ask for (Yen's algorithm is polynomial in k, but not cheap).
+pub const MAX_CORRIDORS: usize = 100;
+
 /// Corridors computed by default: the Dijkstra route and two alternatives.
 pub const DEFAULT_CORRIDORS: usize = 3;
 
@@ -117,8 +120,11 @@ fn run_with(args: &PlanArgs, added: Option<Vec<Vec<Point>>>) -> Result<(), Failu
         }
         _ => resolved.scenario.queries.first().map(|q| (q.start, q.goal)),
     };
-    if args.corridors == 0 {
-        return Err(bad("--corridors must be at least 1"));
+    if !(1..=MAX_CORRIDORS).contains(&args.corridors) {
+        return Err(bad(format!(
+            "--corridors must be between 1 and {MAX_CORRIDORS}, got {}",
+            args.corridors
+        )));
     }
     execute(
         &resolved,

@@ -7,6 +7,9 @@ use std::path::Path;
 use super::{MapError, OccupancyMap};
 use crate::geometry::Point;
 
+/// Largest map accepted, in cells (a header is not trusted with memory).
+const MAX_CELLS: usize = 1 << 28;
+
 pub(crate) fn parse_movingai(
     path: &Path,
     bytes: &[u8],
@@ -47,7 +50,16 @@ pub(crate) fn parse_movingai(
     let (Some(width), Some(height)) = (width, height) else {
         return Err(bad(1, "the header needs both 'height' and 'width'".into()));
     };
-    let mut occupied = Vec::with_capacity(width * height);
+    let cells = width
+        .checked_mul(height)
+        .filter(|&c| c <= MAX_CELLS)
+        .ok_or_else(|| {
+            bad(
+                1,
+                format!("{width}×{height} cells is more than the {MAX_CELLS} supported"),
+            )
+        })?;
+    let mut occupied = Vec::with_capacity(cells);
     let mut rows = 0;
     for (i, line) in lines {
         if rows == height {
@@ -108,6 +120,16 @@ mod tests {
         let e = parse_movingai(Path::new("t.map"), text, 1.0).unwrap_err();
         assert!(e.to_string().contains("t.map:6"), "{e}");
         assert!(e.to_string().contains("width 3"), "{e}");
+    }
+
+    #[test]
+    fn absurd_header_sizes_are_errors_not_panics() {
+        let e = parse_movingai(
+            Path::new("t.map"),
+            b"type octile\nheight 99999999999\nwidth 99999999999\nmap\n",
+            1.0,
+        );
+        assert!(e.unwrap_err().to_string().contains("supported"));
     }
 
     #[test]
