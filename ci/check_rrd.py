@@ -40,6 +40,8 @@ REQUIRED = {
         "/world/cspace/0",
         "/world/maklink/lines",
         "/world/route",
+        "/world/route/corridor_optimum",
+        "/world/reference",
         "/world/start",
         "/world/goal",
     ],

@@ -31,6 +31,10 @@ pub mod entity {
     pub const MAKLINK_GRAPH: &str = "world/maklink/graph";
     pub const ROUTE: &str = "world/route";
     pub const ROUTE_ALTERNATIVES: &str = "world/route/alternatives";
+    /// The exact optimum of Eq. (9) over the Dijkstra corridor (what iSOA aims at).
+    pub const ROUTE_OPTIMUM: &str = "world/route/corridor_optimum";
+    /// The global reference: the shortest path in the same free space.
+    pub const REFERENCE: &str = "world/reference";
     pub const ADDED_OBSTACLES: &str = "world/added_obstacles";
     pub const START: &str = "world/start";
     pub const GOAL: &str = "world/goal";
@@ -127,6 +131,8 @@ const CELLS: [u8; 3] = [190, 210, 190];
 const GRAPH: [u8; 3] = [90, 120, 230];
 const ROUTE: [u8; 3] = [20, 60, 220];
 const ALTERNATIVE: [u8; 3] = [120, 200, 120];
+const CORRIDOR_OPTIMUM: [u8; 3] = [150, 40, 160];
+const REFERENCE: [u8; 3] = [230, 120, 0];
 
 fn color([r, g, b]: [u8; 3]) -> rerun::Color {
     rerun::Color::from_rgb(r, g, b)
@@ -399,6 +405,17 @@ pub fn log_planned(
     )?;
     if planned.query.is_some() {
         log_routes(rec, &planned.routes)?;
+        if let Some(o) = planned.optima.first() {
+            let strip: Vec<[f32; 2]> = o.points.iter().map(|&p| xy32(p)).collect();
+            rec.log(
+                entity::ROUTE_OPTIMUM,
+                &strips(vec![strip], CORRIDOR_OPTIMUM, 1.5),
+            )?;
+        }
+        if let Some(r) = &planned.reference {
+            let strip: Vec<[f32; 2]> = r.points.iter().map(|&p| xy32(p)).collect();
+            rec.log(entity::REFERENCE, &strips(vec![strip], REFERENCE, 1.0))?;
+        }
         let text = match planned.routes.first() {
             Some(best) => format!(
                 "stage 4 route: {:.3} m across {} lines; {} alternatives up to {:.3} m ({:.2} ms)",
@@ -411,6 +428,17 @@ pub fn log_planned(
             None => "stage 4 route: start and goal are not connected (no path)".to_string(),
         };
         log_text(rec, &text)?;
+        if let (Some(o), Some(r)) = (planned.optima.first(), &planned.reference) {
+            log_text(
+                rec,
+                &format!(
+                    "stage 4 reference: corridor optimum {:.3} m, visibility-graph optimum {:.3} m (gap {:.3} %)",
+                    o.length,
+                    r.length,
+                    (o.length / r.length - 1.0) * 100.0
+                ),
+            )?;
+        }
     }
     Ok(())
 }
