@@ -1,0 +1,317 @@
+//! The seagull optimisation algorithm (SOA, Dhiman & Kumar 2019) and the paper's improved SOA
+//! (iSOA, §4.2, Eqs. 4–7, Algorithm 2), minimising a function of γ ∈ [0, 1]^d.
+//!
+//! **Status: first version, not yet tuned or measured** (issue "Waypoint optimization …"):
+//! the defaults below are the paper's and the literature's, not yet chosen by measurement.
+//!
+//! Per agent and dimension, with A the control factor, B = 2·A²·rd (rd ∈ U[0, 1]) and the
+//! spiral x'·y'·z' = (r cos k)(r sin k)(r k), r = u·e^{k v}, k ∈ U[0, 2π]:
+//! - SOA (Eq. 5): P' = |A·P + B·(P_best − P)| · x'y'z' + P_best.
+//! - iSOA (Eq. 7): P' = w · |A·P + B·(P_best − P_own)| · x'y'z' + P_own, where P_own is the
+//!   agent's own best position so far. Eq. (7) writes δ_c(i+1) on both sides; as design.md §8
+//!   says, the right-hand one is read as the personal best — the memory term the text
+//!   describes — and so is the offset δ_P(i).
+//! - iSOA's control factor is nonlinear (Eq. 6): A = fc − fc·(2·t/T − (t/T)²).
+//! - §4.2 names an inertia weight and a mutation operator without formulas: here a linearly
+//!   decreasing inertia weight w from 0.9 to 0.4 (Shi & Eberhart 1998) scales the step, and a
+//!   Gaussian mutation of the global best with a shrinking σ is kept only if it improves
+//!   (greedy; Higashi & Iba 2003). Each ingredient can be switched off to measure it.
+//!
+//! With u = v = 1 the spiral factor reaches e^{6π}·2π ≈ 10⁸ (design.md §8), which throws agents
+//! far outside [0, 1]; [`BoundHandling`] says how they are brought back.
+
+use rand::Rng;
+use rand_chacha::ChaCha8Rng;
+
+/// The control factor's schedule.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ControlFactor {
+    /// Eq. (4): A = fc − t·fc/T.
+    Linear,
+    /// Eq. (6): A = fc − fc·(2·t/T − (t/T)²).
+    Nonlinear,
+}
+
+/// How positions outside [0, 1] are brought back.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BoundHandling {
+    /// To the nearest bound.
+    Clamp,
+    /// Folded back, as if the bounds were mirrors.
+    Reflect,
+}
+
+/// Parameters of SOA and iSOA.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SeagullParams {
+    pub population: usize,
+    pub iterations: usize,
+    /// fc of Eqs. (4) and (6).
+    pub fc: f64,
+    /// u and v of the spiral r = u·e^{k v}.
+    pub spiral_u: f64,
+    pub spiral_v: f64,
+    pub control: ControlFactor,
+    /// Eq. (7)'s personal-best memory.
+    pub memory: bool,
+    /// Inertia weight from the first to the second value over the run.
+    pub inertia: Option<(f64, f64)>,
+    /// Gaussian mutation of the global best with this initial σ (shrinking linearly to 0).
+    pub mutation: Option<f64>,
+    pub bounds: BoundHandling,
+}
+
+impl SeagullParams {
+    /// The original SOA.
+    pub fn soa() -> Self {
+        Self {
+            population: 30,
+            iterations: 100,
+            fc: 2.0,
+            spiral_u: 1.0,
+            spiral_v: 1.0,
+            control: ControlFactor::Linear,
+            memory: false,
+            inertia: None,
+            mutation: None,
+            bounds: BoundHandling::Clamp,
+        }
+    }
+
+    /// The paper's iSOA with every ingredient on.
+    pub fn isoa() -> Self {
+        Self {
+            control: ControlFactor::Nonlinear,
+            memory: true,
+            inertia: Some((0.9, 0.4)),
+            mutation: Some(0.1),
+            ..Self::soa()
+        }
+    }
+}
+
+/// One iteration's state, for observers (e.g. the recording of stage 5).
+#[derive(Debug)]
+pub struct Iteration<'a> {
+    pub index: usize,
+    pub population: &'a [Vec<f64>],
+    pub best: &'a [f64],
+    pub best_value: f64,
+}
+
+/// The best point found.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Optimum {
+    pub best: Vec<f64>,
+    pub value: f64,
+    pub evaluations: usize,
+}
+
+/// The control factor A at iteration `t` of `total` (Eqs. 4 and 6).
+pub fn control_factor(kind: ControlFactor, fc: f64, t: usize, total: usize) -> f64 {
+    let s = t as f64 / total.max(1) as f64;
+    match kind {
+        ControlFactor::Linear => fc - s * fc,
+        ControlFactor::Nonlinear => fc - fc * (2.0 * s - s * s),
+    }
+}
+
+/// The spiral factor x'·y'·z' for angle `k`.
+pub fn spiral(u: f64, v: f64, k: f64) -> f64 {
+    let r = u * (k * v).exp();
+    (r * k.cos()) * (r * k.sin()) * (r * k)
+}
+
+/// One coordinate's update P' = w·|A·x + B·(leader − from)|·x'y'z' + offset, B = 2·A²·rd:
+/// SOA's Eq. (5) with `from` = x and `offset` = leader (the global best); iSOA's Eq. (7) with
+/// both the agent's own best. `k` ∈ [0, 2π], `rd` ∈ [0, 1], `w` the inertia weight (1 = none).
+#[allow(clippy::too_many_arguments)]
+pub fn update(
+    x: f64,
+    leader: f64,
+    from: f64,
+    offset: f64,
+    a: f64,
+    rd: f64,
+    k: f64,
+    w: f64,
+    (u, v): (f64, f64),
+) -> f64 {
+    let b = 2.0 * a * a * rd;
+    let d = (a * x + b * (leader - from)).abs();
+    w * d * spiral(u, v, k) + offset
+}
+
+fn bring_back(x: f64, how: BoundHandling) -> f64 {
+    if !x.is_finite() {
+        return 0.5;
+    }
+    match how {
+        BoundHandling::Clamp => x.clamp(0.0, 1.0),
+        BoundHandling::Reflect => {
+            let m = x.rem_euclid(2.0);
+            if m > 1.0 { 2.0 - m } else { m }
+        }
+    }
+}
+
+/// Minimises `objective` over [0, 1]^`dim` with SOA or iSOA (per `params`), drawing every random
+/// number from `rng`; `observer` sees each iteration.
+pub fn minimize(
+    dim: usize,
+    mut objective: impl FnMut(&[f64]) -> f64,
+    params: &SeagullParams,
+    rng: &mut ChaCha8Rng,
+    mut observer: impl FnMut(&Iteration),
+) -> Optimum {
+    let n = params.population.max(1);
+    let total = params.iterations;
+    let mut evaluations = 0;
+    let mut eval = |x: &[f64], evaluations: &mut usize| {
+        *evaluations += 1;
+        let f = objective(x);
+        if f.is_nan() { f64::INFINITY } else { f }
+    };
+    let mut pop: Vec<Vec<f64>> = (0..n)
+        .map(|_| (0..dim).map(|_| rng.random::<f64>()).collect())
+        .collect();
+    let mut values: Vec<f64> = pop.iter().map(|x| eval(x, &mut evaluations)).collect();
+    let mut own = pop.clone();
+    let mut own_values = values.clone();
+    let first = (0..n)
+        .min_by(|&a, &b| values[a].total_cmp(&values[b]))
+        .unwrap_or(0);
+    let (mut best, mut best_value) = (pop[first].clone(), values[first]);
+    for t in 0..total {
+        let a = control_factor(params.control, params.fc, t, total);
+        let w = params.inertia.map_or(1.0, |(w0, w1)| {
+            w0 - (w0 - w1) * t as f64 / total.max(1) as f64
+        });
+        for j in 0..n {
+            for i in 0..dim {
+                let (rd, k) = (
+                    rng.random::<f64>(),
+                    rng.random::<f64>() * std::f64::consts::TAU,
+                );
+                let x = pop[j][i];
+                let (from, offset) = if params.memory {
+                    (own[j][i], own[j][i])
+                } else {
+                    (x, best[i])
+                };
+                let x = update(
+                    x,
+                    best[i],
+                    from,
+                    offset,
+                    a,
+                    rd,
+                    k,
+                    w,
+                    (params.spiral_u, params.spiral_v),
+                );
+                pop[j][i] = bring_back(x, params.bounds);
+            }
+            values[j] = eval(&pop[j], &mut evaluations);
+            if values[j] < own_values[j] {
+                own[j].clone_from(&pop[j]);
+                own_values[j] = values[j];
+            }
+            if values[j] < best_value {
+                best.clone_from(&pop[j]);
+                best_value = values[j];
+            }
+        }
+        if let Some(sigma) = params.mutation {
+            let s = sigma * (1.0 - t as f64 / total.max(1) as f64);
+            let candidate: Vec<f64> = best
+                .iter()
+                .map(|&g| bring_back(g + s * standard_normal(rng), BoundHandling::Clamp))
+                .collect();
+            let f = eval(&candidate, &mut evaluations);
+            if f < best_value {
+                best = candidate;
+                best_value = f;
+            }
+        }
+        observer(&Iteration {
+            index: t,
+            population: &pop,
+            best: &best,
+            best_value,
+        });
+    }
+    Optimum {
+        best,
+        value: best_value,
+        evaluations,
+    }
+}
+
+/// A standard normal draw (Box–Muller).
+fn standard_normal(rng: &mut ChaCha8Rng) -> f64 {
+    let u1: f64 = rng.random::<f64>().max(f64::MIN_POSITIVE);
+    let u2: f64 = rng.random();
+    (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+
+    #[test]
+    fn control_factors_match_eqs_4_and_6() {
+        assert_eq!(control_factor(ControlFactor::Linear, 2.0, 0, 100), 2.0);
+        assert_eq!(control_factor(ControlFactor::Linear, 2.0, 50, 100), 1.0);
+        assert_eq!(control_factor(ControlFactor::Linear, 2.0, 100, 100), 0.0);
+        // Eq. 6 at t/T = 1/2: 2 − 2·(1 − 1/4) = 0.5, below the linear 1.0.
+        assert_eq!(control_factor(ControlFactor::Nonlinear, 2.0, 50, 100), 0.5);
+        assert_eq!(control_factor(ControlFactor::Nonlinear, 2.0, 100, 100), 0.0);
+    }
+
+    #[test]
+    fn updates_match_hand_computed_values() {
+        let k = std::f64::consts::FRAC_PI_4;
+        // SOA, Eq. 5: x = 0.2, best = 0.6, A = 1, rd = 0.5 → B = 1, D = |0.2 + 0.4| = 0.6,
+        // r = e^{π/4}, x'y'z' = r³·(π/4)·cos·sin; P' = 0.6·x'y'z' + 0.6.
+        let soa = update(0.2, 0.6, 0.2, 0.6, 1.0, 0.5, k, 1.0, (1.0, 1.0));
+        assert!((soa - 3.085955793116449).abs() < 1e-12, "{soa}");
+        // iSOA, Eq. 7 with personal best 0.5 and inertia 0.9: D = |0.2 + 1·(0.6 − 0.5)| = 0.3.
+        let isoa = update(0.2, 0.6, 0.5, 0.5, 1.0, 0.5, k, 0.9, (1.0, 1.0));
+        assert!((isoa - 1.6186801069024022).abs() < 1e-12, "{isoa}");
+    }
+
+    #[test]
+    fn bounds_fold_or_clamp() {
+        assert_eq!(bring_back(1.25, BoundHandling::Clamp), 1.0);
+        assert_eq!(bring_back(1.25, BoundHandling::Reflect), 0.75);
+        assert_eq!(bring_back(-0.25, BoundHandling::Reflect), 0.25);
+        assert_eq!(bring_back(f64::NAN, BoundHandling::Reflect), 0.5);
+    }
+
+    #[test]
+    fn same_seed_same_result_and_the_sphere_is_found() {
+        let sphere = |x: &[f64]| x.iter().map(|v| (v - 0.3) * (v - 0.3)).sum::<f64>();
+        let run = |seed: u64| {
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            minimize(5, sphere, &SeagullParams::isoa(), &mut rng, |_| {})
+        };
+        let (a, b) = (run(7), run(7));
+        assert_eq!(a, b);
+        assert!(
+            a.value < 1e-3,
+            "iSOA on the 5-D sphere reached only {}",
+            a.value
+        );
+        let mut iterations = 0;
+        let mut rng = ChaCha8Rng::seed_from_u64(1);
+        let mut last = f64::MAX;
+        minimize(3, sphere, &SeagullParams::soa(), &mut rng, |it| {
+            iterations += 1;
+            assert!(it.best_value <= last, "the best value never gets worse");
+            last = it.best_value;
+        });
+        assert_eq!(iterations, SeagullParams::soa().iterations);
+    }
+}
