@@ -7,7 +7,7 @@
 
 use std::path::Path;
 
-use gullpath::map::{LoadOptions, Scenario};
+use gullpath::map::Scenario;
 use gullpath::optimize::seagull::{BoundHandling, SeagullParams, minimize};
 use gullpath::optimize::{corridor_optimum, path_length, waypoints};
 use gullpath::pipeline::{plan_routes, prepare};
@@ -62,10 +62,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     for k in 1..=3 {
         let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("maps/generated");
         let s = Scenario::load(&dir.join(format!("map_s{k}.toml")))?;
-        let map = s.load_map(&LoadOptions {
-            resolution: s.resolution,
-            ..LoadOptions::default()
-        })?;
+        let map = s.load_map(&s.load_options())?;
         let r = s.robot_radius;
         let mut prepared = prepare(&map, s.epsilon.resolve(r), r)?;
         for q in &s.queries {

@@ -8,7 +8,7 @@ use std::path::Path;
 use std::time::Instant;
 
 use gullpath::baselines::VisibilityGraph;
-use gullpath::map::{LoadOptions, Scenario};
+use gullpath::map::Scenario;
 use gullpath::pipeline::{plan_routes, prepare};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -18,10 +18,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let s = Scenario::load(&dir.join(format!("map_s{k}.toml")))?;
         let json: serde_json::Value =
             serde_json::from_slice(&std::fs::read(dir.join(format!("map_s{k}.json")))?)?;
-        let map = s.load_map(&LoadOptions {
-            resolution: s.resolution,
-            ..LoadOptions::default()
-        })?;
+        let map = s.load_map(&s.load_options())?;
         let r = s.robot_radius;
         let mut prepared = prepare(&map, s.epsilon.resolve(r), r)?;
         let graph = VisibilityGraph::new(&prepared.cspace.free, &prepared.cspace.workspace);

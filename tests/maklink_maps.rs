@@ -5,7 +5,7 @@
 use std::path::Path;
 
 use gullpath::geometry::{Point, segments_cross};
-use gullpath::map::{LoadOptions, OccupancyMap, Scenario};
+use gullpath::map::{OccupancyMap, Scenario};
 use gullpath::pipeline::{plan_routes, prepare};
 
 fn scenario(k: usize) -> (Scenario, OccupancyMap) {
@@ -14,12 +14,7 @@ fn scenario(k: usize) -> (Scenario, OccupancyMap) {
         env!("CARGO_MANIFEST_DIR")
     );
     let s = Scenario::load(Path::new(&path)).unwrap();
-    let m = s
-        .load_map(&LoadOptions {
-            resolution: s.resolution,
-            ..LoadOptions::default()
-        })
-        .unwrap();
+    let m = s.load_map(&s.load_options()).unwrap();
     (s, m)
 }
 

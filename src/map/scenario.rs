@@ -254,6 +254,16 @@ impl Scenario {
         })
     }
 
+    /// The load options the scenario itself asks for (its resolution, threshold and unknown
+    /// rule, defaults elsewhere).
+    pub fn load_options(&self) -> LoadOptions {
+        LoadOptions {
+            threshold: self.threshold.unwrap_or(super::DEFAULT_THRESHOLD),
+            unknown: self.unknown.unwrap_or_default(),
+            resolution: self.resolution,
+        }
+    }
+
     /// Reads the scenario's map with `opts` (whose fields, when set by the caller, win over the
     /// scenario's own).
     pub fn load_map(&self, opts: &LoadOptions) -> Result<OccupancyMap, MapError> {
@@ -282,12 +292,7 @@ mod tests {
     fn builtin_scenario_parses_and_loads() {
         let s = Scenario::builtin();
         assert!(!s.queries.is_empty());
-        let m = s
-            .load_map(&LoadOptions {
-                resolution: s.resolution,
-                ..LoadOptions::default()
-            })
-            .unwrap();
+        let m = s.load_map(&s.load_options()).unwrap();
         assert_eq!((m.width(), m.height()), (1100, 700));
     }
 
