@@ -1,8 +1,11 @@
-//! Stage 5: waypoint optimisation along the Maklink lines (paper §4.2–4.3): the seagull
-//! optimisers ([`seagull`]: SOA and iSOA, first version, not yet tuned or wired into `plan`)
-//! and the exact answer they are measured against, the corridor optimum ([`funnel`]).
+//! Stage 5: waypoint optimisation along the Maklink lines (paper §4.2–4.3): the path objective
+//! of Eqs. (8)–(9) ([`path_objective`]), the seagull optimisers ([`seagull`]: SOA and iSOA), and
+//! the exact answer they are measured against, the corridor optimum ([`funnel`]).
 
 pub mod funnel;
+pub mod mutation;
+pub mod path_objective;
 pub mod seagull;
 
 pub use funnel::{CorridorOptimum, corridor_optimum, path_length, waypoints};
+pub use path_objective::PathObjective;

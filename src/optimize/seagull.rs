@@ -1,27 +1,28 @@
 //! The seagull optimisation algorithm (SOA, Dhiman & Kumar 2019) and the paper's improved SOA
 //! (iSOA, §4.2, Eqs. 4–7, Algorithm 2), minimising a function of γ ∈ [0, 1]^d.
 //!
-//! **Status: first version, not yet tuned or measured** (issue "Waypoint optimization …"):
-//! the defaults below are the paper's and the literature's, not yet chosen by measurement.
-//!
 //! Per agent and dimension, with A the control factor, B = 2·A²·rd (rd ∈ U[0, 1]) and the
 //! spiral x'·y'·z' = (r cos k)(r sin k)(r k), r = u·e^{k v}, k ∈ U[0, 2π]:
 //! - SOA (Eq. 5): P' = |A·P + B·(P_best − P)| · x'y'z' + P_best.
-//! - iSOA (Eq. 7): P' = w · |A·P + B·(P_best − P_own)| · x'y'z' + P_own, where P_own is the
+//! - iSOA (Eq. 7): P' = w · |A·P + B·(P_best − P_own)| · x'y'z' + δ_P, where P_own is the
 //!   agent's own best position so far. Eq. (7) writes δ_c(i+1) on both sides; as design.md §8
 //!   says, the right-hand one is read as the personal best — the memory term the text
-//!   describes — and so is the offset δ_P(i).
+//!   describes. The offset δ_P is the personal best too by default ([`Anchor`]).
 //! - iSOA's control factor is nonlinear (Eq. 6): A = fc − fc·(2·t/T − (t/T)²).
-//! - §4.2 names an inertia weight and a mutation operator without formulas: here a linearly
-//!   decreasing inertia weight w from 0.9 to 0.4 (Shi & Eberhart 1998) scales the step, and a
-//!   Gaussian mutation of the global best with a shrinking σ is kept only if it improves
-//!   (greedy; Higashi & Iba 2003). Each ingredient can be switched off to measure it.
+//! - §4.2 names an inertia weight and a mutation operator without formulas: a linearly
+//!   decreasing inertia weight w from 0.9 to 0.4 (Shi & Eberhart 1998) scales the step, and
+//!   the elitist mutation of [`super::mutation`] refines the global best each iteration.
 //!
-//! With u = v = 1 the spiral factor reaches e^{6π}·2π ≈ 10⁸ (design.md §8), which throws agents
-//! far outside [0, 1]; [`BoundHandling`] says how they are brought back.
+//! Each ingredient can be switched off to measure it (`examples/optimizer_ablation.rs`).
+//!
+//! With u = v = 1 the spiral factor reaches ≈ 10⁸ (design.md §8), which throws agents far
+//! outside [0, 1]. [`BoundHandling`] says how they are brought back and [`Spiral`] whether the
+//! factor is first divided by its peak, so that it lies in [−1, 1].
 
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
+
+pub use super::mutation::Mutation;
 
 /// The control factor's schedule.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -56,9 +57,30 @@ pub struct SeagullParams {
     pub memory: bool,
     /// Inertia weight from the first to the second value over the run.
     pub inertia: Option<(f64, f64)>,
-    /// Gaussian mutation of the global best with this initial σ (shrinking linearly to 0).
-    pub mutation: Option<f64>,
+    /// Gaussian mutation of the global best, kept only if it improves.
+    pub mutation: Option<Mutation>,
     pub bounds: BoundHandling,
+    /// How the spiral factor x'·y'·z' is scaled.
+    pub spiral: Spiral,
+    /// The point each new position is offset from in Eq. (7) (SOA: always the global best).
+    pub anchor: Anchor,
+}
+
+/// The spiral factor's scale.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Spiral {
+    /// x'·y'·z' as written (up to ≈ 10⁸ for u = v = 1).
+    Literal,
+    /// x'·y'·z' divided by its largest magnitude over k ∈ [0, 2π], so it lies in [−1, 1] and
+    /// keeps its shape (sign changes, growth with k).
+    Normalized,
+}
+
+/// The offset δ_P(i) of Eq. (7).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Anchor {
+    GlobalBest,
+    PersonalBest,
 }
 
 impl SeagullParams {
@@ -75,6 +97,8 @@ impl SeagullParams {
             inertia: None,
             mutation: None,
             bounds: BoundHandling::Clamp,
+            spiral: Spiral::Literal,
+            anchor: Anchor::GlobalBest,
         }
     }
 
@@ -84,7 +108,12 @@ impl SeagullParams {
             control: ControlFactor::Nonlinear,
             memory: true,
             inertia: Some((0.9, 0.4)),
-            mutation: Some(0.1),
+            mutation: Some(Mutation {
+                sigma: 0.1,
+                trials: 30,
+                block_share: 0.8,
+            }),
+            anchor: Anchor::PersonalBest,
             ..Self::soa()
         }
     }
@@ -160,28 +189,40 @@ fn bring_back(x: f64, how: BoundHandling) -> f64 {
 pub fn minimize(
     dim: usize,
     mut objective: impl FnMut(&[f64]) -> f64,
+    initial: Option<&[f64]>,
     params: &SeagullParams,
     rng: &mut ChaCha8Rng,
     mut observer: impl FnMut(&Iteration),
 ) -> Optimum {
+    let spiral_max = match params.spiral {
+        Spiral::Literal => 1.0,
+        Spiral::Normalized => spiral_peak(params.spiral_u, params.spiral_v),
+    };
     let n = params.population.max(1);
     let total = params.iterations;
-    let mut evaluations = 0;
-    let mut eval = |x: &[f64], evaluations: &mut usize| {
-        *evaluations += 1;
+    // NaN never wins a comparison: count it as +∞.
+    let mut objective = move |x: &[f64]| {
         let f = objective(x);
         if f.is_nan() { f64::INFINITY } else { f }
     };
     let mut pop: Vec<Vec<f64>> = (0..n)
         .map(|_| (0..dim).map(|_| rng.random::<f64>()).collect())
         .collect();
-    let mut values: Vec<f64> = pop.iter().map(|x| eval(x, &mut evaluations)).collect();
+    if let (Some(x0), Some(first)) = (initial, pop.first_mut()) {
+        first.clear();
+        first.extend(x0.iter().map(|&g| g.clamp(0.0, 1.0)));
+        first.resize(dim, 0.5);
+    }
+    let mut values: Vec<f64> = pop.iter().map(|x| objective(x)).collect();
+    let mut evaluations = n;
     let mut own = pop.clone();
     let mut own_values = values.clone();
     let first = (0..n)
         .min_by(|&a, &b| values[a].total_cmp(&values[b]))
         .unwrap_or(0);
     let (mut best, mut best_value) = (pop[first].clone(), values[first]);
+    let mut sigma = params.mutation.map_or(0.0, |m| m.sigma);
+    let mut scratch = Vec::with_capacity(dim);
     for t in 0..total {
         let a = control_factor(params.control, params.fc, t, total);
         let w = params.inertia.map_or(1.0, |(w0, w1)| {
@@ -194,10 +235,10 @@ pub fn minimize(
                     rng.random::<f64>() * std::f64::consts::TAU,
                 );
                 let x = pop[j][i];
-                let (from, offset) = if params.memory {
-                    (own[j][i], own[j][i])
-                } else {
-                    (x, best[i])
+                let from = if params.memory { own[j][i] } else { x };
+                let offset = match params.anchor {
+                    Anchor::PersonalBest => own[j][i],
+                    Anchor::GlobalBest => best[i],
                 };
                 let x = update(
                     x,
@@ -207,12 +248,13 @@ pub fn minimize(
                     a,
                     rd,
                     k,
-                    w,
+                    w / spiral_max,
                     (params.spiral_u, params.spiral_v),
                 );
                 pop[j][i] = bring_back(x, params.bounds);
             }
-            values[j] = eval(&pop[j], &mut evaluations);
+            values[j] = objective(&pop[j]);
+            evaluations += 1;
             if values[j] < own_values[j] {
                 own[j].clone_from(&pop[j]);
                 own_values[j] = values[j];
@@ -222,17 +264,17 @@ pub fn minimize(
                 best_value = values[j];
             }
         }
-        if let Some(sigma) = params.mutation {
-            let s = sigma * (1.0 - t as f64 / total.max(1) as f64);
-            let candidate: Vec<f64> = best
-                .iter()
-                .map(|&g| bring_back(g + s * standard_normal(rng), BoundHandling::Clamp))
-                .collect();
-            let f = eval(&candidate, &mut evaluations);
-            if f < best_value {
-                best = candidate;
-                best_value = f;
-            }
+        if let Some(m) = params.mutation {
+            let round = m.round(
+                &mut sigma,
+                &mut best,
+                &mut best_value,
+                &mut objective,
+                |x| bring_back(x, params.bounds),
+                &mut scratch,
+                rng,
+            );
+            evaluations += round.evaluations;
         }
         observer(&Iteration {
             index: t,
@@ -248,11 +290,12 @@ pub fn minimize(
     }
 }
 
-/// A standard normal draw (Box–Muller).
-fn standard_normal(rng: &mut ChaCha8Rng) -> f64 {
-    let u1: f64 = rng.random::<f64>().max(f64::MIN_POSITIVE);
-    let u2: f64 = rng.random();
-    (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+/// max |x'·y'·z'| over k ∈ [0, 2π], by dense sampling (the factor is smooth).
+fn spiral_peak(u: f64, v: f64) -> f64 {
+    let n = 4096;
+    (0..=n)
+        .map(|i| spiral(u, v, std::f64::consts::TAU * i as f64 / n as f64).abs())
+        .fold(f64::MIN_POSITIVE, f64::max)
 }
 
 #[cfg(test)]
@@ -295,7 +338,7 @@ mod tests {
         let sphere = |x: &[f64]| x.iter().map(|v| (v - 0.3) * (v - 0.3)).sum::<f64>();
         let run = |seed: u64| {
             let mut rng = ChaCha8Rng::seed_from_u64(seed);
-            minimize(5, sphere, &SeagullParams::isoa(), &mut rng, |_| {})
+            minimize(5, sphere, None, &SeagullParams::isoa(), &mut rng, |_| {})
         };
         let (a, b) = (run(7), run(7));
         assert_eq!(a, b);
@@ -307,7 +350,7 @@ mod tests {
         let mut iterations = 0;
         let mut rng = ChaCha8Rng::seed_from_u64(1);
         let mut last = f64::MAX;
-        minimize(3, sphere, &SeagullParams::soa(), &mut rng, |it| {
+        minimize(3, sphere, None, &SeagullParams::soa(), &mut rng, |it| {
             iterations += 1;
             assert!(it.best_value <= last, "the best value never gets worse");
             last = it.best_value;
