@@ -2,10 +2,12 @@
 //! of Eqs. (8)–(9) ([`path_objective`]), the seagull optimisers ([`seagull`]: SOA and iSOA), and
 //! the exact answer they are measured against, the corridor optimum ([`funnel`]).
 
+pub mod corridors;
 pub mod funnel;
 pub mod mutation;
 pub mod path_objective;
 pub mod seagull;
 
+pub use corridors::{CorridorRun, Optimized, Optimizer, optimize_corridors};
 pub use funnel::{CorridorOptimum, corridor_optimum, path_length, waypoints};
 pub use path_objective::PathObjective;

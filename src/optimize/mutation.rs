@@ -156,37 +156,48 @@ mod tests {
     }
 
     #[test]
-    fn a_block_mutant_moves_neighbours_together() {
-        // Only block mutants; the objective rewards moving all coordinates by the same amount
-        // and punishes any difference between neighbours strongly.
-        let m = Mutation {
-            sigma: 0.05,
-            trials: 20,
-            block_share: 1.0,
-        };
+    fn block_mutants_move_neighbours_together_where_single_moves_cannot() {
+        // Moving every coordinate towards 0.8 pays 1 per unit, a difference between neighbours
+        // costs 2 per unit: a single coordinate never moves alone (it gains 1, pays 4), but a
+        // block of three or more that touches an end does.
         let mut f = |x: &[f64]| {
             let shift = x.iter().map(|v| (v - 0.8).abs()).sum::<f64>();
-            let kinks: f64 = x.windows(2).map(|w| 100.0 * (w[0] - w[1]).abs()).sum();
+            let kinks: f64 = x.windows(2).map(|w| 2.0 * (w[0] - w[1]).abs()).sum();
             shift + kinks
         };
-        let mut rng = ChaCha8Rng::seed_from_u64(5);
-        let mut best = vec![0.1; 8];
-        let mut value = f(&best);
-        let (mut sigma, mut scratch) = (0.05, Vec::new());
-        for _ in 0..300 {
-            m.round(
-                &mut sigma,
-                &mut best,
-                &mut value,
-                &mut f,
-                |x| x.clamp(0.0, 1.0),
-                &mut scratch,
-                &mut rng,
-            );
-        }
+        let run = |block_share: f64, f: &mut dyn FnMut(&[f64]) -> f64| {
+            let m = Mutation {
+                sigma: 0.05,
+                trials: 20,
+                block_share,
+            };
+            let mut rng = ChaCha8Rng::seed_from_u64(5);
+            let mut best = vec![0.1; 8];
+            let mut value = f(&best);
+            let (mut sigma, mut scratch) = (0.05, Vec::new());
+            let mut objective = |x: &[f64]| f(x);
+            for _ in 0..300 {
+                m.round(
+                    &mut sigma,
+                    &mut best,
+                    &mut value,
+                    &mut objective,
+                    |x| x.clamp(0.0, 1.0),
+                    &mut scratch,
+                    &mut rng,
+                );
+            }
+            best
+        };
+        let with_blocks = run(0.8, &mut f);
         assert!(
-            best.iter().all(|v| (v - 0.8).abs() < 1e-3),
-            "the whole run moved to 0.8: {best:?}"
+            with_blocks.iter().all(|v| (v - 0.8).abs() < 1e-3),
+            "the whole run moved to 0.8: {with_blocks:?}"
+        );
+        let without = run(0.0, &mut f);
+        assert!(
+            without.iter().all(|v| (v - 0.1).abs() < 1e-3),
+            "coordinate mutants (rarely more than one coordinate) barely move: {without:?}"
         );
     }
 }

@@ -68,6 +68,18 @@ impl PathObjective {
         a + ab * gamma.clamp(0.0, 1.0)
     }
 
+    /// γ in the lines' own orientation (0 at [`crate::maklink::MaklinkLine::a`]), clamped.
+    pub fn line_gammas(&self, gammas: &[f64]) -> Vec<f64> {
+        gammas
+            .iter()
+            .zip(&self.flipped)
+            .map(|(&g, &f)| {
+                let g = g.clamp(0.0, 1.0);
+                if f { 1.0 - g } else { g }
+            })
+            .collect()
+    }
+
     /// S, W_1(γ_1) … W_d(γ_d), T.
     pub fn points(&self, gammas: &[f64]) -> Vec<Point> {
         let mut out = Vec::with_capacity(self.lines.len() + 2);
@@ -124,13 +136,17 @@ mod tests {
         let (m, c) = corridor();
         let f = PathObjective::new(&m, &c);
         assert_eq!(f.dim(), 2);
-        // γ = (0.5, 0): W1 = (1, 0), W2 = (2, 0): a straight line of length 3.
-        assert!((f.length(&[0.5, 0.0]) - 3.0).abs() < 1e-15);
-        // γ = (1, 0.5): W1 = (1, 1), W2 = (2, 2): √2 + √2 + √5.
+        // Travel runs left to right: γ = 0 is each line's upper (left-hand) end.
+        // γ = (0.5, 1): W1 = (1, 0), W2 = (2, 0): a straight line of length 3.
+        assert!((f.length(&[0.5, 1.0]) - 3.0).abs() < 1e-15);
+        assert_eq!(f.line_gammas(&[0.5, 1.0]), vec![0.5, 0.0]);
+        // γ = (0, 0.5): W1 = (1, 1), W2 = (2, 2): √2 + √2 + √5.
         let expected = 2.0 * 2f64.sqrt() + 5f64.sqrt();
-        assert!((f.length(&[1.0, 0.5]) - expected).abs() < 1e-12);
+        assert!((f.length(&[0.0, 0.5]) - expected).abs() < 1e-12);
+        assert_eq!(f.points(&[0.0, 0.5])[2], Point::new(2.0, 2.0));
         // Out-of-range γ is clamped to the line's end (never beyond the obstacle corner).
         assert_eq!(f.length(&[7.0, -3.0]), f.length(&[1.0, 0.0]));
-        assert_eq!(f.points(&[1.0, 0.5])[2], Point::new(2.0, 2.0));
+        assert_eq!(f.points(&[7.0, -3.0])[1], Point::new(1.0, -1.0));
+        assert_eq!(f.line_gammas(&[7.0, -3.0]), vec![0.0, 1.0]);
     }
 }

@@ -102,9 +102,14 @@ impl SeagullParams {
         }
     }
 
-    /// The paper's iSOA with every ingredient on.
+    /// The paper's iSOA with every ingredient on, with the defaults chosen by measurement
+    /// (`examples/optimizer_ablation.rs` on the generated maps' 15 queries, 50 seeds each:
+    /// 8 agents × 100 iterations and 30 mutants per iteration put 99.7 % of the runs, and at
+    /// least 98 % of each query's, within 0.5 % of the exact corridor optimum).
+
     pub fn isoa() -> Self {
         Self {
+            population: 8,
             control: ControlFactor::Nonlinear,
             memory: true,
             inertia: Some((0.9, 0.4)),
