@@ -1,18 +1,24 @@
-//! How many corridors K the optimiser needs: for every query of the generated maps, the exact
-//! optimum of the best of the first K corridors (Yen's order) against the visibility-graph
-//! optimum in the same configuration space, for K = 1 … 10, and which corridor wins.
+//! How many corridors K the optimiser needs, and from which generator: for every query of the
+//! generated maps, the exact optimum of the best of the first K corridors against the
+//! visibility-graph optimum in the same configuration space, for K = 1 … 10, with corridors
+//! from Yen's k shortest routes and from the homotopy-distinct search.
 //!
 //! `cargo run --release --example corridor_count`
 
 use std::path::Path;
+use std::time::Instant;
 
 use gullpath::map::Scenario;
+use gullpath::optimize::corridor_optimum;
 use gullpath::pipeline::{plan_routes, prepare};
+use gullpath::route::{homotopy_routes, k_best_routes};
+
+const K: usize = 10;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    const K: usize = 10;
-    let mut worst = [0.0f64; K];
-    println!("map query  visibility_m  gap_% for K = 1..{K}  winner");
+    let mut worst = [[0.0f64; K]; 2];
+    let mut ms = [Vec::new(), Vec::new()];
+    println!("map query  visibility_m  generator  gap_% for K = 1..{K}  (corridors found)");
     for k in 1..=3 {
         let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("maps/generated");
         let s = Scenario::load(&dir.join(format!("map_s{k}.toml")))?;
@@ -20,26 +26,45 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let r = s.robot_radius;
         let mut prepared = prepare(&map, s.epsilon.resolve(r), r)?;
         for (qi, q) in s.queries.iter().enumerate() {
-            let planned = plan_routes(&mut prepared, Some((q.start, q.goal)), K)?;
+            let planned = plan_routes(&mut prepared, Some((q.start, q.goal)), 1)?;
+            let m = &planned.maklink;
             let vis = planned.reference.as_ref().map_or(f64::NAN, |p| p.length);
-            let mut best = f64::INFINITY;
-            let mut winner = 0;
-            let mut gaps = Vec::new();
-            for kk in 0..K {
-                if let Some(o) = planned.optima.get(kk)
-                    && o.length < best
-                {
-                    best = o.length;
-                    winner = kk + 1;
+            for (g, name) in ["yen", "homotopy"].iter().enumerate() {
+                let t = Instant::now();
+                let routes = if g == 0 {
+                    k_best_routes(m, q.start, q.goal, K)?
+                } else {
+                    homotopy_routes(m, q.start, q.goal, K)?
+                };
+                ms[g].push(t.elapsed().as_secs_f64() * 1e3);
+                let mut best = f64::INFINITY;
+                let mut gaps = Vec::new();
+                for kk in 0..K {
+                    if let Some(c) = routes.get(kk) {
+                        best = best.min(corridor_optimum(m, c).length);
+                    }
+                    let gap = (best / vis - 1.0) * 100.0;
+                    worst[g][kk] = worst[g][kk].max(gap);
+                    gaps.push(format!("{gap:5.2}"));
                 }
-                let gap = (best / vis - 1.0) * 100.0;
-                worst[kk] = worst[kk].max(gap);
-                gaps.push(format!("{gap:5.2}"));
+                println!(
+                    "{k:>3} {qi:>5} {vis:>13.3}  {name:<9}  {}  ({})",
+                    gaps.join(" "),
+                    routes.len()
+                );
             }
-            println!("{k:>3} {qi:>5} {vis:>13.3}  {}  {winner}", gaps.join(" "));
         }
     }
-    let w: Vec<String> = worst.iter().map(|g| format!("{g:5.2}")).collect();
-    println!("worst gap %, K = 1..{K}: {}", w.join(" "));
+    for (g, name) in ["yen", "homotopy"].iter().enumerate() {
+        let w: Vec<String> = worst[g].iter().map(|x| format!("{x:5.2}")).collect();
+        let mut t = ms[g].clone();
+        t.sort_by(f64::total_cmp);
+        println!(
+            "{name:<9} worst gap %, K = 1..{K}: {}   time for K = {K}: median {:.2} ms, max {:.2} ms",
+            w.join(" "),
+            t[t.len() / 2],
+            t[t.len() - 1]
+        );
+    }
     Ok(())
 }

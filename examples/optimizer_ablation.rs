@@ -1,6 +1,9 @@
-//! SOA, iSOA and variants on the paper's path objective (Eq. 9) over the Dijkstra corridor of
-//! every query of the generated maps, against the exact corridor optimum: gap statistics over
-//! seeded runs. Variants are given as `name:key=value,...` on top of `base=soa|isoa`.
+//! SOA, iSOA and variants, run as stage 5 runs them (every corridor of every query of the
+//! generated maps, `CORRIDORS` = 4 by default), against the exact answers: the gap to the exact
+//! optimum of the Dijkstra corridor (mean, min, max, share of runs within 0.5 %, that share on
+//! the worst query), the share within 0.5 % over all corridors, and the final best-of-K length
+//! against the visibility-graph optimum (worst gap, runs over 1 %). Variants are given as
+//! `name:key=value,...` on top of `base=soa|isoa`; names starting with `SOA` run as SOA.
 //!
 //! `cargo run --release --example optimizer_ablation -- 50 'iSOA:base=isoa' 'SOA:base=soa'`
 
@@ -8,17 +11,15 @@ use std::path::Path;
 use std::time::Instant;
 
 use gullpath::map::Scenario;
-use gullpath::optimize::PathObjective;
 use gullpath::optimize::seagull::{
-    Anchor, BoundHandling, ControlFactor, Mutation, SeagullParams, Spiral, minimize,
+    Anchor, BoundHandling, ControlFactor, Mutation, SeagullParams, Spiral,
 };
+use gullpath::optimize::{Optimizer, optimize_corridors};
 use gullpath::pipeline::{plan_routes, prepare};
-use rand::SeedableRng;
 
-fn parse(spec: &str) -> Result<(String, SeagullParams, bool), String> {
+fn parse(spec: &str) -> Result<(String, SeagullParams), String> {
     let (name, kv) = spec.split_once(':').unwrap_or((spec, ""));
     let mut p = SeagullParams::isoa();
-    let mut seeded = false;
     for item in kv.split(',').filter(|s| !s.is_empty()) {
         let (k, v) = item.split_once('=').ok_or(format!("bad item {item}"))?;
         let f = || v.parse::<f64>().map_err(|e| format!("{k}: {e}"));
@@ -64,6 +65,7 @@ fn parse(spec: &str) -> Result<(String, SeagullParams, bool), String> {
                         sigma: x[0],
                         trials: x.get(1).copied().unwrap_or(30.0) as usize,
                         block_share: x.get(2).copied().unwrap_or(0.8),
+                        multiscale: x.get(3).is_none_or(|&v| v > 0.0),
                     })
                 }
             }
@@ -88,74 +90,105 @@ fn parse(spec: &str) -> Result<(String, SeagullParams, bool), String> {
                     Anchor::PersonalBest
                 }
             }
-            "init" => seeded = v == "mid",
             _ => return Err(format!("unknown key {k}")),
         }
     }
-    Ok((name.to_string(), p, seeded))
+    Ok((name.to_string(), p))
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut args = std::env::args().skip(1);
     let runs: u64 = args.next().and_then(|v| v.parse().ok()).unwrap_or(10);
     let variants = args.map(|a| parse(&a)).collect::<Result<Vec<_>, _>>()?;
-    let mut objectives = Vec::new();
-    for k in 1..=3 {
+    let k: usize = std::env::var("CORRIDORS")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(4);
+    let mut queries = Vec::new();
+    for m in 1..=3 {
         let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("maps/generated");
-        let s = Scenario::load(&dir.join(format!("map_s{k}.toml")))?;
+        let s = Scenario::load(&dir.join(format!("map_s{m}.toml")))?;
         let map = s.load_map(&s.load_options())?;
         let r = s.robot_radius;
         let mut prepared = prepare(&map, s.epsilon.resolve(r), r)?;
         for q in &s.queries {
-            let planned = plan_routes(&mut prepared, Some((q.start, q.goal)), 1)?;
-            let c = &planned.routes[0];
-            objectives.push((
-                PathObjective::new(&planned.maklink, c),
-                planned.optima[0].length,
-            ));
+            queries.push(plan_routes(&mut prepared, Some((q.start, q.goal)), k)?);
         }
     }
-    let dims: Vec<usize> = objectives.iter().map(|(f, _)| f.dim()).collect();
+    let dims: Vec<usize> = queries.iter().map(|p| p.routes[0].lines.len()).collect();
     println!(
-        "{} queries, dimensions {dims:?}, {runs} seeds each",
-        objectives.len()
+        "{} queries, Dijkstra-corridor dimensions {dims:?}, up to {k} corridors, {runs} seeds each",
+        queries.len()
     );
     println!(
-        "{:<22} {:>9} {:>9} {:>9} {:>9} {:>11} {:>9}",
-        "variant", "mean %", "min %", "max %", "≤0.5 %", "worst query", "ms/run"
+        "{:<16} | {:>7} {:>7} {:>7} {:>7} {:>7} | {:>7} | {:>7} {:>6} | {:>6} {:>7}",
+        "variant",
+        "mean %",
+        "min %",
+        "max %",
+        "≤0.5 %",
+        "worst q",
+        "all ≤.5",
+        "vs vis",
+        ">1 %",
+        "evals",
+        "ms/qry"
     );
-    for (name, params, seeded) in &variants {
-        let mut gaps = Vec::new();
+    for (name, params) in &variants {
+        let optimizer = if name.starts_with("SOA") {
+            Optimizer::Soa(*params)
+        } else {
+            Optimizer::Isoa(*params)
+        };
+        let (mut dijkstra, mut all, mut vis_gaps) = (Vec::new(), Vec::new(), Vec::new());
         let mut worst_query: f64 = 100.0;
+        let mut evaluations = 0;
         let t = Instant::now();
-        for (f, best) in &objectives {
-            let mid = vec![0.5; f.dim()];
+        for p in &queries {
             let mut within = 0;
+            let vis = p.reference.as_ref().map_or(f64::NAN, |r| r.length);
             for seed in 0..runs {
-                let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-                let init = seeded.then_some(mid.as_slice());
-                let o = minimize(f.dim(), |g| f.length(g), init, params, &mut rng, |_| {});
-                let gap = (o.value / best - 1.0) * 100.0;
-                within += usize::from(gap <= 0.5);
-                gaps.push(gap);
+                let o = optimize_corridors(&p.maklink, &p.routes, &optimizer, seed, false);
+                let gap = |r: &gullpath::optimize::CorridorRun| {
+                    (r.length / r.corridor_optimum - 1.0) * 100.0
+                };
+                let g0 = gap(&o.runs[0]);
+                within += usize::from(g0 <= 0.5);
+                dijkstra.push(g0);
+                all.extend(o.runs.iter().map(gap));
+                evaluations = o.runs[0].evaluations;
+                if let Some(b) = o.best_run() {
+                    vis_gaps.push((b.length / vis - 1.0) * 100.0);
+                }
             }
             let share = within as f64 / runs as f64 * 100.0;
             if share < 95.0 && std::env::var_os("VERBOSE").is_some() {
                 eprintln!(
                     "  {name}: query of d = {} within 0.5 % in {share:.0} %",
-                    f.dim()
+                    p.routes[0].lines.len()
                 );
             }
             worst_query = worst_query.min(share);
         }
-        let ms = t.elapsed().as_secs_f64() * 1e3 / gaps.len() as f64;
-        let mean = gaps.iter().sum::<f64>() / gaps.len() as f64;
-        let min = gaps.iter().copied().fold(f64::MAX, f64::min);
-        let max = gaps.iter().copied().fold(0.0, f64::max);
-        let within = gaps.iter().filter(|&&x| x <= 0.5).count() as f64 / gaps.len() as f64 * 100.0;
+        let ms = t.elapsed().as_secs_f64() * 1e3 / (queries.len() as f64 * runs as f64);
+        let stats = |g: &[f64]| {
+            (
+                g.iter().sum::<f64>() / g.len() as f64,
+                g.iter().copied().fold(f64::MAX, f64::min),
+                g.iter().copied().fold(f64::MIN, f64::max),
+                g.iter().filter(|&&x| x <= 0.5).count() as f64 / g.len() as f64 * 100.0,
+            )
+        };
+        let (mean, min, max, within) = stats(&dijkstra);
+        let (_, _, _, all_within) = stats(&all);
+        let (_, vis_min, vis_max, _) = stats(&vis_gaps);
+        let over = vis_gaps.iter().filter(|&&g| g > 1.0).count();
         println!(
-            "{name:<22} {mean:>9.3} {min:>9.3} {max:>9.3} {within:>8.1}% {worst_query:>10.1}% {ms:>9.3}"
+            "{name:<16} | {mean:>7.3} {min:>7.3} {max:>7.3} {within:>6.1}% {worst_query:>6.0}% | {all_within:>6.1}% | {vis_max:>7.3} {over:>6} | {evaluations:>6} {ms:>7.3}"
         );
+        if vis_min < -1e-6 {
+            println!("  !! {name}: shorter than the visibility-graph optimum by {vis_min:.6} %");
+        }
     }
     Ok(())
 }

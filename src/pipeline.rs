@@ -1,5 +1,6 @@
 //! The stages that exist so far, run in order with their timings: map → contours → DP/mDP →
-//! configuration space ([`prepare`]), then the Maklink model and the routes ([`plan_routes`]).
+//! configuration space ([`prepare`]), then the Maklink model and the routes ([`plan_routes`]),
+//! then the waypoint optimisation ([`optimize`]).
 //! Pure: no I/O besides what the caller already loaded.
 
 use std::time::Instant;
@@ -10,7 +11,7 @@ use crate::approx::{
 use crate::geometry::Point;
 use crate::maklink::{Maklink, MaklinkError, decompose};
 use crate::map::{OccupancyMap, TracedObstacle, trace_contours};
-use crate::route::{Corridor, RouteError, k_best_routes};
+use crate::route::{Corridor, RouteError, homotopy_routes};
 
 /// Wall-clock time per stage, ms.
 #[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
@@ -23,6 +24,9 @@ pub struct Timing {
     pub maklink: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub route: Option<f64>,
+    /// Stage 5: the optimiser on every corridor.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub optimize: Option<f64>,
     /// The exact corridor optima and the visibility-graph reference (not part of the method).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub reference: Option<f64>,
@@ -65,7 +69,7 @@ pub struct Planned {
 }
 
 /// Builds the Maklink model of `prepared` (adding its time to the timing) and, with a query,
-/// the `k` best routes (at least the shortest).
+/// the shortest routes of the `k` shortest homotopy classes (at least the Dijkstra route).
 pub fn plan_routes(
     prepared: &mut Prepared,
     query: Option<(Point, Point)>,
@@ -75,7 +79,7 @@ pub fn plan_routes(
     let maklink = decompose(&prepared.cspace).map_err(PrepareError::from)?;
     let t1 = Instant::now();
     let routes = match query {
-        Some((s, g)) => k_best_routes(&maklink, s, g, k.max(1))?,
+        Some((s, g)) => homotopy_routes(&maklink, s, g, k.max(1))?,
         None => Vec::new(),
     };
     let t2 = Instant::now();
@@ -103,6 +107,29 @@ pub fn plan_routes(
         optima,
         reference,
     })
+}
+
+/// Stage 5: `optimizer` on each of `planned`'s corridors, adding its time to the timing. (For
+/// the recording, run [`crate::optimize::optimize_corridors`] again with its history: the same
+/// seed gives the same result, and the history's cost stays out of the timing.)
+pub fn optimize(
+    prepared: &mut Prepared,
+    planned: &Planned,
+    optimizer: &crate::optimize::Optimizer,
+    seed: u64,
+) -> crate::optimize::Optimized {
+    let t = Instant::now();
+    let out = crate::optimize::optimize_corridors(
+        &planned.maklink,
+        &planned.routes,
+        optimizer,
+        seed,
+        false,
+    );
+    let ms = t.elapsed().as_secs_f64() * 1e3;
+    prepared.timing.optimize = Some(ms);
+    prepared.timing.total += ms;
+    out
 }
 
 /// Why stages 3–4 failed.
@@ -143,6 +170,7 @@ pub fn prepare(
             inflate: ms(t2, t3),
             maklink: None,
             route: None,
+            optimize: None,
             reference: None,
             total: ms(t0, t3),
         },
@@ -181,7 +209,7 @@ pub enum ReplanError {
 }
 
 /// Inserts `added` obstacles (world polygons) into `planned`'s decomposition by local update,
-/// times a full rebuild for comparison, and plans the `k` best routes again.
+/// times a full rebuild for comparison, and plans the `k` corridors again.
 pub fn replan(
     prepared: &Prepared,
     planned: &Planned,
@@ -236,7 +264,7 @@ pub fn replan(
 
     let t = Instant::now();
     let routes = match planned.query {
-        Some((s, g)) => k_best_routes(&maklink, s, g, k.max(1)).map_err(PlanError::from)?,
+        Some((s, g)) => homotopy_routes(&maklink, s, g, k.max(1)).map_err(PlanError::from)?,
         None => Vec::new(),
     };
     let route = ms(t);

@@ -35,6 +35,12 @@ pub mod entity {
     pub const ROUTE_OPTIMUM: &str = "world/route/corridor_optimum";
     /// The global reference: the shortest path in the same free space.
     pub const REFERENCE: &str = "world/reference";
+    pub const OPTIMIZE_POPULATION: &str = "world/optimize/population";
+    pub const OPTIMIZE_BEST: &str = "world/optimize/best";
+    pub const OPTIMIZED: &str = "world/optimized";
+    pub const PLOT_BEST_LENGTH: &str = "plots/optimize/best_length";
+    /// The exact corridor optimum of the winning corridor, as a flat line under the curve.
+    pub const PLOT_CORRIDOR_OPTIMUM: &str = "plots/optimize/corridor_optimum";
     pub const ADDED_OBSTACLES: &str = "world/added_obstacles";
     pub const START: &str = "world/start";
     pub const GOAL: &str = "world/goal";
@@ -46,6 +52,8 @@ pub mod timeline {
     /// 0 map, 1 contours, 2 polygons, 3 maklink, 4 route, 5 optimize, 6 trajectory; a replan
     /// run adds 7 (the Maklink model after the added obstacles) and 8 (the new route).
     pub const STAGE: &str = "stage";
+    /// Optimiser iteration (stage 5): populations and the convergence curve.
+    pub const ITERATION: &str = "iteration";
     /// Index of the ε value in an `approx` sweep.
     pub const EPSILON_STEP: &str = "epsilon_step";
 }
@@ -133,6 +141,9 @@ const ROUTE: [u8; 3] = [20, 60, 220];
 const ALTERNATIVE: [u8; 3] = [120, 200, 120];
 const CORRIDOR_OPTIMUM: [u8; 3] = [150, 40, 160];
 const REFERENCE: [u8; 3] = [230, 120, 0];
+const POPULATION: [u8; 4] = [110, 110, 110, 70];
+const BEST: [u8; 3] = [220, 30, 60];
+const OPTIMIZED: [u8; 3] = [200, 0, 40];
 
 fn color([r, g, b]: [u8; 3]) -> rerun::Color {
     rerun::Color::from_rgb(r, g, b)
@@ -480,9 +491,89 @@ pub fn log_replanned(rec: &RecordingStream, r: &Replanned) -> rerun::RecordingSt
 }
 
 /// The blueprint stored in every recording: the map view beside the log.
+fn path_strip(points: &[Point]) -> Vec<[f32; 2]> {
+    points.iter().map(|&p| xy32(p)).collect()
+}
+
+/// Stage 5: on the `iteration` timeline, the winning corridor's population (each agent's path
+/// as a faint line strip), its best path and the best length (the convergence curve of the
+/// paper's Figs. 12(c)/13(d)) against the exact corridor optimum; then the final
+/// `world/optimized` path. `o` must carry its history ([`crate::optimize::optimize_corridors`]
+/// with `history`); `ms` is the timed run's duration.
+pub fn log_optimized(
+    rec: &RecordingStream,
+    o: &crate::optimize::Optimized,
+    ms: f64,
+) -> rerun::RecordingStreamResult<()> {
+    let Some(best) = o.best_run() else {
+        return Ok(());
+    };
+    rec.set_time_sequence(timeline::STAGE, 5);
+    for (i, value) in best.best_per_iteration.iter().enumerate() {
+        rec.set_time_sequence(timeline::ITERATION, i as i64);
+        if let Some(agents) = best.population.get(i) {
+            let strips: Vec<Vec<[f32; 2]>> = agents.iter().map(|a| path_strip(a)).collect();
+            rec.log(
+                entity::OPTIMIZE_POPULATION,
+                &rerun::LineStrips2D::new(strips)
+                    .with_colors([rerun::Color::from_unmultiplied_rgba(
+                        POPULATION[0],
+                        POPULATION[1],
+                        POPULATION[2],
+                        POPULATION[3],
+                    )])
+                    .with_radii([rerun::Radius::new_ui_points(0.75)]),
+            )?;
+        }
+        if let Some(path) = best.best_path.get(i) {
+            rec.log(
+                entity::OPTIMIZE_BEST,
+                &strips(vec![path_strip(path)], BEST, 1.5),
+            )?;
+        }
+        rec.log(entity::PLOT_BEST_LENGTH, &rerun::Scalars::single(*value))?;
+        rec.log(
+            entity::PLOT_CORRIDOR_OPTIMUM,
+            &rerun::Scalars::single(best.corridor_optimum),
+        )?;
+    }
+    rec.reset_time();
+    rec.set_time_sequence(timeline::STAGE, 5);
+    rec.log(
+        entity::OPTIMIZED,
+        &strips(vec![path_strip(&best.points)], OPTIMIZED, 2.0),
+    )?;
+    let per_corridor: Vec<String> = o
+        .runs
+        .iter()
+        .map(|r| {
+            format!(
+                "{}: {:.3} m (exact {:.3} m)",
+                r.corridor, r.length, r.corridor_optimum
+            )
+        })
+        .collect();
+    log_text(
+        rec,
+        &format!(
+            "stage 5 optimize ({}, seed {}): {:.3} m on corridor {}, {:+.3} % vs its exact optimum {:.3} m; {} evaluations ({:.2} ms); corridors {}",
+            o.optimizer.name(),
+            o.seed,
+            best.length,
+            best.corridor,
+            (best.length / best.corridor_optimum - 1.0) * 100.0,
+            best.corridor_optimum,
+            o.runs.iter().map(|r| r.evaluations).sum::<usize>(),
+            ms,
+            per_corridor.join(", ")
+        ),
+    )
+}
+
 pub fn send_blueprint(rec: &RecordingStream) -> rerun::RecordingStreamResult<()> {
     use rerun::blueprint::{
-        Blueprint, BlueprintActivation, Horizontal, Spatial2DView, TextLogView,
+        Blueprint, BlueprintActivation, Horizontal, Spatial2DView, TextLogView, TimeSeriesView,
+        Vertical,
     };
     Blueprint::new(
         Horizontal::new([
@@ -490,7 +581,14 @@ pub fn send_blueprint(rec: &RecordingStream) -> rerun::RecordingStreamResult<()>
                 .with_origin("/")
                 .with_contents(["/world/**"])
                 .into(),
-            TextLogView::new("log").with_origin("/log").into(),
+            Vertical::new([
+                TimeSeriesView::new("convergence (m)")
+                    .with_origin("/plots/optimize")
+                    .into(),
+                TextLogView::new("log").with_origin("/log").into(),
+            ])
+            .with_row_shares([1.0, 1.0])
+            .into(),
         ])
         .with_column_shares([3.0, 1.0]),
     )

@@ -15,6 +15,8 @@ use crate::pipeline::{Planned, Prepared, Timing};
 pub struct PlanReport {
     pub version: &'static str,
     pub scenario: String,
+    /// The seed of every random choice (stage 5).
+    pub seed: u64,
     pub map: MapReport,
     pub robot_radius: f64,
     pub epsilon: f64,
@@ -39,6 +41,9 @@ pub struct PlanReport {
     /// The next best corridors (Yen), shortest first.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub alternatives: Vec<RouteReport>,
+    /// Stage 5: the waypoints moved along their lines, on the best of the corridors.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub optimized: Option<OptimizedReport>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub reference: Option<ReferenceReport>,
     /// After obstacles were added (`gullpath replan`).
@@ -114,6 +119,38 @@ impl RouteReport {
             corridor_optimum_m: optimum.map(|o| o.length),
         }
     }
+}
+
+/// Stage 5 (design.md §5 `optimized`, extended).
+#[derive(Debug, Serialize)]
+pub struct OptimizedReport {
+    /// `isoa`, `soa` or `exact`.
+    pub optimizer: &'static str,
+    /// S, W_1 … W_d, T of the shortest result.
+    pub points: Vec<[f64; 2]>,
+    pub length_m: f64,
+    /// The exact optimum of the same corridor.
+    pub corridor_optimum_m: f64,
+    /// (length / corridor optimum − 1) × 100.
+    pub gap_to_corridor_optimum_percent: f64,
+    /// The best length after each iteration, on the winning corridor (empty for `exact`).
+    pub best_per_iteration: Vec<f64>,
+    /// Which corridor won (0 = the Dijkstra route; `alternatives[k − 1]` otherwise).
+    pub corridor: usize,
+    /// γ_i per line of that corridor (0 at the line's first end point).
+    pub gammas: Vec<f64>,
+    pub evaluations: usize,
+    /// Every corridor's result, in corridor order.
+    pub corridors: Vec<CorridorRunReport>,
+}
+
+/// The optimiser's result on one corridor.
+#[derive(Debug, Serialize)]
+pub struct CorridorRunReport {
+    pub corridor: usize,
+    pub length_m: f64,
+    pub corridor_optimum_m: f64,
+    pub evaluations: usize,
 }
 
 /// The global reference (design.md §5 `reference`).
@@ -260,6 +297,7 @@ impl PlanReport {
         PlanReport {
             version: env!("CARGO_PKG_VERSION"),
             scenario: scenario.to_string(),
+            seed: 0,
             map: MapReport {
                 width_m: map.width_m(),
                 height_m: map.height_m(),
@@ -330,6 +368,7 @@ impl PlanReport {
                         .collect()
                 })
                 .unwrap_or_default(),
+            optimized: None,
             reference: planned
                 .and_then(|p| p.reference.as_ref())
                 .map(|r| ReferenceReport {
@@ -339,6 +378,35 @@ impl PlanReport {
             replan: None,
             timing_ms: prepared.timing,
         }
+    }
+
+    /// Adds stage 5's result.
+    pub fn add_optimized(&mut self, o: &crate::optimize::Optimized) {
+        let Some(best) = o.best_run() else {
+            return;
+        };
+        self.stages.push("optimize");
+        self.optimized = Some(OptimizedReport {
+            optimizer: o.optimizer.name(),
+            points: ring(&best.points),
+            length_m: best.length,
+            corridor_optimum_m: best.corridor_optimum,
+            gap_to_corridor_optimum_percent: (best.length / best.corridor_optimum - 1.0) * 100.0,
+            best_per_iteration: best.best_per_iteration.clone(),
+            corridor: best.corridor,
+            gammas: best.gammas.clone(),
+            evaluations: o.runs.iter().map(|r| r.evaluations).sum(),
+            corridors: o
+                .runs
+                .iter()
+                .map(|r| CorridorRunReport {
+                    corridor: r.corridor,
+                    length_m: r.length,
+                    corridor_optimum_m: r.corridor_optimum,
+                    evaluations: r.evaluations,
+                })
+                .collect(),
+        });
     }
 
     /// Adds the state after `gullpath replan`'s added obstacles.

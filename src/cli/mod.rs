@@ -2,6 +2,7 @@
 //! Errors are one line on stderr; exit 2 for bad input, 1 for a planning failure.
 
 mod approx;
+mod optimizer_args;
 mod plan;
 
 use std::path::PathBuf;
@@ -25,7 +26,7 @@ pub struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
-    /// Run the pipeline on a scenario or map (the stages that exist: up to the Dijkstra route).
+    /// Run the pipeline on a scenario or map (the stages that exist: up to the optimized path).
     Plan(plan::PlanArgs),
     /// The ε sweep of the paper's Tables 1–2: mDP vertices and redundant-area ratio per ε.
     Approx(approx::ApproxArgs),

@@ -4,11 +4,13 @@ use std::path::{Path, PathBuf};
 
 use clap::Args;
 
+use super::optimizer_args::OptimizerArgs;
 use super::{Failure, MapArgs, Resolved, bad, parse_point};
 use crate::geometry::Point;
 use crate::map::{OccupancyMap, Scenario};
+use crate::optimize::{Optimized, Optimizer, optimize_corridors};
 use crate::pipeline::{
-    PlanError, Planned, Prepared, ReplanError, Replanned, plan_routes, prepare, replan,
+    PlanError, Planned, Prepared, ReplanError, Replanned, optimize, plan_routes, prepare, replan,
 };
 use crate::record::{self, Recording};
 use crate::report::{PlanReport, write_atomic};
@@ -38,6 +40,8 @@ pub(super) struct PlanArgs {
     /// How many best corridors (Yen's k shortest routes) to compute, the Dijkstra route first.
     #[arg(long, default_value_t = DEFAULT_CORRIDORS)]
     corridors: usize,
+    #[command(flatten)]
+    optimizer: OptimizerArgs,
 }
 
 /// `gullpath replan`: plan, then add obstacles (the scenario's `[[added_obstacle]]` and
@@ -54,8 +58,13 @@ pub(super) struct ReplanArgs {
 /// Most corridors one run may ask for (Yen's algorithm is polynomial in k, but not cheap).
 pub const MAX_CORRIDORS: usize = 100;
 
-/// Corridors computed by default: the Dijkstra route and two alternatives.
-pub const DEFAULT_CORRIDORS: usize = 3;
+/// Corridors optimised by default: the Dijkstra route and three alternatives. Measured with
+/// `examples/corridor_count.rs`: on the generated maps' 15 queries the best of the first
+/// 1 / 2 / 4 corridors is within 19.1 / 1.4 / 0.0 % of the visibility-graph optimum.
+pub const DEFAULT_CORRIDORS: usize = 4;
+
+/// The seed of the default run.
+pub const DEFAULT_SEED: u64 = 1;
 
 /// The default run: the built-in scenario, recorded to `recordings/default.rrd`.
 pub(super) fn run_default() -> Result<(), Failure> {
@@ -65,6 +74,10 @@ pub(super) fn run_default() -> Result<(), Failure> {
         &resolved,
         query,
         DEFAULT_CORRIDORS,
+        (
+            Optimizer::Isoa(crate::optimize::seagull::SeagullParams::isoa()),
+            DEFAULT_SEED,
+        ),
         Some(Path::new(DEFAULT_RECORDING)),
         None,
         None,
@@ -126,10 +139,12 @@ fn run_with(args: &PlanArgs, added: Option<Vec<Vec<Point>>>) -> Result<(), Failu
             args.corridors
         )));
     }
+    let optimizer = args.optimizer.resolve()?;
     execute(
         &resolved,
         query,
         args.corridors,
+        (optimizer, args.optimizer.seed),
         args.rrd.as_deref(),
         args.json.as_deref(),
         added,
@@ -159,6 +174,7 @@ fn execute(
     resolved: &Resolved,
     query: Option<(Point, Point)>,
     corridors: usize,
+    (optimizer, seed): (Optimizer, u64),
     rrd: Option<&Path>,
     json: Option<&Path>,
     added: Option<Vec<Vec<Point>>>,
@@ -179,6 +195,8 @@ fn execute(
         )),
         other => bad(other.to_string()),
     })?;
+    let optimized =
+        (!planned.routes.is_empty()).then(|| optimize(&mut prepared, &planned, &optimizer, seed));
 
     let replanned = match &added {
         Some(added) => Some(
@@ -199,6 +217,10 @@ fn execute(
         query,
         Some(&planned),
     );
+    report.seed = seed;
+    if let Some(o) = &optimized {
+        report.add_optimized(o);
+    }
     if let Some(r) = &replanned {
         report.add_replan(r);
     }
@@ -208,10 +230,28 @@ fn execute(
             .map_err(|e| bad(format!("cannot write {}: {e}", path.display())))?;
     }
     if let Some(path) = rrd {
-        record_plan(path, &map, &prepared, &planned, replanned.as_ref())?;
+        // The same run again, keeping its history (same seed, same result; untimed).
+        let history = optimized.as_ref().map(|o| {
+            optimize_corridors(&planned.maklink, &planned.routes, &o.optimizer, seed, true)
+        });
+        record_plan(
+            path,
+            &map,
+            &prepared,
+            &planned,
+            history.as_ref(),
+            replanned.as_ref(),
+        )?;
     }
     if json.is_none_or(|p| p.as_os_str() != "-") {
-        print_summary(&resolved.scenario.name, &map, &prepared, &planned, rrd);
+        print_summary(
+            &resolved.scenario.name,
+            &map,
+            &prepared,
+            &planned,
+            optimized.as_ref(),
+            rrd,
+        );
         if let Some(r) = &replanned {
             print_replan(r, query.is_some());
         }
@@ -237,6 +277,7 @@ fn record_plan(
     map: &OccupancyMap,
     prepared: &Prepared,
     planned: &Planned,
+    optimized: Option<&Optimized>,
     replanned: Option<&Replanned>,
 ) -> Result<(), Failure> {
     let rec = Recording::create(path)?;
@@ -247,6 +288,9 @@ fn record_plan(
             record::log_query(rec, s, g)?;
         }
         record::log_planned(rec, prepared, planned)?;
+        if let Some(o) = optimized {
+            record::log_optimized(rec, o, prepared.timing.optimize.unwrap_or(0.0))?;
+        }
         if let Some(r) = replanned {
             record::log_replanned(rec, r)?;
         }
@@ -262,6 +306,7 @@ fn print_summary(
     map: &OccupancyMap,
     p: &Prepared,
     planned: &Planned,
+    optimized: Option<&Optimized>,
     rrd: Option<&Path>,
 ) {
     let query = planned.query;
@@ -357,8 +402,45 @@ fn print_summary(
             );
         }
     }
+    if let Some(best) = optimized.and_then(|o| o.best_run().map(|b| (o, b))) {
+        let (o, b) = best;
+        println!(
+            "{:<12} {:>10.2} {:>12}",
+            "optimize",
+            t.optimize.unwrap_or(0.0),
+            format!("{:.2} m", b.length)
+        );
+        println!(
+            "{:<12} {:>10} {:>12}",
+            "",
+            "",
+            format!("{} corridor {}", o.optimizer.name(), b.corridor)
+        );
+        println!(
+            "{:<12} {:>10} {:>12}",
+            "",
+            "",
+            format!(
+                "+{:.3} % vs exact",
+                (b.length / b.corridor_optimum - 1.0) * 100.0
+            )
+        );
+    }
+    if let Some(r) = &planned.reference {
+        let gap = optimized
+            .and_then(|o| o.best_run())
+            .map_or(String::new(), |b| {
+                format!(" (optimized +{:.3} %)", (b.length / r.length - 1.0) * 100.0)
+            });
+        println!(
+            "{:<12} {:>10.2} {:>12}{gap}",
+            "reference",
+            t.reference.unwrap_or(0.0),
+            format!("{:.2} m", r.length)
+        );
+    }
     println!("{:<12} {:>10.2}", "total", t.total);
-    println!("stages after the route (iSOA, smoothing, certification) are not built yet");
+    println!("stages after the optimizer (smoothing, certification) are not built yet");
     if let Some(path) = rrd {
         println!(
             "recording: {} (open with `rerun {}`)",

@@ -16,8 +16,8 @@ pub use predicates::{
     segment_intersection, segments_cross,
 };
 pub use ring::{
-    Containment, clip_ring_to_rect, convex_hull, farthest_pair, point_in_ring, region_within,
-    remove_collinear, ring_is_simple, ring_perimeter, signed_area,
+    Containment, clip_ring_to_rect, convex_hull, farthest_pair, interior_point, point_in_ring,
+    region_within, remove_collinear, ring_is_simple, ring_perimeter, signed_area,
 };
 pub use segment_grid::SegmentGrid;
 

@@ -131,7 +131,6 @@ fn run_one(
     let o = minimize(
         f.dim(),
         |g| f.length(g),
-        None,
         params,
         &mut rng,
         |it| {

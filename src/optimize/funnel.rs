@@ -280,7 +280,9 @@ mod tests {
         let mut funnels = 0;
         let mut grids = 0;
         for (s, t) in queries {
-            for c in k_best_routes(&m, s, t, 6).unwrap() {
+            let mut corridors = k_best_routes(&m, s, t, 6).unwrap();
+            corridors.extend(crate::route::homotopy_routes(&m, s, t, 6).unwrap());
+            for c in corridors {
                 let opt = corridor_optimum(&m, &c);
                 funnels += usize::from(opt.funnel);
                 // Brute force: exact coordinate descent from many starts.

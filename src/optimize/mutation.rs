@@ -7,8 +7,10 @@
 //!   with probability 1/d, at least one — Gaussian mutation at the usual rate 1/d
 //!   (Mühlenbein 1992; Bäck 1996).
 //! - **Block mutants** (share `block_share`): a run of consecutive coordinates, of log-uniform
-//!   length in 1..=d, is shifted by one common Cauchy(0, σ) step — Cauchy mutation for its
-//!   heavy tail (Yao, Liu & Lin 1999). Why a block: neighbouring Maklink lines often run nearly
+//!   length in 1..=d, is shifted by one common Cauchy(0, s) step — Cauchy mutation for its
+//!   heavy tail (Yao, Liu & Lin 1999) — whose scale s = σ^U (U ∈ U[0, 1]) is log-uniform between
+//!   σ and 1 (`multiscale`), so that a whole group can still jump to the far end of its lines
+//!   after σ has shrunk for the fine work. Why a block: neighbouring Maklink lines often run nearly
 //!   parallel a few centimetres apart (the fan of lines from one polygon vertex, or lines
 //!   dropped to the same wall), and the path shortens only when such a group moves together,
 //!   a direction single-coordinate and isotropic moves almost never hit. It assumes that
@@ -29,6 +31,8 @@ pub struct Mutation {
     pub trials: usize,
     /// The share of block mutants, in [0, 1].
     pub block_share: f64,
+    /// Block steps on every scale from σ to 1 (log-uniform) instead of σ alone.
+    pub multiscale: bool,
 }
 
 /// What one round of mutation did.
@@ -68,7 +72,12 @@ impl Mutation {
             if rng.random::<f64>() < self.block_share {
                 let len = ((d as f64 + 1.0).powf(rng.random::<f64>()) as usize).clamp(1, d);
                 let lo = anchor.saturating_sub(rng.random_range(0..len));
-                let step = *sigma * standard_cauchy(rng);
+                let scale = if self.multiscale {
+                    sigma.powf(rng.random::<f64>())
+                } else {
+                    *sigma
+                };
+                let step = scale * standard_cauchy(rng);
                 for g in &mut scratch[lo..(lo + len).min(d)] {
                     *g = bound(*g + step);
                 }
@@ -122,6 +131,7 @@ mod tests {
             sigma: 0.1,
             trials: 10,
             block_share: 0.5,
+            multiscale: true,
         };
         let mut rng = ChaCha8Rng::seed_from_u64(3);
         let mut f = |x: &[f64]| x.iter().map(|v| (v - 0.7).powi(2)).sum::<f64>();
@@ -170,6 +180,7 @@ mod tests {
                 sigma: 0.05,
                 trials: 20,
                 block_share,
+                multiscale: true,
             };
             let mut rng = ChaCha8Rng::seed_from_u64(5);
             let mut best = vec![0.1; 8];

@@ -104,12 +104,13 @@ impl SeagullParams {
 
     /// The paper's iSOA with every ingredient on, with the defaults chosen by measurement
     /// (`examples/optimizer_ablation.rs` on the generated maps' 15 queries, 50 seeds each:
-    /// 8 agents × 100 iterations and 30 mutants per iteration put 99.7 % of the runs, and at
-    /// least 98 % of each query's, within 0.5 % of the exact corridor optimum).
+    /// 5 agents × 100 iterations with 30 mutants per iteration put all 750 runs within 0.5 %
+    /// of the exact optimum of the Dijkstra corridor; 3 agents or 20 mutants fall below 100 %,
+    /// 8 agents cost a third more time for no gain).
 
     pub fn isoa() -> Self {
         Self {
-            population: 8,
+            population: 5,
             control: ControlFactor::Nonlinear,
             memory: true,
             inertia: Some((0.9, 0.4)),
@@ -117,6 +118,7 @@ impl SeagullParams {
                 sigma: 0.1,
                 trials: 30,
                 block_share: 0.8,
+                multiscale: true,
             }),
             anchor: Anchor::PersonalBest,
             ..Self::soa()
@@ -152,8 +154,8 @@ pub fn control_factor(kind: ControlFactor, fc: f64, t: usize, total: usize) -> f
 
 /// The spiral factor x'·y'·z' for angle `k`.
 pub fn spiral(u: f64, v: f64, k: f64) -> f64 {
-    let r = u * (k * v).exp();
-    (r * k.cos()) * (r * k.sin()) * (r * k)
+    // (r cos k)(r sin k)(r k) = r³·k·sin(2k)/2 with r³ = u³·e^{3kv}: one exp and one sin.
+    u * u * u * (3.0 * k * v).exp() * k * (2.0 * k).sin() * 0.5
 }
 
 /// One coordinate's update P' = w·|A·x + B·(leader − from)|·x'y'z' + offset, B = 2·A²·rd:
@@ -194,7 +196,6 @@ fn bring_back(x: f64, how: BoundHandling) -> f64 {
 pub fn minimize(
     dim: usize,
     mut objective: impl FnMut(&[f64]) -> f64,
-    initial: Option<&[f64]>,
     params: &SeagullParams,
     rng: &mut ChaCha8Rng,
     mut observer: impl FnMut(&Iteration),
@@ -213,11 +214,6 @@ pub fn minimize(
     let mut pop: Vec<Vec<f64>> = (0..n)
         .map(|_| (0..dim).map(|_| rng.random::<f64>()).collect())
         .collect();
-    if let (Some(x0), Some(first)) = (initial, pop.first_mut()) {
-        first.clear();
-        first.extend(x0.iter().map(|&g| g.clamp(0.0, 1.0)));
-        first.resize(dim, 0.5);
-    }
     let mut values: Vec<f64> = pop.iter().map(|x| objective(x)).collect();
     let mut evaluations = n;
     let mut own = pop.clone();
@@ -343,7 +339,7 @@ mod tests {
         let sphere = |x: &[f64]| x.iter().map(|v| (v - 0.3) * (v - 0.3)).sum::<f64>();
         let run = |seed: u64| {
             let mut rng = ChaCha8Rng::seed_from_u64(seed);
-            minimize(5, sphere, None, &SeagullParams::isoa(), &mut rng, |_| {})
+            minimize(5, sphere, &SeagullParams::isoa(), &mut rng, |_| {})
         };
         let (a, b) = (run(7), run(7));
         assert_eq!(a, b);
@@ -355,7 +351,7 @@ mod tests {
         let mut iterations = 0;
         let mut rng = ChaCha8Rng::seed_from_u64(1);
         let mut last = f64::MAX;
-        minimize(3, sphere, None, &SeagullParams::soa(), &mut rng, |it| {
+        minimize(3, sphere, &SeagullParams::soa(), &mut rng, |it| {
             iterations += 1;
             assert!(it.best_value <= last, "the best value never gets worse");
             last = it.best_value;

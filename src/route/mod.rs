@@ -1,11 +1,16 @@
 //! Stage 4: the initial route (paper §4.1): Dijkstra's shortest path from S to T over the
 //! midpoints of the free Maklink lines, as a [`Corridor`] — the lines crossed in order, and the
-//! waypoints on them — plus the k best corridors (Yen's algorithm) for the optimizer.
+//! waypoints on them — plus alternative corridors for the optimizer: the shortest route of
+//! each of the k shortest homotopy classes ([`homotopy`], used by the pipeline), or Yen's k
+//! shortest routes (which mostly differ from the Dijkstra route by a line or two).
 //!
 //! Costs are Euclidean lengths counted in whole nanometres, so path costs are exact integers
 //! (the graph algorithms need a totally ordered cost) while lengths stay far below 1 nm off.
 
 use std::collections::HashSet;
+
+pub mod homotopy;
+pub use homotopy::homotopy_routes;
 
 use crate::geometry::Point;
 use crate::maklink::Maklink;

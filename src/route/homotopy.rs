@@ -1,0 +1,208 @@
+//! Corridors in distinct homotopy classes: the shortest midpoint route of each of the k
+//! shortest classes, so that the optimiser's K corridors go around obstacles in K different
+//! ways instead of being K near-copies of the Dijkstra route (Yen's k shortest routes on the
+//! midpoint graph mostly differ by a line or two).
+//!
+//! The class of a route is its *crossing signature*: a vertical ray runs upwards from one point
+//! inside each obstacle, and the signature counts, per ray, the route's crossings from left to
+//! right minus those from right to left. Two routes between the same points with the same
+//! signature are homologous in the plane minus those points — the h-signature of Bhattacharya,
+//! Likhachev & Kumar (2012, "Topological constraints in search-based robot path planning"),
+//! which tells shortest paths around point-like obstacles apart. The search is Dijkstra's on
+//! the midpoint graph augmented with the signature: a state is (node, signature), and the
+//! first k states that reach the goal are the k shortest classes.
+
+use std::cmp::Reverse;
+use std::collections::{BinaryHeap, HashMap};
+
+use super::{Corridor, Node, QueryGraph, RouteError, proper_corridor};
+use crate::geometry::{Point, interior_point};
+use crate::maklink::Maklink;
+
+/// A crossing signature: (ray, net crossings) for the rays crossed a non-zero net number of
+/// times, sorted by ray.
+type Signature = Vec<(u32, i32)>;
+
+/// Most search states expanded before giving up on finding more classes.
+const MAX_STATES: usize = 200_000;
+
+/// Representative points of the obstacles around which routes can wind: one inside each hole
+/// of the free space and inside each added obstacle, sorted by x.
+fn representatives(maklink: &Maklink) -> Vec<Point> {
+    let mut reps: Vec<Point> = maklink
+        .free
+        .iter()
+        .flat_map(|f| f.holes.iter())
+        .chain(maklink.added.iter().map(|p| &p.exterior))
+        .filter_map(|ring| interior_point(ring))
+        .collect();
+    reps.sort_by(|a, b| a.x.total_cmp(&b.x));
+    reps
+}
+
+/// Adds segment p → q's crossings of the rays above `reps` (sorted by x) to `sig`. The
+/// half-open rule (x in (min, max]) counts a crossing at a shared vertex once.
+fn add_crossings(reps: &[Point], p: Point, q: Point, sig: &mut Signature) {
+    let (lo, hi, dir) = if p.x < q.x {
+        (p.x, q.x, 1)
+    } else {
+        (q.x, p.x, -1)
+    };
+    if lo == hi {
+        return;
+    }
+    let first = reps.partition_point(|r| r.x <= lo);
+    for (k, r) in reps.iter().enumerate().skip(first) {
+        if r.x > hi {
+            break;
+        }
+        let y = p.y + (q.y - p.y) * (r.x - p.x) / (q.x - p.x);
+        if y >= r.y {
+            match sig.binary_search_by_key(&(k as u32), |e| e.0) {
+                Ok(i) => {
+                    sig[i].1 += dir;
+                    if sig[i].1 == 0 {
+                        sig.remove(i);
+                    }
+                }
+                Err(i) => sig.insert(i, (k as u32, dir)),
+            }
+        }
+    }
+}
+
+/// The crossing signature of a polyline.
+pub fn signature(maklink: &Maklink, points: &[Point]) -> Vec<(u32, i32)> {
+    let reps = representatives(maklink);
+    let mut sig = Signature::new();
+    for w in points.windows(2) {
+        add_crossings(&reps, w[0], w[1], &mut sig);
+    }
+    sig
+}
+
+/// Up to `k` corridors from `start` to `goal`, each the shortest midpoint route of its
+/// homotopy class, shortest first (the first is the Dijkstra route's class). Fewer when the
+/// free space has fewer classes within the search limit.
+pub fn homotopy_routes(
+    maklink: &Maklink,
+    start: Point,
+    goal: Point,
+    k: usize,
+) -> Result<Vec<Corridor>, RouteError> {
+    let g = QueryGraph::new(maklink, start, goal)?;
+    let reps = representatives(maklink);
+    let mut states: Vec<(Node, Signature, Option<usize>)> = vec![(Node::Start, vec![], None)];
+    let mut dist: Vec<u64> = vec![0];
+    let mut index: HashMap<(Node, Signature), usize> = HashMap::new();
+    index.insert((Node::Start, vec![]), 0);
+    let mut heap = BinaryHeap::from([Reverse((0u64, 0usize))]);
+    let mut out: Vec<Corridor> = Vec::with_capacity(k);
+    let mut expanded = 0;
+    while let Some(Reverse((d, s))) = heap.pop() {
+        if d > dist[s] {
+            continue;
+        }
+        let node = states[s].0;
+        if node == Node::Goal {
+            let mut nodes = vec![node];
+            let mut at = states[s].2;
+            while let Some(p) = at {
+                nodes.push(states[p].0);
+                at = states[p].2;
+            }
+            nodes.reverse();
+            let c = g.corridor(&nodes);
+            let c = proper_corridor(maklink, &c).unwrap_or(c);
+            if !out.iter().any(|o| o.lines == c.lines) {
+                out.push(c);
+            }
+            if out.len() >= k {
+                break;
+            }
+            continue;
+        }
+        expanded += 1;
+        if expanded > MAX_STATES {
+            break;
+        }
+        let from = g.position(node);
+        for (next, cost) in g.successors(&node) {
+            let mut sig = states[s].1.clone();
+            add_crossings(&reps, from, g.position(next), &mut sig);
+            let nd = d + cost;
+            match index.get(&(next, sig.clone())) {
+                Some(&t) if dist[t] <= nd => {}
+                Some(&t) => {
+                    dist[t] = nd;
+                    states[t].2 = Some(s);
+                    heap.push(Reverse((nd, t)));
+                }
+                None => {
+                    let t = states.len();
+                    index.insert((next, sig.clone()), t);
+                    states.push((next, sig, Some(s)));
+                    dist.push(nd);
+                    heap.push(Reverse((nd, t)));
+                }
+            }
+        }
+    }
+    out.sort_by(|a, b| a.length.total_cmp(&b.length));
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::approx::{InflateParams, inflate};
+    use crate::geometry::{Polygon, Rect};
+    use crate::maklink::decompose;
+
+    /// Two boxes side by side in a room: from left to right, a route passes each box above or
+    /// below (4 classes), and the classes are told apart by their signatures.
+    fn room() -> Maklink {
+        let ws = Rect::new(Point::ZERO, Point::new(10.0, 6.0));
+        let boxes = [
+            Rect::new(Point::new(2., 2.), Point::new(4., 4.)),
+            Rect::new(Point::new(6., 2.), Point::new(8., 4.)),
+        ]
+        .map(|r| Polygon::new(r.ring(), vec![]));
+        decompose(&inflate(&boxes, ws, &InflateParams::new(0.0)).unwrap()).unwrap()
+    }
+
+    #[test]
+    fn two_boxes_give_four_classes_with_distinct_signatures() {
+        let m = room();
+        let (s, t) = (Point::new(1.0, 3.0), Point::new(9.0, 3.0));
+        let routes = homotopy_routes(&m, s, t, 10).unwrap();
+        let sigs: Vec<_> = routes.iter().map(|c| signature(&m, &c.waypoints)).collect();
+        for (i, a) in sigs.iter().enumerate() {
+            for b in &sigs[i + 1..] {
+                assert_ne!(a, b, "two corridors of one class");
+            }
+        }
+        // Without winding around a box, there are exactly four ways; with it, more, all longer.
+        assert!(routes.len() >= 4, "{} classes", routes.len());
+        let simple = |sig: &Vec<(u32, i32)>| sig.iter().all(|&(_, n)| n == 1);
+        assert!(sigs[..4].iter().all(simple), "{sigs:?}");
+        assert!(routes.windows(2).all(|w| w[0].length <= w[1].length + 1e-9));
+        // The first is the Dijkstra route.
+        let dijkstra = super::super::shortest_route(&m, s, t).unwrap().unwrap();
+        assert!((routes[0].length - dijkstra.length).abs() < 1e-9);
+    }
+
+    #[test]
+    fn signatures_count_net_crossings() {
+        let m = room();
+        let reps = representatives(&m);
+        assert_eq!(reps.len(), 2);
+        // Over both boxes left to right: +1 on both rays; back again: cancelled.
+        let over = [Point::new(1.0, 5.0), Point::new(9.0, 5.0)];
+        assert_eq!(signature(&m, &over), vec![(0, 1), (1, 1)]);
+        let there_and_back = [over[0], over[1], over[0]];
+        assert!(signature(&m, &there_and_back).is_empty());
+        // Below both boxes: no crossings (the rays point up).
+        assert!(signature(&m, &[Point::new(1.0, 1.0), Point::new(9.0, 1.0)]).is_empty());
+    }
+}
