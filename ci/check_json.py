@@ -94,13 +94,63 @@ def check_plan(doc: object) -> list[str]:
         if not isinstance(route.get("lines"), list):
             errs.append("route.lines is not a list")
 
+    errs += check_optimized(doc)
+
     timing = doc.get("timing_ms")
     if not isinstance(timing, dict):
         errs.append("timing_ms is not an object")
     else:
-        for key in ("load", "contours", "approx", "maklink", "route", "total"):
+        for key in ("load", "contours", "approx", "maklink", "route", "optimize", "total"):
             if not (is_num(timing.get(key)) and timing[key] >= 0):
                 errs.append(f"timing_ms.{key} is {timing.get(key)!r}, want a number >= 0")
+    return errs
+
+
+def polyline_length(pts: list) -> float:
+    return sum(math.dist(a, b) for a, b in zip(pts, pts[1:]))
+
+
+def check_optimized(doc: dict) -> list[str]:
+    """Stage 5: a path from start to goal whose length matches its points, never below the
+    exact optimum of its corridor nor below the visibility-graph optimum (that would mean a
+    collision), with a non-increasing convergence curve ending at the result."""
+    errs: list[str] = []
+    o = doc.get("optimized")
+    if not isinstance(o, dict):
+        return ["optimized is not an object"]
+    pts = o.get("points")
+    if not isinstance(pts, list) or len(pts) < 2:
+        return ["optimized.points is not a list of >= 2 points"]
+    if pts[0] != doc.get("start") or pts[-1] != doc.get("goal"):
+        errs.append("optimized.points does not run from start to goal")
+    length = o.get("length_m")
+    optimum = o.get("corridor_optimum_m")
+    if not (is_num(length) and is_num(optimum)):
+        return errs + ["optimized.length_m / corridor_optimum_m are not numbers"]
+    if abs(polyline_length(pts) - length) > 1e-6:
+        errs.append(f"optimized.length_m {length} is not the length of its points {polyline_length(pts)}")
+    if length < optimum - 1e-9:
+        errs.append(f"optimized.length_m {length} is below its corridor optimum {optimum}")
+    vis = (doc.get("reference") or {}).get("visibility_optimum_m")
+    if not is_num(vis):
+        errs.append("reference.visibility_optimum_m is missing")
+    elif length < vis * (1 - 1e-9):
+        errs.append(f"optimized.length_m {length} is below the visibility-graph optimum {vis}")
+    if o.get("optimizer") not in ("isoa", "soa", "exact"):
+        errs.append(f"optimized.optimizer is {o.get('optimizer')!r}")
+    curve = o.get("best_per_iteration")
+    if not isinstance(curve, list) or not all(is_num(v) for v in curve):
+        errs.append("optimized.best_per_iteration is not a list of numbers")
+    elif curve:
+        if any(b > a + 1e-12 for a, b in zip(curve, curve[1:])):
+            errs.append("optimized.best_per_iteration increases")
+        if abs(curve[-1] - length) > 1e-6:
+            errs.append(f"optimized.best_per_iteration ends at {curve[-1]}, not at length_m {length}")
+    corridors = o.get("corridors")
+    if not isinstance(corridors, list) or not corridors:
+        errs.append("optimized.corridors is not a non-empty list")
+    elif any(c.get("length_m", 0) < length - 1e-9 for c in corridors if isinstance(c, dict)):
+        errs.append("optimized is not the shortest of its corridors")
     return errs
 
 

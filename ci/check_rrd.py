@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Check gullpath .rrd recordings with the real rerun-sdk (0.36.3) Python reader.
 
-Usage: check_rrd.py [--expect plan|route|replan|approx|auto] FILE...
+Usage: check_rrd.py [--expect plan|route|optimize|replan|approx|auto] FILE...
 
 For each file: read every recording store in it with
 `rerun.experimental.RrdReader(path).stream(store=...).collect()`, list
@@ -45,6 +45,15 @@ REQUIRED = {
         "/world/start",
         "/world/goal",
     ],
+    "optimize": [
+        "/world/route",
+        "/world/reference",
+        "/world/optimize/population",
+        "/world/optimize/best",
+        "/world/optimized",
+        "/plots/optimize/best_length",
+        "/plots/optimize/corridor_optimum",
+    ],
     "replan": [
         "/world/maklink/lines",
         "/world/route",
@@ -58,6 +67,8 @@ REQUIRED = {
     ],
 }
 REQUIRED_TIMELINE = "stage"
+# Extra timelines a kind needs (stage 5 logs its populations per optimiser iteration).
+EXTRA_TIMELINES = {"optimize": ["iteration"]}
 
 
 def normalise(path: str) -> str:
@@ -104,8 +115,9 @@ def check_file(path: Path, kind: str) -> tuple[bool, str]:
     problems = []
     if missing:
         problems.append("missing entities " + ", ".join(missing))
-    if REQUIRED_TIMELINE not in timelines:
-        problems.append(f"no '{REQUIRED_TIMELINE}' timeline (timelines: {sorted(timelines)})")
+    for timeline in [REQUIRED_TIMELINE, *EXTRA_TIMELINES.get(kind, [])]:
+        if timeline not in timelines:
+            problems.append(f"no '{timeline}' timeline (timelines: {sorted(timelines)})")
 
     detail = (
         f"{n_chunks} chunks, {len(data_entities)} entities, "
@@ -118,7 +130,7 @@ def check_file(path: Path, kind: str) -> tuple[bool, str]:
 
 def main(argv: list[str]) -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--expect", choices=["plan", "route", "replan", "approx", "auto"], default="auto")
+    parser.add_argument("--expect", choices=["plan", "route", "optimize", "replan", "approx", "auto"], default="auto")
     parser.add_argument("files", nargs="+", type=Path)
     args = parser.parse_args(argv)
 

@@ -39,12 +39,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 ms[g].push(t.elapsed().as_secs_f64() * 1e3);
                 let mut best = f64::INFINITY;
                 let mut gaps = Vec::new();
-                for kk in 0..K {
+                for (kk, w) in worst[g].iter_mut().enumerate() {
                     if let Some(c) = routes.get(kk) {
                         best = best.min(corridor_optimum(m, c).length);
                     }
                     let gap = (best / vis - 1.0) * 100.0;
-                    worst[g][kk] = worst[g][kk].max(gap);
+                    *w = w.max(gap);
                     gaps.push(format!("{gap:5.2}"));
                 }
                 println!(

@@ -134,6 +134,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "evals",
         "ms/qry"
     );
+    println!(
+        "(then: improvements of the best per Dijkstra-corridor run, by seagull moves / by mutants)"
+    );
     for (name, params) in &variants {
         let optimizer = if name.starts_with("SOA") {
             Optimizer::Soa(*params)
@@ -143,6 +146,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let (mut dijkstra, mut all, mut vis_gaps) = (Vec::new(), Vec::new(), Vec::new());
         let mut worst_query: f64 = 100.0;
         let mut evaluations = 0;
+        let (mut swarm, mut mutants) = (0, 0);
         let t = Instant::now();
         for p in &queries {
             let mut within = 0;
@@ -157,6 +161,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 dijkstra.push(g0);
                 all.extend(o.runs.iter().map(gap));
                 evaluations = o.runs[0].evaluations;
+                swarm += o.runs[0].swarm_improvements;
+                mutants += o.runs[0].mutation_improvements;
                 if let Some(b) = o.best_run() {
                     vis_gaps.push((b.length / vis - 1.0) * 100.0);
                 }
@@ -184,7 +190,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let (_, vis_min, vis_max, _) = stats(&vis_gaps);
         let over = vis_gaps.iter().filter(|&&g| g > 1.0).count();
         println!(
-            "{name:<16} | {mean:>7.3} {min:>7.3} {max:>7.3} {within:>6.1}% {worst_query:>6.0}% | {all_within:>6.1}% | {vis_max:>7.3} {over:>6} | {evaluations:>6} {ms:>7.3}"
+            "{name:<16} | {mean:>7.3} {min:>7.3} {max:>7.3} {within:>6.1}% {worst_query:>6.0}% | {all_within:>6.1}% | {vis_max:>7.3} {over:>6} | {evaluations:>6} {ms:>7.3} | {:.1} / {:.1}",
+            swarm as f64 / dijkstra.len() as f64,
+            mutants as f64 / dijkstra.len() as f64
         );
         if vis_min < -1e-6 {
             println!("  !! {name}: shorter than the visibility-graph optimum by {vis_min:.6} %");

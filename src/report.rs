@@ -151,6 +151,9 @@ pub struct CorridorRunReport {
     pub length_m: f64,
     pub corridor_optimum_m: f64,
     pub evaluations: usize,
+    /// How often seagull moves and mutants improved the best.
+    pub swarm_improvements: usize,
+    pub mutation_improvements: usize,
 }
 
 /// The global reference (design.md §5 `reference`).
@@ -404,6 +407,8 @@ impl PlanReport {
                     length_m: r.length,
                     corridor_optimum_m: r.corridor_optimum,
                     evaluations: r.evaluations,
+                    swarm_improvements: r.swarm_improvements,
+                    mutation_improvements: r.mutation_improvements,
                 })
                 .collect(),
         });

@@ -143,6 +143,90 @@ fn bad_parameters_are_one_line_errors() {
         &r,
         "obstacles to add",
     );
+    let s1 = "maps/generated/map_s1.toml";
+    for (flag, value) in [
+        ("--optimizer", "simplex"),
+        ("--population", "0"),
+        ("--iterations", "0"),
+        ("--iterations", "1e9"),
+        ("--fc", "nan"),
+        ("--spiral-v", "inf"),
+        ("--inertia", "0.9"),
+        ("--inertia", "0.9:x"),
+        ("--inertia", "5:0.4"),
+        ("--mutation-sigma", "0"),
+        ("--mutation-sigma", "2"),
+        ("--mutation-trials", "99999"),
+        ("--block-share", "1.5"),
+    ] {
+        assert_bad(&["plan", s1, flag, value], &r, flag);
+    }
+    assert_bad(&["plan", s1, "--population=-3"], &r, "--population");
+    assert_bad(&["plan", s1, "--seed=-1"], &r, "--seed");
+    assert_bad(
+        &[
+            "plan",
+            s1,
+            "--population",
+            "100000",
+            "--iterations",
+            "1000000",
+        ],
+        &r,
+        "evaluations",
+    );
+}
+
+#[test]
+fn every_optimizer_writes_the_optimized_path() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut lengths = Vec::new();
+    for optimizer in ["isoa", "soa", "exact"] {
+        let json = dir.path().join(format!("{optimizer}.json"));
+        let (code, out, err) = gullpath(
+            &[
+                "plan",
+                "maps/generated/map_s2.toml",
+                "--query",
+                "4",
+                "--optimizer",
+                optimizer,
+                "--seed",
+                "3",
+                "--json",
+                json.to_str().unwrap(),
+            ],
+            &root(),
+        );
+        assert_eq!(code, 0, "{err}");
+        assert!(out.contains("optimize"), "{out}");
+        let v: serde_json::Value = serde_json::from_slice(&std::fs::read(&json).unwrap()).unwrap();
+        let o = &v["optimized"];
+        assert_eq!(o["optimizer"], optimizer);
+        assert_eq!(v["seed"], 3);
+        let pts = o["points"].as_array().unwrap();
+        assert_eq!(pts.first(), Some(&v["start"]));
+        assert_eq!(pts.last(), Some(&v["goal"]));
+        let length = o["length_m"].as_f64().unwrap();
+        let optimum = o["corridor_optimum_m"].as_f64().unwrap();
+        let vis = v["reference"]["visibility_optimum_m"].as_f64().unwrap();
+        assert!(length >= optimum - 1e-9 && length >= vis * (1.0 - 1e-9));
+        assert_eq!(o["corridors"].as_array().unwrap().len(), 4);
+        let curve = o["best_per_iteration"].as_array().unwrap();
+        if optimizer == "exact" {
+            assert!(curve.is_empty());
+            assert_eq!(length, optimum);
+        } else {
+            assert_eq!(curve.len(), 100);
+            let last = curve.last().unwrap().as_f64().unwrap();
+            assert!((last - length).abs() < 1e-9);
+        }
+        assert!(v["timing_ms"]["optimize"].as_f64().unwrap() >= 0.0);
+        lengths.push(length);
+    }
+    // iSOA within 1 % of the exact answer, SOA well behind it.
+    assert!(lengths[0] <= lengths[2] * 1.01, "{lengths:?}");
+    assert!(lengths[1] > lengths[0], "{lengths:?}");
 }
 
 #[test]

@@ -233,6 +233,29 @@ pub fn remove_collinear(ring: &[Point], tol: f64) -> Vec<Point> {
     }
 }
 
+/// A point strictly inside a simple ring's region (for a representative point of an obstacle):
+/// the middle of the widest inside interval of a horizontal scan line between two vertex
+/// heights. `None` for a ring without area.
+pub fn interior_point(ring: &[Point]) -> Option<Point> {
+    let mut ys: Vec<f64> = ring.iter().map(|p| p.y).collect();
+    ys.sort_by(f64::total_cmp);
+    ys.dedup();
+    if ys.len() < 2 {
+        return None;
+    }
+    let mid = ys.len() / 2;
+    let y = (ys[mid - 1] + ys[mid]) / 2.0;
+    let mut xs: Vec<f64> = ring_edges(ring)
+        .filter(|(a, b)| (a.y > y) != (b.y > y))
+        .map(|(a, b)| a.x + (y - a.y) * (b.x - a.x) / (b.y - a.y))
+        .collect();
+    xs.sort_by(f64::total_cmp);
+    xs.chunks_exact(2)
+        .max_by(|a, b| (a[1] - a[0]).total_cmp(&(b[1] - b[0])))
+        .filter(|w| w[1] > w[0])
+        .map(|w| Point::new((w[0] + w[1]) / 2.0, y))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -356,27 +379,27 @@ mod tests {
         ];
         assert_eq!(remove_collinear(&ring, 1e-9).len(), 4);
     }
-}
 
-/// A point strictly inside a simple ring's region (for a representative point of an obstacle):
-/// the middle of the widest inside interval of a horizontal scan line between two vertex
-/// heights. `None` for a ring without area.
-pub fn interior_point(ring: &[Point]) -> Option<Point> {
-    let mut ys: Vec<f64> = ring.iter().map(|p| p.y).collect();
-    ys.sort_by(f64::total_cmp);
-    ys.dedup();
-    if ys.len() < 2 {
-        return None;
+    #[test]
+    fn interior_points_lie_inside() {
+        let u = vec![
+            Point::new(0.0, 0.0),
+            Point::new(3.0, 0.0),
+            Point::new(3.0, 3.0),
+            Point::new(2.0, 3.0),
+            Point::new(2.0, 1.0),
+            Point::new(1.0, 1.0),
+            Point::new(1.0, 3.0),
+            Point::new(0.0, 3.0),
+        ];
+        let p = interior_point(&u).unwrap();
+        assert_eq!(point_in_ring(p, &u, 1e-9), Containment::Inside, "{p:?}");
+        let mut cw = u.clone();
+        cw.reverse();
+        assert_eq!(
+            point_in_ring(interior_point(&cw).unwrap(), &u, 1e-9),
+            Containment::Inside
+        );
+        assert!(interior_point(&[Point::ZERO, Point::new(1.0, 0.0)]).is_none());
     }
-    let mid = ys.len() / 2;
-    let y = (ys[mid - 1] + ys[mid]) / 2.0;
-    let mut xs: Vec<f64> = ring_edges(ring)
-        .filter(|(a, b)| (a.y > y) != (b.y > y))
-        .map(|(a, b)| a.x + (y - a.y) * (b.x - a.x) / (b.y - a.y))
-        .collect();
-    xs.sort_by(f64::total_cmp);
-    xs.chunks_exact(2)
-        .max_by(|a, b| (a[1] - a[0]).total_cmp(&(b[1] - b[0])))
-        .filter(|w| w[1] > w[0])
-        .map(|w| Point::new((w[0] + w[1]) / 2.0, y))
 }

@@ -47,6 +47,9 @@ pub struct CorridorRun {
     pub corridor_optimum: f64,
     /// Objective evaluations used (0 for the exact optimiser).
     pub evaluations: usize,
+    /// Improvements of the best by seagull moves and by mutants (see [`super::seagull::Optimum`]).
+    pub swarm_improvements: usize,
+    pub mutation_improvements: usize,
     /// The best length after each iteration (empty for the exact optimiser).
     pub best_per_iteration: Vec<f64>,
     /// Each iteration's population as paths (only when history was asked for).
@@ -116,6 +119,8 @@ fn run_one(
                 gammas: exact.gammas,
                 points: exact.points,
                 evaluations: 0,
+                swarm_improvements: 0,
+                mutation_improvements: 0,
                 best_per_iteration: vec![],
                 population: vec![],
                 best_path: vec![],
@@ -149,6 +154,8 @@ fn run_one(
         points,
         corridor_optimum: exact.length,
         evaluations: o.evaluations,
+        swarm_improvements: o.swarm_improvements,
+        mutation_improvements: o.mutation_improvements,
         best_per_iteration,
         population,
         best_path,

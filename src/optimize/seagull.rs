@@ -107,7 +107,6 @@ impl SeagullParams {
     /// 5 agents × 100 iterations with 30 mutants per iteration put all 750 runs within 0.5 %
     /// of the exact optimum of the Dijkstra corridor; 3 agents or 20 mutants fall below 100 %,
     /// 8 agents cost a third more time for no gain).
-
     pub fn isoa() -> Self {
         Self {
             population: 5,
@@ -141,6 +140,10 @@ pub struct Optimum {
     pub best: Vec<f64>,
     pub value: f64,
     pub evaluations: usize,
+    /// How often a seagull move (Eq. 5 or 7) improved the global best, after initialisation.
+    pub swarm_improvements: usize,
+    /// How often a mutant improved it.
+    pub mutation_improvements: usize,
 }
 
 /// The control factor A at iteration `t` of `total` (Eqs. 4 and 6).
@@ -224,6 +227,7 @@ pub fn minimize(
     let (mut best, mut best_value) = (pop[first].clone(), values[first]);
     let mut sigma = params.mutation.map_or(0.0, |m| m.sigma);
     let mut scratch = Vec::with_capacity(dim);
+    let (mut swarm_improvements, mut mutation_improvements) = (0, 0);
     for t in 0..total {
         let a = control_factor(params.control, params.fc, t, total);
         let w = params.inertia.map_or(1.0, |(w0, w1)| {
@@ -263,6 +267,7 @@ pub fn minimize(
             if values[j] < best_value {
                 best.clone_from(&pop[j]);
                 best_value = values[j];
+                swarm_improvements += 1;
             }
         }
         if let Some(m) = params.mutation {
@@ -276,6 +281,7 @@ pub fn minimize(
                 rng,
             );
             evaluations += round.evaluations;
+            mutation_improvements += round.successes;
         }
         observer(&Iteration {
             index: t,
@@ -288,6 +294,8 @@ pub fn minimize(
         best,
         value: best_value,
         evaluations,
+        swarm_improvements,
+        mutation_improvements,
     }
 }
 
