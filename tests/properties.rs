@@ -1,6 +1,7 @@
 //! Property tests for the geometric invariants of stages 1–2 on random obstacle maps:
 //! contours are simple rings without repeated points, mDP polygons are simple and enclose every
-//! contour point (and the contour region), and inflated polygons keep the robot radius.
+//! contour point (and the contour region), and inflated polygons keep the robot radius; Maklink
+//! lines and cells are valid, also after a local update; optimized paths stay free.
 
 use std::path::Path;
 
@@ -246,6 +247,63 @@ proptest! {
             // of the inflation in real use), so the added obstacle is checked to 1e-6 m.
             for (c, d) in extra.edges() {
                 prop_assert!(!segments_cross(l.a, l.b, c, d, 1e-6), "line crosses the added obstacle");
+            }
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(cases()))]
+
+    /// Stage 5 on random fields: the homotopy-distinct corridors have distinct crossing
+    /// signatures; iSOA never beats the exact corridor optimum (which is exact: no descent from
+    /// random starts beats it); every optimized path stays in the free space (no segment
+    /// crosses a free-space boundary edge, every segment midpoint is free).
+    #[test]
+    fn optimized_paths_stay_free_and_never_beat_the_exact_optimum(
+        polys in polygon_set(),
+        r in 0.0..0.4f64,
+        (sx, sy, tx, ty) in (0.5..23.5f64, 0.5..15.5f64, 0.5..23.5f64, 0.5..15.5f64),
+        seed in 0u64..1000,
+    ) {
+        use gullpath::geometry::{Containment, Rect, segments_cross};
+        use gullpath::optimize::seagull::SeagullParams;
+        use gullpath::optimize::funnel::coordinate_descent;
+        use gullpath::optimize::{Optimizer, optimize_corridors};
+        use gullpath::route::{homotopy::signature, homotopy_routes};
+        let ws = Rect::new(Point::ZERO, Point::new(24.0, 16.0));
+        let cs = inflate(&polys, ws, &InflateParams::new(r)).unwrap();
+        let Ok(m) = gullpath::maklink::decompose(&cs) else { return Ok(()) };
+        let (s, t) = (Point::new(sx, sy), Point::new(tx, ty));
+        let Ok(routes) = homotopy_routes(&m, s, t, 4) else { return Ok(()) };
+        let sigs: Vec<_> = routes.iter().map(|c| signature(&m, &c.waypoints)).collect();
+        for (i, a) in sigs.iter().enumerate() {
+            for b in &sigs[i + 1..] {
+                prop_assert_ne!(a, b, "two corridors in one class");
+            }
+        }
+        let edges: Vec<(Point, Point)> = cs
+            .free
+            .iter()
+            .flat_map(|p| p.edges().collect::<Vec<_>>())
+            .collect();
+        let exact = optimize_corridors(&m, &routes, &Optimizer::Exact, seed, false);
+        let isoa = optimize_corridors(&m, &routes, &Optimizer::Isoa(SeagullParams::isoa()), seed, false);
+        for ((e, i), c) in exact.runs.iter().zip(&isoa.runs).zip(&routes) {
+            prop_assert!(i.length >= e.length - 1e-9, "iSOA {} below the exact {}", i.length, e.length);
+            for start in [0.0, 0.5, 1.0] {
+                let cd = coordinate_descent(&m, c, vec![start; c.lines.len()]);
+                prop_assert!(cd.length >= e.length - 1e-7, "descent {} beats the exact {}", cd.length, e.length);
+            }
+            for path in [&e.points, &i.points] {
+                for w in path.windows(2) {
+                    for &(a, b) in &edges {
+                        prop_assert!(!segments_cross(w[0], w[1], a, b, 1e-9), "segment crosses an obstacle edge");
+                    }
+                    let mid = (w[0] + w[1]) / 2.0;
+                    let free = cs.free.iter().any(|p| p.containment(mid, 1e-7) != Containment::Outside);
+                    prop_assert!(free, "segment midpoint {mid:?} is not free");
+                }
             }
         }
     }

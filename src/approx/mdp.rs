@@ -102,7 +102,11 @@ pub fn mdp_hole(contour: &[Point], epsilon: f64) -> Option<MdpRing> {
     if dp.len() < 3 {
         return None;
     }
-    shifted_ring(contour, &dp).ok()
+    // A hole ring that is not simple or leaves the traced hole anywhere would give the robot
+    // free space inside the obstacle: fill the hole instead (free space only shrinks).
+    shifted_ring(contour, &dp)
+        .ok()
+        .filter(|m| ring_is_simple(&m.ring, EPS) && keeps_contour(&m.ring, contour, false))
 }
 
 /// Steps 2–3 with the repairs, for a ring of either orientation; `Err` carries the last shifted
