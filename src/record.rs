@@ -141,7 +141,7 @@ const ROUTE: [u8; 3] = [20, 60, 220];
 const ALTERNATIVE: [u8; 3] = [120, 200, 120];
 const CORRIDOR_OPTIMUM: [u8; 3] = [150, 40, 160];
 const REFERENCE: [u8; 3] = [230, 120, 0];
-const POPULATION: [u8; 4] = [110, 110, 110, 70];
+const POPULATION: [u8; 3] = [150, 150, 150];
 const BEST: [u8; 3] = [220, 30, 60];
 const OPTIMIZED: [u8; 3] = [200, 0, 40];
 
@@ -512,17 +512,10 @@ pub fn log_optimized(
     for (i, value) in best.best_per_iteration.iter().enumerate() {
         rec.set_time_sequence(timeline::ITERATION, i as i64);
         if let Some(agents) = best.population.get(i) {
-            let strips: Vec<Vec<[f32; 2]>> = agents.iter().map(|a| path_strip(a)).collect();
+            let agents: Vec<Vec<[f32; 2]>> = agents.iter().map(|a| path_strip(a)).collect();
             rec.log(
                 entity::OPTIMIZE_POPULATION,
-                &rerun::LineStrips2D::new(strips)
-                    .with_colors([rerun::Color::from_unmultiplied_rgba(
-                        POPULATION[0],
-                        POPULATION[1],
-                        POPULATION[2],
-                        POPULATION[3],
-                    )])
-                    .with_radii([rerun::Radius::new_ui_points(0.75)]),
+                &strips(agents, POPULATION, 0.5),
             )?;
         }
         if let Some(path) = best.best_path.get(i) {
@@ -537,8 +530,7 @@ pub fn log_optimized(
             &rerun::Scalars::single(best.corridor_optimum),
         )?;
     }
-    rec.reset_time();
-    rec.set_time_sequence(timeline::STAGE, 5);
+    // The final path at the last iteration (and at stage 5 on the `stage` timeline).
     rec.log(
         entity::OPTIMIZED,
         &strips(vec![path_strip(&best.points)], OPTIMIZED, 2.0),
@@ -567,7 +559,22 @@ pub fn log_optimized(
             ms,
             per_corridor.join(", ")
         ),
-    )
+    )?;
+    log_text(
+        rec,
+        "stage 5: switch the time panel to the `iteration` timeline to watch the population (grey) and the best path (red) converge",
+    )?;
+    rec.reset_time();
+    Ok(())
+}
+
+/// Starts a `plan` recording: the blueprint, and iteration 0 on the `iteration` timeline for
+/// everything before stage 5, so that the map, polygons, Maklink model and route stay in view
+/// while the `iteration` timeline steps through the optimiser.
+pub fn start_plan(rec: &RecordingStream) -> rerun::RecordingStreamResult<()> {
+    send_blueprint(rec)?;
+    rec.set_time_sequence(timeline::ITERATION, 0);
+    Ok(())
 }
 
 pub fn send_blueprint(rec: &RecordingStream) -> rerun::RecordingStreamResult<()> {
@@ -592,5 +599,6 @@ pub fn send_blueprint(rec: &RecordingStream) -> rerun::RecordingStreamResult<()>
         ])
         .with_column_shares([3.0, 1.0]),
     )
+    .with_time_panel(rerun::blueprint::TimePanel::new().with_timeline(timeline::STAGE))
     .send(rec, BlueprintActivation::default())
 }

@@ -282,7 +282,7 @@ fn record_plan(
 ) -> Result<(), Failure> {
     let rec = Recording::create(path)?;
     let write = |rec: &rerun::RecordingStream| -> rerun::RecordingStreamResult<()> {
-        record::send_blueprint(rec)?;
+        record::start_plan(rec)?;
         record::log_prepared(rec, map, prepared)?;
         if let Some((s, g)) = planned.query {
             record::log_query(rec, s, g)?;
