@@ -53,6 +53,8 @@ REQUIRED = {
         "/world/optimized",
         "/plots/optimize/best_length",
         "/plots/optimize/corridor_optimum",
+        "/plots/optimize/compare",
+        "/world/optimize/compare",
     ],
     "replan": [
         "/world/maklink/lines",

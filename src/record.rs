@@ -38,6 +38,10 @@ pub mod entity {
     pub const OPTIMIZE_POPULATION: &str = "world/optimize/population";
     pub const OPTIMIZE_BEST: &str = "world/optimize/best";
     pub const OPTIMIZED: &str = "world/optimized";
+    /// Another optimiser's final path on the same corridor, for comparison.
+    pub const OPTIMIZE_COMPARE: &str = "world/optimize/compare";
+    /// Another optimiser's convergence curve on the same corridor.
+    pub const PLOT_COMPARE: &str = "plots/optimize/compare";
     pub const PLOT_BEST_LENGTH: &str = "plots/optimize/best_length";
     /// The exact corridor optimum of the winning corridor, as a flat line under the curve.
     pub const PLOT_CORRIDOR_OPTIMUM: &str = "plots/optimize/corridor_optimum";
@@ -144,6 +148,7 @@ const REFERENCE: [u8; 3] = [230, 120, 0];
 const POPULATION: [u8; 3] = [150, 150, 150];
 const BEST: [u8; 3] = [220, 30, 60];
 const OPTIMIZED: [u8; 3] = [200, 0, 40];
+const COMPARE: [u8; 3] = [120, 60, 0];
 
 fn color([r, g, b]: [u8; 3]) -> rerun::Color {
     rerun::Color::from_rgb(r, g, b)
@@ -574,6 +579,41 @@ pub fn log_optimized(
 pub fn start_plan(rec: &RecordingStream) -> rerun::RecordingStreamResult<()> {
     send_blueprint(rec)?;
     rec.set_time_sequence(timeline::ITERATION, 0);
+    Ok(())
+}
+
+/// Another optimiser's run on the same corridor, for comparison: its convergence curve as
+/// `plots/optimize/compare/{name}` on the `iteration` timeline and its final path as
+/// `world/optimize/compare/{name}`.
+pub fn log_comparison(
+    rec: &RecordingStream,
+    name: &str,
+    o: &crate::optimize::Optimized,
+) -> rerun::RecordingStreamResult<()> {
+    let Some(run) = o.best_run() else {
+        return Ok(());
+    };
+    let curve = format!("{}/{name}", entity::PLOT_COMPARE);
+    rec.set_time_sequence(timeline::STAGE, 5);
+    for (i, value) in run.best_per_iteration.iter().enumerate() {
+        rec.set_time_sequence(timeline::ITERATION, i as i64);
+        rec.log(curve.as_str(), &rerun::Scalars::single(*value))?;
+    }
+    rec.log(
+        format!("{}/{name}", entity::OPTIMIZE_COMPARE),
+        &strips(vec![path_strip(&run.points)], COMPARE, 1.0),
+    )?;
+    log_text(
+        rec,
+        &format!(
+            "stage 5 comparison: {name} with its default parameters on corridor {}: {:.3} m ({:+.3} % vs the exact optimum), {} evaluations",
+            run.corridor,
+            run.length,
+            (run.length / run.corridor_optimum - 1.0) * 100.0,
+            run.evaluations
+        ),
+    )?;
+    rec.reset_time();
     Ok(())
 }
 

@@ -8,6 +8,7 @@ use super::optimizer_args::OptimizerArgs;
 use super::{Failure, MapArgs, Resolved, bad, parse_point};
 use crate::geometry::Point;
 use crate::map::{OccupancyMap, Scenario};
+use crate::optimize::seagull::SeagullParams;
 use crate::optimize::{Optimized, Optimizer, optimize_corridors};
 use crate::pipeline::{
     PlanError, Planned, Prepared, ReplanError, Replanned, optimize, plan_routes, prepare, replan,
@@ -234,12 +235,31 @@ fn execute(
         let history = optimized.as_ref().map(|o| {
             optimize_corridors(&planned.maklink, &planned.routes, &o.optimizer, seed, true)
         });
+        // For comparison in the same recording: the other seagull optimiser, with its default
+        // parameters and the same seed, on the winning corridor.
+        let comparison = optimized.as_ref().and_then(|o| {
+            let other = match o.optimizer {
+                Optimizer::Isoa(_) => Optimizer::Soa(SeagullParams::soa()),
+                Optimizer::Soa(_) => Optimizer::Isoa(SeagullParams::isoa()),
+                Optimizer::Exact => return None,
+            };
+            let k = o.best_run()?.corridor;
+            let run = optimize_corridors(
+                &planned.maklink,
+                &planned.routes[k..=k],
+                &other,
+                seed,
+                false,
+            );
+            Some((other.name(), run))
+        });
         record_plan(
             path,
             &map,
             &prepared,
             &planned,
             history.as_ref(),
+            comparison.as_ref(),
             replanned.as_ref(),
         )?;
     }
@@ -278,6 +298,7 @@ fn record_plan(
     prepared: &Prepared,
     planned: &Planned,
     optimized: Option<&Optimized>,
+    comparison: Option<&(&str, Optimized)>,
     replanned: Option<&Replanned>,
 ) -> Result<(), Failure> {
     let rec = Recording::create(path)?;
@@ -290,6 +311,9 @@ fn record_plan(
         record::log_planned(rec, prepared, planned)?;
         if let Some(o) = optimized {
             record::log_optimized(rec, o, prepared.timing.optimize.unwrap_or(0.0))?;
+        }
+        if let Some((name, run)) = comparison {
+            record::log_comparison(rec, name, run)?;
         }
         if let Some(r) = replanned {
             record::log_replanned(rec, r)?;
