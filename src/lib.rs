@@ -6,6 +6,7 @@
 //! entities, [`report`] into the JSON of design.md §5, [`cli`] is the command line.
 
 pub mod approx;
+pub mod certify;
 pub mod baselines;
 pub mod cli;
 pub mod geometry;
@@ -16,3 +17,4 @@ pub mod pipeline;
 pub mod record;
 pub mod report;
 pub mod route;
+pub mod smooth;

@@ -27,6 +27,12 @@ pub struct Timing {
     /// Stage 5: the optimiser on every corridor.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub optimize: Option<f64>,
+    /// Stage 6: the Bezier smoother.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub smooth: Option<f64>,
+    /// The clearance certification of the trajectory against the map.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub certify: Option<f64>,
     /// The exact corridor optima and the visibility-graph reference (not part of the method).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub reference: Option<f64>,
@@ -132,6 +138,48 @@ pub fn optimize(
     out
 }
 
+/// Stage 6 and the certification.
+#[derive(Debug, Clone)]
+pub struct Smoothed {
+    pub trajectory: crate::smooth::Trajectory,
+    pub certificate: crate::certify::Certificate,
+}
+
+/// Stage 6: smooths `path` (the optimized polyline) within `prepared`'s free space, certifies
+/// the result against `map` for the robot radius, and replaces every piece the certifier
+/// rejects by its straight segment (then certifies again); adds both times to the timing.
+pub fn smooth_and_certify(
+    prepared: &mut Prepared,
+    map: &OccupancyMap,
+    path: &[Point],
+    params: &crate::smooth::SmoothParams,
+) -> Smoothed {
+    let r = prepared.cspace.robot_radius;
+    let t0 = Instant::now();
+    let free = crate::baselines::VisibilityGraph::new(
+        &prepared.cspace.free,
+        &prepared.cspace.workspace,
+    );
+    let mut trajectory = crate::smooth::smooth(path, params, |a, b| free.segment_is_free(a, b));
+    let t1 = Instant::now();
+    let mut certificate = crate::certify::certify(&trajectory, map, r);
+    if !certificate.violating_pieces.is_empty() {
+        for &k in &certificate.violating_pieces {
+            trajectory.fall_back(k, crate::smooth::FallbackReason::Certification);
+        }
+        certificate = crate::certify::certify(&trajectory, map, r);
+    }
+    let t2 = Instant::now();
+    let ms = |a: Instant, b: Instant| (b - a).as_secs_f64() * 1e3;
+    prepared.timing.smooth = Some(ms(t0, t1));
+    prepared.timing.certify = Some(ms(t1, t2));
+    prepared.timing.total += ms(t0, t2);
+    Smoothed {
+        trajectory,
+        certificate,
+    }
+}
+
 /// Why stages 3–4 failed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum PlanError {
@@ -171,6 +219,8 @@ pub fn prepare(
             maklink: None,
             route: None,
             optimize: None,
+            smooth: None,
+            certify: None,
             reference: None,
             total: ms(t0, t3),
         },

@@ -125,6 +125,12 @@ impl VisibilityGraph {
         !blocked
     }
 
+    /// Whether the segment a → b stays in the closed free space (it may touch the boundary,
+    /// never cross it or pass a corner on the obstacle side).
+    pub fn segment_is_free(&self, a: Point, b: Point) -> bool {
+        self.visible((a, None), (b, None))
+    }
+
     /// The shortest path from `start` to `goal` (both in the free space), or `None` when they
     /// are not connected.
     pub fn shortest_path(&self, start: Point, goal: Point) -> Option<ShortestPath> {

@@ -1,0 +1,126 @@
+//! Clearance certification of a trajectory against the map itself (design.md §1): the robot
+//! centre is sampled along every piece at most res/4 apart, and each sample's exact Euclidean
+//! distance to the nearest occupied pixel square or the border wall is computed. The map's
+//! own grid is the spatial index: only the pixels within the current minimum of a sample are
+//! examined, so a sample far from everything costs little and the minimum stays exact.
+//! A trajectory is certified when no sample comes closer than the robot radius.
+
+use crate::map::OccupancyMap;
+use crate::smooth::Trajectory;
+
+/// The verdict on one trajectory.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Certificate {
+    /// The smallest clearance over all samples, m.
+    pub min_clearance_m: f64,
+    /// Where it occurs.
+    pub worst_point: [f64; 2],
+    pub samples: usize,
+    /// The largest distance between consecutive samples, m (≤ res/4).
+    pub spacing_m: f64,
+    /// Samples closer than the robot radius.
+    pub violations: usize,
+    /// The pieces with at least one violation.
+    pub violating_pieces: Vec<usize>,
+    pub robot_radius: f64,
+    pub certified: bool,
+}
+
+/// Searched radius beyond R before the minimum is known (then widened until it is exact).
+const FIRST_REACH: f64 = 1.0;
+
+/// Certifies `trajectory` for a disc of radius `robot_radius` on `map`.
+pub fn certify(trajectory: &Trajectory, map: &OccupancyMap, robot_radius: f64) -> Certificate {
+    let spacing = map.resolution() / 4.0;
+    let mut min = f64::INFINITY;
+    let mut worst = trajectory.waypoints.first().copied().unwrap_or_default();
+    let (mut samples, mut violations, mut max_gap) = (0, 0, 0.0f64);
+    let mut violating_pieces = Vec::new();
+    let mut cap = robot_radius + FIRST_REACH;
+    for (k, piece) in trajectory.pieces.iter().enumerate() {
+        let pts = piece.curve.sample(spacing);
+        max_gap = pts
+            .windows(2)
+            .map(|w| w[0].distance(w[1]))
+            .fold(max_gap, f64::max);
+        let mut bad = false;
+        for p in pts {
+            samples += 1;
+            // Below the running minimum only matters; a violation needs < R.
+            let d = map.clearance(p, cap.min(min).max(robot_radius));
+            if d < robot_radius {
+                violations += 1;
+                bad = true;
+            }
+            if d < min {
+                min = d;
+                worst = p;
+            }
+        }
+        if bad {
+            violating_pieces.push(k);
+        }
+    }
+    // Nothing within the first reach: widen until the minimum is exact (or the whole map).
+    while min >= cap && cap < map.width_m() + map.height_m() {
+        cap *= 2.0;
+        min = f64::INFINITY;
+        for p in trajectory.sample(spacing) {
+            let d = map.clearance(p, cap);
+            if d < min {
+                min = d;
+                worst = p;
+            }
+        }
+    }
+    if samples == 0 {
+        min = 0.0;
+    }
+    Certificate {
+        min_clearance_m: min,
+        worst_point: [worst.x, worst.y],
+        samples,
+        spacing_m: max_gap,
+        violations,
+        violating_pieces,
+        robot_radius,
+        certified: samples > 0 && violations == 0,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::Point;
+    use crate::smooth::{SmoothParams, smooth};
+
+    /// A 10 × 10 m map at 0.1 m/px with one 2 × 2 m block in the middle.
+    fn block() -> OccupancyMap {
+        let (w, h) = (100, 100);
+        let occupied: Vec<bool> = (0..w * h)
+            .map(|i| {
+                let (r, c) = (i / w, i % w);
+                (40..60).contains(&r) && (40..60).contains(&c)
+            })
+            .collect();
+        OccupancyMap::new(std::path::Path::new("block"), w, h, 0.1, Point::ZERO, occupied).unwrap()
+    }
+
+    #[test]
+    fn clearance_is_exact_and_violations_are_found() {
+        let map = block();
+        // Along y = 3.45 under the block (which spans y ∈ [4, 6]): clearance 0.55.
+        let path = [Point::new(2.0, 3.45), Point::new(8.0, 3.45)];
+        let t = smooth(&path, &SmoothParams::new(1.0), |_, _| true);
+        let c = certify(&t, &map, 0.5);
+        assert!((c.min_clearance_m - 0.55).abs() < 1e-9, "{c:?}");
+        assert!(c.certified && c.spacing_m <= 0.025 + 1e-12);
+        let c = certify(&t, &map, 0.6);
+        assert!(!c.certified && c.violations > 0);
+        assert_eq!(c.violating_pieces, vec![0]);
+        // Far from everything, the minimum is still exact (the wall at 1 m is nearest).
+        let far = [Point::new(1.0, 1.0), Point::new(1.0, 2.0)];
+        let c = certify(&smooth(&far, &SmoothParams::new(1.0), |_, _| true), &map, 0.1);
+        assert!((c.min_clearance_m - 1.0).abs() < 1e-12, "{c:?}");
+    }
+}

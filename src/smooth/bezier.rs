@@ -1,0 +1,181 @@
+//! The cubic Bezier curve B(t) = (1−t)³T0 + 3(1−t)²t T1 + 3(1−t)t² T2 + t³T3, t ∈ [0, 1], its
+//! derivatives, its analytic curvature, and the paper's three-point curvature estimate (§5).
+
+use crate::geometry::{Point, cross};
+
+/// A cubic Bezier curve by its four control points T0 … T3.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CubicBezier {
+    pub control: [Point; 4],
+}
+
+impl CubicBezier {
+    pub fn new(t0: Point, t1: Point, t2: Point, t3: Point) -> Self {
+        Self {
+            control: [t0, t1, t2, t3],
+        }
+    }
+
+    /// B(t).
+    pub fn point(&self, t: f64) -> Point {
+        let [a, b, c, d] = self.control;
+        let s = 1.0 - t;
+        a * (s * s * s) + b * (3.0 * s * s * t) + c * (3.0 * s * t * t) + d * (t * t * t)
+    }
+
+    /// B'(t).
+    pub fn velocity(&self, t: f64) -> Point {
+        let [a, b, c, d] = self.control;
+        let s = 1.0 - t;
+        (b - a) * (3.0 * s * s) + (c - b) * (6.0 * s * t) + (d - c) * (3.0 * t * t)
+    }
+
+    /// B''(t).
+    pub fn acceleration(&self, t: f64) -> Point {
+        let [a, b, c, d] = self.control;
+        (c - b * 2.0 + a) * (6.0 * (1.0 - t)) + (d - c * 2.0 + b) * (6.0 * t)
+    }
+
+    /// The analytic curvature |x'y'' − y'x''| / |B'|³ at t (∞ where the curve stops).
+    pub fn curvature(&self, t: f64) -> f64 {
+        let v = self.velocity(t);
+        let speed = v.length();
+        if speed < 1e-12 {
+            return f64::INFINITY;
+        }
+        cross(v, self.acceleration(t)).abs() / (speed * speed * speed)
+    }
+
+    /// The largest analytic curvature over `n` + 1 evenly spaced values of t.
+    pub fn max_curvature(&self, n: usize) -> f64 {
+        (0..=n)
+            .map(|i| self.curvature(i as f64 / n as f64))
+            .fold(0.0, f64::max)
+    }
+
+    /// An upper bound of the speed |B'(t)|: 3 × the longest control-polygon edge.
+    pub fn speed_bound(&self) -> f64 {
+        let [a, b, c, d] = self.control;
+        3.0 * a.distance(b).max(b.distance(c)).max(c.distance(d))
+    }
+
+    /// Points along the curve at most `spacing` apart (evenly spaced in t, from T0 to T3).
+    pub fn sample(&self, spacing: f64) -> Vec<Point> {
+        let n = ((self.speed_bound() / spacing).ceil() as usize).max(1);
+        (0..=n).map(|i| self.point(i as f64 / n as f64)).collect()
+    }
+
+    /// The arc length, by Gauss–Legendre quadrature (5 points) on 16 sub-intervals.
+    pub fn length(&self) -> f64 {
+        const X: [f64; 5] = [
+            -0.906_179_845_938_664,
+            -0.538_469_310_105_683,
+            0.0,
+            0.538_469_310_105_683,
+            0.906_179_845_938_664,
+        ];
+        const W: [f64; 5] = [
+            0.236_926_885_056_189,
+            0.478_628_670_499_366,
+            0.568_888_888_888_889,
+            0.478_628_670_499_366,
+            0.236_926_885_056_189,
+        ];
+        let m = 16;
+        let h = 1.0 / m as f64;
+        (0..m)
+            .map(|k| {
+                let mid = (k as f64 + 0.5) * h;
+                X.iter()
+                    .zip(W)
+                    .map(|(&x, w)| w * self.velocity(mid + x * h / 2.0).length())
+                    .sum::<f64>()
+                    * h
+                    / 2.0
+            })
+            .sum()
+    }
+}
+
+/// The paper's curvature estimate (§5, Eq. 12): the inverse radius of the circle through three
+/// consecutive points a1, a2, a3 of the sampled curve. With G = a1 − a2 and Z = a3 − a2 and
+/// U = x² + y², P = 2·|x_G y_Z − x_Z y_G| / |(U_G x_Z − U_Z x_G, U_G y_Z − U_Z y_G)|
+/// (0 for collinear points).
+pub fn three_point_curvature(a1: Point, a2: Point, a3: Point) -> f64 {
+    let (g, z) = (a1 - a2, a3 - a2);
+    let (ug, uz) = (g.length_squared(), z.length_squared());
+    let denominator = Point::new(ug * z.x - uz * g.x, ug * z.y - uz * g.y).length();
+    if denominator < 1e-300 {
+        return 0.0;
+    }
+    2.0 * cross(g, z).abs() / denominator
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_curve_interpolates_its_ends_with_tangents_along_the_control_polygon() {
+        let b = CubicBezier::new(
+            Point::ZERO,
+            Point::new(1.0, 0.0),
+            Point::new(2.0, 1.0),
+            Point::new(2.0, 2.0),
+        );
+        assert_eq!(b.point(0.0), Point::ZERO);
+        assert_eq!(b.point(1.0), Point::new(2.0, 2.0));
+        assert_eq!(b.velocity(0.0), Point::new(3.0, 0.0));
+        assert_eq!(b.velocity(1.0), Point::new(0.0, 3.0));
+        // B(1/2) = (T0 + 3T1 + 3T2 + T3) / 8.
+        assert!(b.point(0.5).distance(Point::new(11.0 / 8.0, 5.0 / 8.0)) < 1e-15);
+        // κ(0) = (2/3)·|(T1 − T0) × (T2 − T1)| / |T1 − T0|³ = 2/3.
+        assert!((b.curvature(0.0) - 2.0 / 3.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_quarter_circle_has_curvature_near_one_over_its_radius() {
+        // The classic approximation: arms of 0.5523·r.
+        let (r, k) = (2.0, 0.552_284_749_831);
+        let b = CubicBezier::new(
+            Point::new(r, 0.0),
+            Point::new(r, k * r),
+            Point::new(k * r, r),
+            Point::new(0.0, r),
+        );
+        let max = b.max_curvature(200);
+        assert!((max - 1.0 / r).abs() < 0.01, "{max}");
+        assert!((b.length() - std::f64::consts::FRAC_PI_2 * r).abs() < 1e-3);
+        // The three-point estimate on close samples agrees with the analytic curvature.
+        let pts = b.sample(0.01);
+        let mid = pts.len() / 2;
+        let est = three_point_curvature(pts[mid - 1], pts[mid], pts[mid + 1]);
+        assert!((est - b.curvature(0.5)).abs() < 1e-3, "{est}");
+    }
+
+    #[test]
+    fn three_points_on_a_circle_give_its_inverse_radius() {
+        let r = 3.0;
+        let at = |a: f64| Point::new(r * a.cos(), r * a.sin());
+        let k = three_point_curvature(at(0.1), at(0.5), at(1.3));
+        assert!((k - 1.0 / r).abs() < 1e-12, "{k}");
+        assert_eq!(
+            three_point_curvature(Point::ZERO, Point::new(1.0, 1.0), Point::new(2.0, 2.0)),
+            0.0
+        );
+    }
+
+    #[test]
+    fn samples_are_dense_enough() {
+        let b = CubicBezier::new(
+            Point::ZERO,
+            Point::new(5.0, 3.0),
+            Point::new(-2.0, 4.0),
+            Point::new(3.0, 3.0),
+        );
+        let pts = b.sample(0.1);
+        assert!(pts.windows(2).all(|w| w[0].distance(w[1]) <= 0.1 + 1e-12));
+        assert_eq!(pts.first(), Some(&Point::ZERO));
+        assert_eq!(pts.last(), Some(&Point::new(3.0, 3.0)));
+    }
+}

@@ -1,0 +1,10 @@
+//! Stage 6: the curvature-bounded cubic Bezier trajectory through the optimized waypoints
+//! (paper §5, Algorithm 3).
+
+pub mod bezier;
+pub mod bounding_polyline;
+pub mod golden;
+pub mod smoother;
+
+pub use bezier::CubicBezier;
+pub use smoother::{FallbackReason, Piece, SmoothParams, Trajectory, smooth};
