@@ -95,12 +95,13 @@ def check_plan(doc: object) -> list[str]:
             errs.append("route.lines is not a list")
 
     errs += check_optimized(doc)
+    errs += check_trajectory(doc)
 
     timing = doc.get("timing_ms")
     if not isinstance(timing, dict):
         errs.append("timing_ms is not an object")
     else:
-        for key in ("load", "contours", "approx", "maklink", "route", "optimize", "total"):
+        for key in ("load", "contours", "approx", "maklink", "route", "optimize", "smooth", "certify", "total"):
             if not (is_num(timing.get(key)) and timing[key] >= 0):
                 errs.append(f"timing_ms.{key} is {timing.get(key)!r}, want a number >= 0")
     return errs
@@ -151,6 +152,40 @@ def check_optimized(doc: dict) -> list[str]:
         errs.append("optimized.corridors is not a non-empty list")
     elif any(c.get("length_m", 0) < length - 1e-9 for c in corridors if isinstance(c, dict)):
         errs.append("optimized is not the shortest of its corridors")
+    return errs
+
+
+def check_trajectory(doc: dict) -> list[str]:
+    """Stage 6: dense points from start to goal (<= 0.1 m apart), a length that matches them,
+    a certified clearance >= R, and a curvature within the limit."""
+    t = doc.get("trajectory")
+    if not isinstance(t, dict):
+        return ["trajectory is not an object"]
+    errs: list[str] = []
+    pts = t.get("points")
+    if not isinstance(pts, list) or len(pts) < 2:
+        return ["trajectory.points is not a list of >= 2 points"]
+    if pts[0] != doc.get("start") or pts[-1] != doc.get("goal"):
+        errs.append("trajectory.points does not run from start to goal")
+    gaps = [math.dist(a, b) for a, b in zip(pts, pts[1:])]
+    if max(gaps) > 0.1 + 1e-9:
+        errs.append(f"trajectory.points up to {max(gaps)} m apart (design: <= 0.1)")
+    length = t.get("length_m")
+    if not is_num(length) or abs(polyline_length(pts) - length) > 0.01 * length:
+        errs.append(f"trajectory.length_m {length} does not match its points ({polyline_length(pts)})")
+    for key in ("max_curvature", "max_curvature_limit", "min_clearance_m"):
+        if not is_num(t.get(key)):
+            errs.append(f"trajectory.{key} is {t.get(key)!r}, want a number")
+    if is_num(t.get("max_curvature")) and is_num(t.get("max_curvature_limit")):
+        if t["max_curvature"] > t["max_curvature_limit"] + 1e-9:
+            errs.append("trajectory.max_curvature exceeds its limit")
+    if t.get("certified") is not True:
+        errs.append("trajectory is not certified")
+    r = doc.get("robot_radius")
+    if is_num(t.get("min_clearance_m")) and is_num(r) and t["min_clearance_m"] < r:
+        errs.append(f"trajectory.min_clearance_m {t['min_clearance_m']} < robot_radius {r}")
+    if not isinstance(t.get("fallbacks"), list):
+        errs.append("trajectory.fallbacks is not a list")
     return errs
 
 

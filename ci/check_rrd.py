@@ -55,6 +55,10 @@ REQUIRED = {
         "/plots/optimize/corridor_optimum",
         "/plots/optimize/compare",
         "/world/optimize/compare",
+        "/world/trajectory",
+        "/world/trajectory/control_points",
+        "/world/trajectory/bounds",
+        "/plots/trajectory/curvature",
     ],
     "replan": [
         "/world/maklink/lines",
@@ -70,7 +74,7 @@ REQUIRED = {
 }
 REQUIRED_TIMELINE = "stage"
 # Extra timelines a kind needs (stage 5 logs its populations per optimiser iteration).
-EXTRA_TIMELINES = {"optimize": ["iteration"]}
+EXTRA_TIMELINES = {"optimize": ["iteration", "arc_length_mm"]}
 
 
 def normalise(path: str) -> str:

@@ -24,11 +24,22 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut scenarios: Vec<PathBuf> = args.map(PathBuf::from).collect();
     if scenarios.is_empty() {
         let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("maps/generated");
-        scenarios = (1..=3).map(|k| dir.join(format!("map_s{k}.toml"))).collect();
+        scenarios = (1..=3)
+            .map(|k| dir.join(format!("map_s{k}.toml")))
+            .collect();
     }
     println!(
         "{:<14} {:>5} {:>6} | {:>6} {:>9} {:>9} {:>9} {:>8} {:>8} {:>7}",
-        "scenario", "query", "κ_max", "pieces", "fallbacks", "max κ", "traj/ref", "clear m", "certif.", "ms"
+        "scenario",
+        "query",
+        "κ_max",
+        "pieces",
+        "fallbacks",
+        "max κ",
+        "traj/ref",
+        "clear m",
+        "certif.",
+        "ms"
     );
     let mut worst_ratio: f64 = 0.0;
     for path in &scenarios {
@@ -49,14 +60,16 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let Some(best) = o.best_run() else { continue };
             for &k in &kappas {
                 let t = Instant::now();
-                let sm = smooth_and_certify(&mut prepared, &map, &best.points, &SmoothParams::new(k));
+                let sm =
+                    smooth_and_certify(&mut prepared, &map, &best.points, &SmoothParams::new(k));
                 let ms = t.elapsed().as_secs_f64() * 1e3;
                 let ratio = sm.trajectory.length() / vis;
                 worst_ratio = worst_ratio.max(ratio);
                 if std::env::var_os("VERBOSE").is_some() {
                     for (i, p) in sm.trajectory.pieces.iter().enumerate() {
                         if let Some(reason) = p.fallback {
-                            let (a, b) = (sm.trajectory.waypoints[i], sm.trajectory.waypoints[i + 1]);
+                            let (a, b) =
+                                (sm.trajectory.waypoints[i], sm.trajectory.waypoints[i + 1]);
                             eprintln!("    piece {i}: {reason:?}, {:.3} m", a.distance(b));
                         }
                     }

@@ -103,7 +103,15 @@ mod tests {
                 (40..60).contains(&r) && (40..60).contains(&c)
             })
             .collect();
-        OccupancyMap::new(std::path::Path::new("block"), w, h, 0.1, Point::ZERO, occupied).unwrap()
+        OccupancyMap::new(
+            std::path::Path::new("block"),
+            w,
+            h,
+            0.1,
+            Point::ZERO,
+            occupied,
+        )
+        .unwrap()
     }
 
     #[test]
@@ -120,7 +128,11 @@ mod tests {
         assert_eq!(c.violating_pieces, vec![0]);
         // Far from everything, the minimum is still exact (the wall at 1 m is nearest).
         let far = [Point::new(1.0, 1.0), Point::new(1.0, 2.0)];
-        let c = certify(&smooth(&far, &SmoothParams::new(1.0), |_, _| true), &map, 0.1);
+        let c = certify(
+            &smooth(&far, &SmoothParams::new(1.0), |_, _| true),
+            &map,
+            0.1,
+        );
         assert!((c.min_clearance_m - 1.0).abs() < 1e-12, "{c:?}");
     }
 }

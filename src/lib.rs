@@ -6,8 +6,8 @@
 //! entities, [`report`] into the JSON of design.md §5, [`cli`] is the command line.
 
 pub mod approx;
-pub mod certify;
 pub mod baselines;
+pub mod certify;
 pub mod cli;
 pub mod geometry;
 pub mod maklink;

@@ -156,10 +156,8 @@ pub fn smooth_and_certify(
 ) -> Smoothed {
     let r = prepared.cspace.robot_radius;
     let t0 = Instant::now();
-    let free = crate::baselines::VisibilityGraph::new(
-        &prepared.cspace.free,
-        &prepared.cspace.workspace,
-    );
+    let free =
+        crate::baselines::VisibilityGraph::new(&prepared.cspace.free, &prepared.cspace.workspace);
     let mut trajectory = crate::smooth::smooth(path, params, |a, b| free.segment_is_free(a, b));
     let t1 = Instant::now();
     let mut certificate = crate::certify::certify(&trajectory, map, r);

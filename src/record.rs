@@ -45,6 +45,15 @@ pub mod entity {
     pub const PLOT_BEST_LENGTH: &str = "plots/optimize/best_length";
     /// The exact corridor optimum of the winning corridor, as a flat line under the curve.
     pub const PLOT_CORRIDOR_OPTIMUM: &str = "plots/optimize/corridor_optimum";
+    pub const TRAJECTORY: &str = "world/trajectory";
+    pub const TRAJECTORY_CONTROL_POINTS: &str = "world/trajectory/control_points";
+    pub const TRAJECTORY_BOUNDS: &str = "world/trajectory/bounds";
+    /// Pieces kept as straight segments.
+    pub const TRAJECTORY_FALLBACKS: &str = "world/trajectory/fallbacks";
+    /// The certifier's closest point to an obstacle.
+    pub const TRAJECTORY_WORST: &str = "world/trajectory/min_clearance";
+    pub const PLOT_CURVATURE: &str = "plots/trajectory/curvature";
+    pub const PLOT_CURVATURE_LIMIT: &str = "plots/trajectory/curvature_limit";
     pub const ADDED_OBSTACLES: &str = "world/added_obstacles";
     pub const START: &str = "world/start";
     pub const GOAL: &str = "world/goal";
@@ -58,6 +67,8 @@ pub mod timeline {
     pub const STAGE: &str = "stage";
     /// Optimiser iteration (stage 5): populations and the convergence curve.
     pub const ITERATION: &str = "iteration";
+    /// Arc length along the trajectory in millimetres (stage 6's curvature plot).
+    pub const ARC_LENGTH: &str = "arc_length_mm";
     /// Index of the ε value in an `approx` sweep.
     pub const EPSILON_STEP: &str = "epsilon_step";
 }
@@ -149,6 +160,10 @@ const POPULATION: [u8; 3] = [150, 150, 150];
 const BEST: [u8; 3] = [220, 30, 60];
 const OPTIMIZED: [u8; 3] = [200, 0, 40];
 const COMPARE: [u8; 3] = [120, 60, 0];
+const TRAJECTORY: [u8; 3] = [0, 150, 60];
+const CONTROL: [u8; 3] = [110, 110, 220];
+const BOUNDS: [u8; 3] = [200, 160, 0];
+const FALLBACK: [u8; 3] = [255, 0, 0];
 
 fn color([r, g, b]: [u8; 3]) -> rerun::Color {
     rerun::Color::from_rgb(r, g, b)
@@ -582,6 +597,125 @@ pub fn start_plan(rec: &RecordingStream) -> rerun::RecordingStreamResult<()> {
     Ok(())
 }
 
+/// Stage 6: the trajectory, its control points and polygons, Algorithm 3's bounding
+/// polylines, the pieces kept straight, the certifier's closest point, and the curvature
+/// against arc length (on the `arc_length_mm` timeline) under κ_max.
+pub fn log_trajectory(
+    rec: &RecordingStream,
+    sm: &crate::pipeline::Smoothed,
+    max_curvature: f64,
+    (smooth_ms, certify_ms): (f64, f64),
+) -> rerun::RecordingStreamResult<()> {
+    let t = &sm.trajectory;
+    rec.set_time_sequence(timeline::STAGE, 6);
+    let dense = t.sample(crate::report::TRAJECTORY_SPACING);
+    rec.log(
+        entity::TRAJECTORY,
+        &strips(vec![path_strip(&dense)], TRAJECTORY, 2.0),
+    )?;
+    let controls: Vec<[f32; 2]> = t
+        .pieces
+        .iter()
+        .filter(|p| p.arm.is_some())
+        .flat_map(|p| [p.curve.control[1], p.curve.control[2]])
+        .map(xy32)
+        .collect();
+    let polygons: Vec<Vec<[f32; 2]>> = t
+        .pieces
+        .iter()
+        .filter(|p| p.arm.is_some())
+        .map(|p| path_strip(&p.curve.control))
+        .collect();
+    rec.log(
+        entity::TRAJECTORY_CONTROL_POINTS,
+        &rerun::Points2D::new(controls)
+            .with_colors([color(CONTROL)])
+            .with_radii([rerun::Radius::new_ui_points(2.5)]),
+    )?;
+    rec.log(
+        format!("{}/polygons", entity::TRAJECTORY_CONTROL_POINTS),
+        &strips(polygons, CONTROL, 0.5),
+    )?;
+    let bounds: Vec<Vec<[f32; 2]>> = t
+        .pieces
+        .iter()
+        .filter(|p| !p.bounds.is_empty())
+        .map(|p| path_strip(&p.bounds))
+        .collect();
+    rec.log(entity::TRAJECTORY_BOUNDS, &strips(bounds, BOUNDS, 0.75))?;
+    let fallbacks: Vec<Vec<[f32; 2]>> = t
+        .pieces
+        .iter()
+        .filter(|p| p.fallback.is_some())
+        .map(|p| path_strip(&[p.curve.control[0], p.curve.control[3]]))
+        .collect();
+    rec.log(
+        entity::TRAJECTORY_FALLBACKS,
+        &strips(fallbacks, FALLBACK, 2.5),
+    )?;
+    let c = &sm.certificate;
+    let worst = Point::new(c.worst_point[0], c.worst_point[1]);
+    rec.log(
+        entity::TRAJECTORY_WORST,
+        &rerun::Points2D::new([xy32(worst)])
+            .with_colors([color(FALLBACK)])
+            .with_radii([rerun::Radius::new_ui_points(5.0)])
+            .with_labels([format!("min clearance {:.3} m", c.min_clearance_m)]),
+    )?;
+    let reasons: Vec<String> = t
+        .pieces
+        .iter()
+        .enumerate()
+        .filter_map(|(i, p)| p.fallback.map(|r| format!("{i} ({r:?})")))
+        .collect();
+    log_text(
+        rec,
+        &format!(
+            "stage 6 trajectory: {} pieces, {:.3} m, max curvature {:.3} /m (limit {max_curvature} /m), {} straight fallbacks{}; certified {} with min clearance {:.4} m over {} samples ≤ {:.3} m apart ({:.2} ms smoothing, {:.2} ms certification). Curvature: `arc_length_mm` timeline",
+            t.pieces.len(),
+            t.length(),
+            t.max_curvature(),
+            reasons.len(),
+            if reasons.is_empty() {
+                String::new()
+            } else {
+                format!(" [{}]", reasons.join(", "))
+            },
+            if c.certified { "yes" } else { "NO" },
+            c.min_clearance_m,
+            c.samples,
+            c.spacing_m,
+            smooth_ms,
+            certify_ms
+        ),
+    )?;
+    // Curvature against arc length, 32 samples per piece.
+    let mut s = 0.0;
+    for p in &t.pieces {
+        let n = 32;
+        let mut prev = p.curve.point(0.0);
+        for i in 0..=n {
+            let u = i as f64 / n as f64;
+            let q = p.curve.point(u);
+            s += prev.distance(q);
+            prev = q;
+            rec.set_time_sequence(timeline::ARC_LENGTH, (s * 1000.0).round() as i64);
+            let k = if p.arm.is_some() {
+                p.curve.curvature(u)
+            } else {
+                0.0
+            };
+            rec.log(entity::PLOT_CURVATURE, &rerun::Scalars::single(k))?;
+            rec.log(
+                entity::PLOT_CURVATURE_LIMIT,
+                &rerun::Scalars::single(max_curvature),
+            )?;
+        }
+    }
+    rec.reset_time();
+    Ok(())
+}
+
 /// Another optimiser's run on the same corridor, for comparison: its convergence curve as
 /// `plots/optimize/compare/{name}` on the `iteration` timeline and its final path as
 /// `world/optimize/compare/{name}`.
@@ -632,9 +766,12 @@ pub fn send_blueprint(rec: &RecordingStream) -> rerun::RecordingStreamResult<()>
                 TimeSeriesView::new("convergence (m)")
                     .with_origin("/plots/optimize")
                     .into(),
+                TimeSeriesView::new("curvature (1/m)")
+                    .with_origin("/plots/trajectory")
+                    .into(),
                 TextLogView::new("log").with_origin("/log").into(),
             ])
-            .with_row_shares([1.0, 1.0])
+            .with_row_shares([1.0, 1.0, 1.0])
             .into(),
         ])
         .with_column_shares([3.0, 1.0]),

@@ -44,6 +44,9 @@ pub struct PlanReport {
     /// Stage 5: the waypoints moved along their lines, on the best of the corridors.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub optimized: Option<OptimizedReport>,
+    /// Stage 6: the Bezier trajectory, certified against the map.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub trajectory: Option<TrajectoryReport>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub reference: Option<ReferenceReport>,
     /// After obstacles were added (`gullpath replan`).
@@ -144,6 +147,39 @@ pub struct OptimizedReport {
     pub corridors: Vec<CorridorRunReport>,
 }
 
+/// Stage 6 (design.md §5 `trajectory`, extended).
+#[derive(Debug, Serialize)]
+pub struct TrajectoryReport {
+    /// The dense trajectory, start to goal, points at most 0.1 m apart.
+    pub points: Vec<[f64; 2]>,
+    pub length_m: f64,
+    /// The largest analytic curvature |x'y'' − y'x''| / |v|³ over the curved pieces, 1/m.
+    pub max_curvature: f64,
+    /// The paper's three-point estimate of it (Eq. 12), 1/m.
+    pub estimated_max_curvature: f64,
+    /// κ_max asked for, 1/m.
+    pub max_curvature_limit: f64,
+    /// The certified minimum clearance to the obstacle pixel squares and the wall, m.
+    pub min_clearance_m: f64,
+    pub certified: bool,
+    pub certificate: crate::certify::Certificate,
+    /// The waypoints the trajectory passes through (the optimized path, simplified).
+    pub waypoints: Vec<[f64; 2]>,
+    /// Pieces kept as straight segments, with why.
+    pub fallbacks: Vec<FallbackReport>,
+    /// Each piece's control points T0 … T3.
+    pub control_points: Vec<[[f64; 2]; 4]>,
+    pub start_heading: Option<f64>,
+    pub goal_heading: Option<f64>,
+}
+
+/// A piece kept as its straight segment.
+#[derive(Debug, Serialize)]
+pub struct FallbackReport {
+    pub piece: usize,
+    pub reason: crate::smooth::FallbackReason,
+}
+
 /// The optimiser's result on one corridor.
 #[derive(Debug, Serialize)]
 pub struct CorridorRunReport {
@@ -228,6 +264,9 @@ pub struct TotalsReport {
     pub cspace_vertices: usize,
     pub redundant_area_ratio: f64,
 }
+
+/// Largest spacing of `trajectory.points`, m (design.md §5).
+pub const TRAJECTORY_SPACING: f64 = 0.1;
 
 fn xy(p: &Point) -> [f64; 2] {
     [p.x, p.y]
@@ -372,6 +411,7 @@ impl PlanReport {
                 })
                 .unwrap_or_default(),
             optimized: None,
+            trajectory: None,
             reference: planned
                 .and_then(|p| p.reference.as_ref())
                 .map(|r| ReferenceReport {
@@ -411,6 +451,48 @@ impl PlanReport {
                     mutation_improvements: r.mutation_improvements,
                 })
                 .collect(),
+        });
+    }
+
+    /// Adds stage 6's trajectory and its certificate.
+    pub fn add_trajectory(
+        &mut self,
+        sm: &crate::pipeline::Smoothed,
+        params: &crate::smooth::SmoothParams,
+    ) {
+        let t = &sm.trajectory;
+        self.stages.push("smooth");
+        self.stages.push("certify");
+        if !sm.certificate.certified {
+            self.status = "not_certified";
+        }
+        self.trajectory = Some(TrajectoryReport {
+            points: ring(&t.sample(TRAJECTORY_SPACING)),
+            length_m: t.length(),
+            max_curvature: t.max_curvature(),
+            estimated_max_curvature: t
+                .pieces
+                .iter()
+                .map(|p| p.estimated_curvature)
+                .fold(0.0, f64::max),
+            max_curvature_limit: params.max_curvature,
+            min_clearance_m: sm.certificate.min_clearance_m,
+            certified: sm.certificate.certified,
+            certificate: sm.certificate.clone(),
+            waypoints: ring(&t.waypoints),
+            fallbacks: t
+                .pieces
+                .iter()
+                .enumerate()
+                .filter_map(|(piece, p)| p.fallback.map(|reason| FallbackReport { piece, reason }))
+                .collect(),
+            control_points: t
+                .pieces
+                .iter()
+                .map(|p| p.curve.control.map(|c| xy(&c)))
+                .collect(),
+            start_heading: params.start_heading,
+            goal_heading: params.goal_heading,
         });
     }
 

@@ -162,6 +162,16 @@ fn bad_parameters_are_one_line_errors() {
         assert_bad(&["plan", s1, flag, value], &r, flag);
     }
     assert_bad(&["plan", s1, "--population=-3"], &r, "--population");
+    for (flag, value) in [
+        ("--max-curvature", "0"),
+        ("--max-curvature", "-1"),
+        ("--max-curvature", "nan"),
+        ("--start-heading", "inf"),
+        ("--goal-heading", "nan"),
+        ("--goal-heading", "north"),
+    ] {
+        assert_bad(&["plan", s1, flag, value], &r, flag);
+    }
     assert_bad(&["plan", s1, "--seed=-1"], &r, "--seed");
     assert_bad(
         &[
@@ -175,6 +185,52 @@ fn bad_parameters_are_one_line_errors() {
         &r,
         "evaluations",
     );
+}
+
+#[test]
+fn plan_writes_a_certified_trajectory_with_headings() {
+    let dir = tempfile::tempdir().unwrap();
+    let json = dir.path().join("t.json");
+    let (code, out, err) = gullpath(
+        &[
+            "plan",
+            "maps/generated/map_s1.toml",
+            "--query",
+            "1",
+            "--max-curvature",
+            "1.5",
+            "--start-heading",
+            "0",
+            "--goal-heading=-1.5708",
+            "--json",
+            json.to_str().unwrap(),
+        ],
+        &root(),
+    );
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("certified"), "{out}");
+    let v: serde_json::Value = serde_json::from_slice(&std::fs::read(&json).unwrap()).unwrap();
+    let t = &v["trajectory"];
+    assert_eq!(t["certified"], true);
+    assert_eq!(t["max_curvature_limit"], 1.5);
+    assert!(t["max_curvature"].as_f64().unwrap() <= 1.5);
+    assert!(t["min_clearance_m"].as_f64().unwrap() >= 0.5);
+    assert_eq!(t["start_heading"], 0.0);
+    let pts = t["points"].as_array().unwrap();
+    assert_eq!(pts.first(), Some(&v["start"]));
+    assert_eq!(pts.last(), Some(&v["goal"]));
+    let vis = v["reference"]["visibility_optimum_m"].as_f64().unwrap();
+    assert!(t["length_m"].as_f64().unwrap() <= 1.05 * vis);
+    for key in ["smooth", "certify"] {
+        assert!(v["timing_ms"][key].as_f64().unwrap() >= 0.0, "{key}");
+    }
+    let stages: Vec<&str> = v["stages"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s.as_str().unwrap())
+        .collect();
+    assert_eq!(stages.last(), Some(&"certify"));
 }
 
 #[test]

@@ -308,3 +308,77 @@ proptest! {
         }
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(cases()))]
+
+    /// Stage 6 on random polylines (open space): curved pieces keep κ ≤ κ_max, curved
+    /// neighbours meet with one tangent (jump < 1e-6 rad), the curve passes through every
+    /// waypoint with the asked headings, and only curvature or reversal make a piece straight.
+    #[test]
+    fn smoothed_polylines_keep_the_bound_and_g1_joints(
+        pts in prop::collection::vec((0.0..30.0f64, 0.0..30.0f64), 2..12),
+        kappa in 0.2..6.0f64,
+        headings in (prop::option::of(-4.0..4.0f64), prop::option::of(-4.0..4.0f64)),
+    ) {
+        use gullpath::geometry::cross;
+        use gullpath::smooth::{FallbackReason, SmoothParams, smooth};
+        let path: Vec<Point> = pts.iter().map(|&(x, y)| Point::new(x, y)).collect();
+        let mut params = SmoothParams::new(kappa);
+        (params.start_heading, params.goal_heading) = headings;
+        let t = smooth(&path, &params, |_, _| true);
+        prop_assert_eq!(t.pieces.len(), t.waypoints.len().saturating_sub(1));
+        let angle = |a: Point, b: Point| cross(a, b).atan2(a.dot(b)).abs();
+        for (k, p) in t.pieces.iter().enumerate() {
+            prop_assert_eq!(p.curve.control[0], t.waypoints[k]);
+            prop_assert_eq!(p.curve.control[3], t.waypoints[k + 1]);
+            match p.fallback {
+                None => prop_assert!(p.max_curvature <= kappa + 1e-12, "piece {} κ {}", k, p.max_curvature),
+                Some(r) => prop_assert!(matches!(r, FallbackReason::Curvature | FallbackReason::Reversal)),
+            }
+        }
+        for w in t.pieces.windows(2) {
+            if w[0].fallback.is_none() && w[1].fallback.is_none() {
+                prop_assert!(angle(w[0].curve.velocity(1.0), w[1].curve.velocity(0.0)) < 1e-6);
+            }
+        }
+        let heading = |a: f64| Point::new(a.cos(), a.sin());
+        if let (Some(h), Some(first)) = (headings.0, t.pieces.first())
+            && first.fallback.is_none()
+        {
+            prop_assert!(angle(first.curve.velocity(0.0), heading(h)) < 1e-9);
+        }
+        if let (Some(h), Some(last)) = (headings.1, t.pieces.last())
+            && last.fallback.is_none()
+        {
+            prop_assert!(angle(last.curve.velocity(1.0), heading(h)) < 1e-9);
+        }
+    }
+
+    /// Stage 6 among random obstacles: the visibility-graph path between random points, smoothed
+    /// with the free-space check, stays in the free space at every 1 cm sample.
+    #[test]
+    fn smoothed_paths_stay_in_the_free_space(
+        polys in polygon_set(),
+        r in 0.0..0.4f64,
+        (sx, sy, tx, ty) in (0.5..23.5f64, 0.5..15.5f64, 0.5..23.5f64, 0.5..15.5f64),
+        kappa in 0.5..6.0f64,
+    ) {
+        use gullpath::baselines::VisibilityGraph;
+        use gullpath::geometry::{Containment, Rect};
+        use gullpath::smooth::{SmoothParams, smooth};
+        let ws = Rect::new(Point::ZERO, Point::new(24.0, 16.0));
+        let cs = inflate(&polys, ws, &InflateParams::new(r)).unwrap();
+        let vg = VisibilityGraph::new(&cs.free, &cs.workspace);
+        let (s, t) = (Point::new(sx, sy), Point::new(tx, ty));
+        let free = |p: Point| cs.free.iter().any(|f| f.containment(p, 1e-7) != Containment::Outside);
+        if !free(s) || !free(t) {
+            return Ok(());
+        }
+        let Some(path) = vg.shortest_path(s, t) else { return Ok(()) };
+        let traj = smooth(&path.points, &SmoothParams::new(kappa), |a, b| vg.segment_is_free(a, b));
+        for p in traj.sample(0.01) {
+            prop_assert!(free(p), "{:?} left the free space", p);
+        }
+    }
+}

@@ -11,10 +11,12 @@ use crate::map::{OccupancyMap, Scenario};
 use crate::optimize::seagull::SeagullParams;
 use crate::optimize::{Optimized, Optimizer, optimize_corridors};
 use crate::pipeline::{
-    PlanError, Planned, Prepared, ReplanError, Replanned, optimize, plan_routes, prepare, replan,
+    PlanError, Planned, Prepared, ReplanError, Replanned, Smoothed, optimize, plan_routes, prepare,
+    replan, smooth_and_certify,
 };
 use crate::record::{self, Recording};
 use crate::report::{PlanReport, write_atomic};
+use crate::smooth::SmoothParams;
 
 /// Where the default run writes its recording (relative to the working directory).
 pub const DEFAULT_RECORDING: &str = "recordings/default.rrd";
@@ -43,6 +45,34 @@ pub(super) struct PlanArgs {
     corridors: usize,
     #[command(flatten)]
     optimizer: OptimizerArgs,
+    /// Curvature bound κ_max of the Bezier trajectory, 1/m.
+    #[arg(long, default_value_t = SmoothParams::DEFAULT_MAX_CURVATURE, allow_hyphen_values = true)]
+    max_curvature: f64,
+    /// Robot heading at the start, radians (0 = +x, counter-clockwise); default: along the path.
+    #[arg(long, allow_hyphen_values = true)]
+    start_heading: Option<f64>,
+    /// Heading at the goal, radians; default: along the path.
+    #[arg(long, allow_hyphen_values = true)]
+    goal_heading: Option<f64>,
+}
+
+/// What stages 4–6 are asked for.
+struct PlanSettings {
+    corridors: usize,
+    optimizer: Optimizer,
+    seed: u64,
+    smooth: SmoothParams,
+}
+
+impl PlanSettings {
+    fn defaults() -> Self {
+        Self {
+            corridors: DEFAULT_CORRIDORS,
+            optimizer: Optimizer::Isoa(SeagullParams::isoa()),
+            seed: DEFAULT_SEED,
+            smooth: SmoothParams::new(SmoothParams::DEFAULT_MAX_CURVATURE),
+        }
+    }
 }
 
 /// `gullpath replan`: plan, then add obstacles (the scenario's `[[added_obstacle]]` and
@@ -74,11 +104,7 @@ pub(super) fn run_default() -> Result<(), Failure> {
     execute(
         &resolved,
         query,
-        DEFAULT_CORRIDORS,
-        (
-            Optimizer::Isoa(crate::optimize::seagull::SeagullParams::isoa()),
-            DEFAULT_SEED,
-        ),
+        &PlanSettings::defaults(),
         Some(Path::new(DEFAULT_RECORDING)),
         None,
         None,
@@ -141,11 +167,33 @@ fn run_with(args: &PlanArgs, added: Option<Vec<Vec<Point>>>) -> Result<(), Failu
         )));
     }
     let optimizer = args.optimizer.resolve()?;
+    if !(args.max_curvature.is_finite() && args.max_curvature > 0.0 && args.max_curvature <= 1e6) {
+        return Err(bad(format!(
+            "--max-curvature must be a number in (0, 1e6] (1/m), got {}",
+            args.max_curvature
+        )));
+    }
+    for (flag, v) in [
+        ("--start-heading", args.start_heading),
+        ("--goal-heading", args.goal_heading),
+    ] {
+        if v.is_some_and(|a| !a.is_finite()) {
+            return Err(bad(format!("{flag} must be a finite angle in radians")));
+        }
+    }
+    let mut smooth = SmoothParams::new(args.max_curvature);
+    smooth.start_heading = args.start_heading;
+    smooth.goal_heading = args.goal_heading;
+    let settings = PlanSettings {
+        corridors: args.corridors,
+        optimizer,
+        seed: args.optimizer.seed,
+        smooth,
+    };
     execute(
         &resolved,
         query,
-        args.corridors,
-        (optimizer, args.optimizer.seed),
+        &settings,
         args.rrd.as_deref(),
         args.json.as_deref(),
         added,
@@ -174,8 +222,7 @@ fn check_position(map: &OccupancyMap, p: Point, r: f64, what: &str) -> Result<()
 fn execute(
     resolved: &Resolved,
     query: Option<(Point, Point)>,
-    corridors: usize,
-    (optimizer, seed): (Optimizer, u64),
+    settings: &PlanSettings,
     rrd: Option<&Path>,
     json: Option<&Path>,
     added: Option<Vec<Vec<Point>>>,
@@ -190,6 +237,13 @@ fn execute(
     let mut prepared = prepare(&map, eps, r)?;
     prepared.timing.load = load_ms;
     prepared.timing.total += load_ms;
+    let PlanSettings {
+        corridors,
+        optimizer,
+        seed,
+        smooth,
+    } = settings;
+    let (corridors, seed) = (*corridors, *seed);
     let planned = plan_routes(&mut prepared, query, corridors).map_err(|e| match e {
         PlanError::Route(e) => bad(format!(
             "{e}; at ε = {eps} m the mDP polygons may cover it: try a smaller --epsilon"
@@ -197,7 +251,11 @@ fn execute(
         other => bad(other.to_string()),
     })?;
     let optimized =
-        (!planned.routes.is_empty()).then(|| optimize(&mut prepared, &planned, &optimizer, seed));
+        (!planned.routes.is_empty()).then(|| optimize(&mut prepared, &planned, optimizer, seed));
+    let smoothed = optimized
+        .as_ref()
+        .and_then(|o| o.best_run())
+        .map(|b| smooth_and_certify(&mut prepared, &map, &b.points, smooth));
 
     let replanned = match &added {
         Some(added) => Some(
@@ -221,6 +279,9 @@ fn execute(
     report.seed = seed;
     if let Some(o) = &optimized {
         report.add_optimized(o);
+    }
+    if let Some(sm) = &smoothed {
+        report.add_trajectory(sm, smooth);
     }
     if let Some(r) = &replanned {
         report.add_replan(r);
@@ -258,8 +319,8 @@ fn execute(
             &map,
             &prepared,
             &planned,
-            history.as_ref(),
-            comparison.as_ref(),
+            (history.as_ref(), comparison.as_ref()),
+            smoothed.as_ref().map(|sm| (sm, smooth.max_curvature)),
             replanned.as_ref(),
         )?;
     }
@@ -270,6 +331,7 @@ fn execute(
             &prepared,
             &planned,
             optimized.as_ref(),
+            smoothed.as_ref(),
             rrd,
         );
         if let Some(r) = &replanned {
@@ -284,6 +346,18 @@ fn execute(
             "no path after adding the obstacles: they cut the start off from the goal".into(),
         ));
     }
+    if let Some(sm) = smoothed.as_ref().filter(|sm| !sm.certificate.certified) {
+        let c = &sm.certificate;
+        return Err(Failure::Planning(format!(
+            "the trajectory is not certified: {} of {} samples closer than R = {} m to an obstacle (min clearance {:.4} m at ({:.3}, {:.3}))",
+            c.violations,
+            c.samples,
+            c.robot_radius,
+            c.min_clearance_m,
+            c.worst_point[0],
+            c.worst_point[1]
+        )));
+    }
     if query.is_some() && planned.routes.is_empty() {
         return Err(Failure::Planning(
             "no path: the start and goal are in different components of the free space".into(),
@@ -297,8 +371,8 @@ fn record_plan(
     map: &OccupancyMap,
     prepared: &Prepared,
     planned: &Planned,
-    optimized: Option<&Optimized>,
-    comparison: Option<&(&str, Optimized)>,
+    (optimized, comparison): (Option<&Optimized>, Option<&(&str, Optimized)>),
+    smoothed: Option<(&Smoothed, f64)>,
     replanned: Option<&Replanned>,
 ) -> Result<(), Failure> {
     let rec = Recording::create(path)?;
@@ -314,6 +388,15 @@ fn record_plan(
         }
         if let Some((name, run)) = comparison {
             record::log_comparison(rec, name, run)?;
+        }
+        if let Some((sm, kappa)) = smoothed {
+            let t = &prepared.timing;
+            record::log_trajectory(
+                rec,
+                sm,
+                kappa,
+                (t.smooth.unwrap_or(0.0), t.certify.unwrap_or(0.0)),
+            )?;
         }
         if let Some(r) = replanned {
             record::log_replanned(rec, r)?;
@@ -331,6 +414,7 @@ fn print_summary(
     p: &Prepared,
     planned: &Planned,
     optimized: Option<&Optimized>,
+    smoothed: Option<&Smoothed>,
     rrd: Option<&Path>,
 ) {
     let query = planned.query;
@@ -450,21 +534,76 @@ fn print_summary(
             )
         );
     }
-    if let Some(r) = &planned.reference {
-        let gap = optimized
-            .and_then(|o| o.best_run())
-            .map_or(String::new(), |b| {
-                format!(" (optimized +{:.3} %)", (b.length / r.length - 1.0) * 100.0)
-            });
+    if let Some(sm) = smoothed {
+        let tr = &sm.trajectory;
+        let c = &sm.certificate;
         println!(
-            "{:<12} {:>10.2} {:>12}{gap}",
+            "{:<12} {:>10.2} {:>12}",
+            "smooth",
+            t.smooth.unwrap_or(0.0),
+            format!("{:.2} m", tr.length())
+        );
+        println!(
+            "{:<12} {:>10} {:>12}",
+            "",
+            "",
+            format!("{} pieces", tr.pieces.len())
+        );
+        println!(
+            "{:<12} {:>10} {:>12}",
+            "",
+            "",
+            format!("κ ≤ {:.3} /m", tr.max_curvature())
+        );
+        println!(
+            "{:<12} {:>10} {:>12}",
+            "",
+            "",
+            format!("{} straight", tr.fallbacks().len())
+        );
+        println!(
+            "{:<12} {:>10.2} {:>12}",
+            "certify",
+            t.certify.unwrap_or(0.0),
+            if c.certified { "ok" } else { "FAILED" }
+        );
+    }
+    println!("{:<12} {:>10.2}", "total", t.total);
+    if let Some(r) = &planned.reference {
+        println!(
+            "{:<12} {:>10.2} {:>12}   (exact reference, not part of the method; not in total)",
             "reference",
             t.reference.unwrap_or(0.0),
             format!("{:.2} m", r.length)
         );
     }
-    println!("{:<12} {:>10.2}", "total", t.total);
-    println!("stages after the optimizer (smoothing, certification) are not built yet");
+    if let (Some(c), Some(b)) = (planned.routes.first(), optimized.and_then(|o| o.best_run())) {
+        let gap = |l: f64| {
+            planned.reference.as_ref().map_or(String::new(), |r| {
+                format!(" ({:+.2} %)", (l / r.length - 1.0) * 100.0)
+            })
+        };
+        println!("lengths vs the visibility-graph optimum:");
+        println!("  route       {:>9.3} m{}", c.length, gap(c.length));
+        println!("  optimized   {:>9.3} m{}", b.length, gap(b.length));
+        if let Some(sm) = smoothed {
+            let l = sm.trajectory.length();
+            println!("  trajectory  {:>9.3} m{}", l, gap(l));
+            let cert = &sm.certificate;
+            println!(
+                "clearance: min {:.4} m for R = {} m over {} samples ≤ {:.3} m apart — {}",
+                cert.min_clearance_m,
+                cert.robot_radius,
+                cert.samples,
+                cert.spacing_m,
+                if cert.certified {
+                    "certified"
+                } else {
+                    "NOT certified"
+                }
+            );
+        }
+    }
     if let Some(path) = rrd {
         println!(
             "recording: {} (open with `rerun {}`)",

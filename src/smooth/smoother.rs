@@ -247,7 +247,10 @@ fn piece(
 ) -> Piece {
     let u = (b - a).normalize();
     // Both ends along the segment: it is straight.
-    if cross(u, ta).abs() < 1e-12 && cross(u, tb).abs() < 1e-12 && u.dot(ta) > 0.0 && u.dot(tb) > 0.0
+    if cross(u, ta).abs() < 1e-12
+        && cross(u, tb).abs() < 1e-12
+        && u.dot(ta) > 0.0
+        && u.dot(tb) > 0.0
     {
         return straight(a, b, None);
     }
@@ -342,7 +345,11 @@ mod tests {
         // Straight paths stay straight.
         let line = [Point::ZERO, Point::new(1.0, 1.0), Point::new(2.0, 2.0)];
         let t = smooth(&line, &SmoothParams::new(1.0), |_, _| true);
-        assert!(t.pieces.iter().all(|p| p.arm.is_none() && p.fallback.is_none()));
+        assert!(
+            t.pieces
+                .iter()
+                .all(|p| p.arm.is_none() && p.fallback.is_none())
+        );
         assert!((t.length() - 8f64.sqrt()).abs() < 1e-9);
     }
 }

@@ -1,0 +1,83 @@
+//! Stage 6 end to end, as `gullpath plan` runs it (iSOA on 4 corridors, κ_max = 2.5 /m), on
+//! the generated maps and on maps the method was not tuned on (Moving AI street and room maps,
+//! nav2's smoother world): every trajectory is certified (no sample within R of an obstacle
+//! pixel square), at most 5 % longer than the visibility-graph optimum, curved pieces keep
+//! κ ≤ κ_max, and curved neighbours meet with one tangent (G1).
+
+use std::path::Path;
+
+use gullpath::geometry::cross;
+use gullpath::map::Scenario;
+use gullpath::optimize::seagull::SeagullParams;
+use gullpath::optimize::{Optimizer, optimize_corridors};
+use gullpath::pipeline::{plan_routes, prepare, smooth_and_certify};
+use gullpath::smooth::SmoothParams;
+
+fn check(scenario: &str) -> usize {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(scenario);
+    let s = Scenario::load(&path).unwrap();
+    let map = s.load_map(&s.load_options()).unwrap();
+    let r = s.robot_radius;
+    let mut prepared = prepare(&map, s.epsilon.resolve(r), r).unwrap();
+    let params = SmoothParams::new(SmoothParams::DEFAULT_MAX_CURVATURE);
+    let mut checked = 0;
+    for (qi, q) in s.queries.iter().enumerate() {
+        let p = plan_routes(&mut prepared, Some((q.start, q.goal)), 4).unwrap();
+        let vis = p.reference.as_ref().unwrap().length;
+        let o = optimize_corridors(
+            &p.maklink,
+            &p.routes,
+            &Optimizer::Isoa(SeagullParams::isoa()),
+            1,
+            false,
+        );
+        let best = o.best_run().unwrap();
+        let sm = smooth_and_certify(&mut prepared, &map, &best.points, &params);
+        let (t, c) = (&sm.trajectory, &sm.certificate);
+        let at = format!("{scenario} query {qi}");
+        assert!(c.certified, "{at}: {c:?}");
+        assert!(c.min_clearance_m >= r, "{at}");
+        assert!(c.spacing_m <= map.resolution() / 4.0 + 1e-12, "{at}");
+        assert!(t.length() <= 1.05 * vis, "{at}: {} vs {vis}", t.length());
+        assert!(
+            t.length() >= vis * (1.0 - 1e-9),
+            "{at}: shorter than the optimum"
+        );
+        for (k, piece) in t.pieces.iter().enumerate() {
+            if piece.fallback.is_none() {
+                assert!(
+                    piece.max_curvature <= params.max_curvature + 1e-12,
+                    "{at} piece {k}"
+                );
+            }
+        }
+        for (k, w) in t.pieces.windows(2).enumerate() {
+            if w[0].fallback.is_none() && w[1].fallback.is_none() {
+                let (a, b) = (w[0].curve.velocity(1.0), w[1].curve.velocity(0.0));
+                let jump = cross(a, b).atan2(a.dot(b)).abs();
+                assert!(jump < 1e-6, "{at}: joint {k} turns by {jump} rad");
+            }
+        }
+        let pts = t.sample(0.1);
+        assert_eq!(pts.first(), Some(&q.start));
+        assert_eq!(pts.last(), Some(&q.goal));
+        checked += 1;
+    }
+    checked
+}
+
+#[test]
+fn certified_on_the_generated_maps() {
+    let n: usize = (1..=3)
+        .map(|k| check(&format!("maps/generated/map_s{k}.toml")))
+        .sum();
+    assert_eq!(n, 15);
+}
+
+#[test]
+fn certified_on_unseen_maps() {
+    let n = check("maps/movingai/Berlin_0_256.toml")
+        + check("maps/movingai/64room_000.toml")
+        + check("maps/ros/smoothers_world.toml");
+    assert_eq!(n, 15);
+}
