@@ -128,16 +128,16 @@ def load(map_path: Path, resolution: float | None, unknown_free: bool):
 
 
 def main(argv: list[str]) -> int:
-    args = [a for a in argv if not a.startswith("--")]
-    if len(args) != 2:
-        print(__doc__, file=sys.stderr)
-        return 2
-    resolution = None
-    if "--resolution" in argv:
-        resolution = float(argv[argv.index("--resolution") + 1])
-        args = [a for a in args if a != argv[argv.index("--resolution") + 1]]
-    map_path, json_path = Path(args[0]), Path(args[1])
-    occ, res, (ox, oy) = load(map_path, resolution, "--unknown-free" in argv)
+    import argparse
+
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("map", type=Path)
+    parser.add_argument("plan_json", type=Path)
+    parser.add_argument("--resolution", type=float)
+    parser.add_argument("--unknown-free", action="store_true")
+    a = parser.parse_args(argv)
+    map_path, json_path, resolution = a.map, a.plan_json, a.resolution
+    occ, res, (ox, oy) = load(map_path, resolution, a.unknown_free)
     h, w = len(occ), len(occ[0])
     doc = json.loads(json_path.read_text())
     t = doc["trajectory"]
