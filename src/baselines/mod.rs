@@ -1,7 +1,17 @@
-//! Planners to compare the paper's method against. For now the global reference: the exact
-//! shortest path among the configuration-space obstacles ([`visibility_graph`]). The grid and
-//! sampling planners of the paper's Table 3 come with their issue.
+//! Planners to compare the paper's method against (§6.2, Table 3): grid planners on an
+//! occupancy grid ([`grid`]: A*, bidirectional A*, D* Lite, BFS), sampling planners in the
+//! continuous space (RRT, BIT*), and the global reference: the exact shortest path among the
+//! configuration-space obstacles ([`visibility_graph`]).
 
+pub mod astar;
+pub mod bfs;
+pub mod bidirectional_astar;
+pub mod dstar_lite;
+pub mod grid;
+pub mod grid_path;
+pub mod movingai_check;
 pub mod visibility_graph;
 
+pub use grid::Grid;
+pub use grid_path::GridSearch;
 pub use visibility_graph::{ShortestPath, VisibilityGraph};

@@ -2,6 +2,7 @@
 //! Errors are one line on stderr; exit 2 for bad input, 1 for a planning failure.
 
 mod approx;
+mod movingai;
 mod optimizer_args;
 mod plan;
 
@@ -32,6 +33,9 @@ enum Command {
     Approx(approx::ApproxArgs),
     /// Plan, add obstacles discovered later, update the Maklink model locally, plan again.
     Replan(plan::ReplanArgs),
+    /// Grid A*, bidirectional A*, D* Lite and BFS on a Moving AI benchmark map against its
+    /// .scen optima.
+    Movingai(movingai::MovingaiArgs),
 }
 
 /// Map and robot options shared by the subcommands; each overrides the scenario's value.
@@ -175,6 +179,7 @@ pub fn main() -> ExitCode {
         Some(Command::Plan(args)) => plan::run(&args),
         Some(Command::Approx(args)) => approx::run(&args),
         Some(Command::Replan(args)) => plan::run_replan(&args),
+        Some(Command::Movingai(args)) => movingai::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

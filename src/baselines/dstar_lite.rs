@@ -1,0 +1,250 @@
+//! D* Lite (Koenig & Likhachev 2002, the optimised version of their Fig. 4) on the grid: a
+//! backward search from the goal that keeps g and rhs values, so that when cells become
+//! blocked only the affected part of the search is repaired. Keys are
+//! [min(g, rhs) + h(start, s) + k_m; min(g, rhs)] with the octile heuristic; k_m stays 0 here
+//! because the robot has not moved when the obstacle appears (the paper's Scenario 3).
+
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+
+use super::grid::{Cell, Grid};
+use super::grid_path::{GridSearch, Priority};
+
+/// A D* Lite search that can be repaired after cells become blocked.
+#[derive(Debug, Clone)]
+pub struct DStarLite {
+    pub grid: Grid,
+    start: Cell,
+    goal: Cell,
+    g: Vec<f64>,
+    rhs: Vec<f64>,
+    km: f64,
+    open: BinaryHeap<Reverse<(Priority, usize)>>,
+    /// The key each cell is queued with (stale heap entries are skipped).
+    queued: Vec<Option<Priority>>,
+    /// Cells expanded since the last call, in order.
+    visited: Vec<Cell>,
+}
+
+impl DStarLite {
+    /// Initialises the search (nothing is expanded yet).
+    pub fn new(grid: Grid, start: Cell, goal: Cell) -> Self {
+        let n = grid.len();
+        let mut d = Self {
+            grid,
+            start,
+            goal,
+            g: vec![f64::INFINITY; n],
+            rhs: vec![f64::INFINITY; n],
+            km: 0.0,
+            open: BinaryHeap::new(),
+            queued: vec![None; n],
+            visited: Vec::new(),
+        };
+        let t = d.grid.index(goal);
+        d.rhs[t] = 0.0;
+        let k = d.key(t);
+        d.push(t, k);
+        d
+    }
+
+    fn key(&self, s: usize) -> Priority {
+        let m = self.g[s].min(self.rhs[s]);
+        Priority(
+            m + Grid::octile(self.start, self.grid.cell_at(s)) + self.km,
+            m,
+        )
+    }
+
+    fn push(&mut self, s: usize, k: Priority) {
+        self.queued[s] = Some(k);
+        self.open.push(Reverse((k, s)));
+    }
+
+    fn top(&mut self) -> Option<(Priority, usize)> {
+        while let Some(&Reverse((k, s))) = self.open.peek() {
+            if self.queued[s] == Some(k) {
+                return Some((k, s));
+            }
+            self.open.pop();
+        }
+        None
+    }
+
+    fn update_vertex(&mut self, u: usize) {
+        let cu = self.grid.cell_at(u);
+        if cu != self.goal {
+            self.rhs[u] = if self.grid.is_blocked(cu) {
+                f64::INFINITY
+            } else {
+                self.grid
+                    .neighbours(cu)
+                    .map(|(c, step)| step + self.g[self.grid.index(c)])
+                    .fold(f64::INFINITY, f64::min)
+            };
+        }
+        self.queued[u] = None;
+        if self.g[u] != self.rhs[u] {
+            let k = self.key(u);
+            self.push(u, k);
+        }
+    }
+
+    /// Every cell in the 3 × 3 block around `c` (the cells whose edges a change of `c` affects).
+    fn around(&self, c: Cell) -> Vec<usize> {
+        let mut out = Vec::with_capacity(9);
+        for dy in -1isize..=1 {
+            for dx in -1isize..=1 {
+                let (x, y) = (c.0 as isize + dx, c.1 as isize + dy);
+                if x >= 0
+                    && y >= 0
+                    && (x as usize) < self.grid.width
+                    && (y as usize) < self.grid.height
+                {
+                    out.push(self.grid.index((x as usize, y as usize)));
+                }
+            }
+        }
+        out
+    }
+
+    fn compute_shortest_path(&mut self) -> usize {
+        let s = self.grid.index(self.start);
+        let mut expansions = 0;
+        while let Some((k_old, u)) = self.top() {
+            let start_key = self.key(s);
+            if k_old >= start_key && self.rhs[s] <= self.g[s] {
+                break;
+            }
+            let k_new = self.key(u);
+            if k_old < k_new {
+                self.push(u, k_new);
+                continue;
+            }
+            self.open.pop();
+            self.queued[u] = None;
+            expansions += 1;
+            self.visited.push(self.grid.cell_at(u));
+            let cu = self.grid.cell_at(u);
+            if self.g[u] > self.rhs[u] {
+                self.g[u] = self.rhs[u];
+            } else {
+                self.g[u] = f64::INFINITY;
+                self.update_vertex(u);
+            }
+            for v in self.around(cu) {
+                if v != u {
+                    self.update_vertex(v);
+                }
+            }
+        }
+        expansions
+    }
+
+    /// Plans (or repairs the plan) and returns the path from the start.
+    pub fn plan(&mut self) -> GridSearch {
+        self.visited.clear();
+        let expansions = self.compute_shortest_path();
+        let mut out = GridSearch {
+            expansions,
+            visited: std::mem::take(&mut self.visited),
+            ..GridSearch::default()
+        };
+        let s = self.grid.index(self.start);
+        // The start itself need not be expanded: its rhs is the cost of the best path.
+        if !self.rhs[s].min(self.g[s]).is_finite() || self.grid.is_blocked(self.start) {
+            return out;
+        }
+        // Greedy descent on c(u, v) + g(v) from the start.
+        let mut cells = vec![self.start];
+        let mut at = self.start;
+        let mut cost = 0.0;
+        while at != self.goal && cells.len() <= self.grid.len() {
+            let next = self
+                .grid
+                .neighbours(at)
+                .map(|(c, step)| (c, step, step + self.g[self.grid.index(c)]))
+                .min_by(|a, b| a.2.total_cmp(&b.2));
+            let Some((c, step, _)) = next.filter(|n| n.2.is_finite()) else {
+                return out;
+            };
+            cost += step;
+            cells.push(c);
+            at = c;
+        }
+        if at == self.goal {
+            out.cells = Some(cells);
+            out.cost = cost;
+        }
+        out
+    }
+
+    /// Blocks `cells` (already blocked in `self.grid` by the caller or not) and marks the
+    /// vertices around them for repair; the next [`DStarLite::plan`] repairs the search.
+    pub fn cells_blocked(&mut self, cells: &[Cell]) {
+        for &c in cells {
+            for v in self.around(c) {
+                self.update_vertex(v);
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::baselines::astar::astar;
+    use crate::geometry::Point;
+    use crate::map::OccupancyMap;
+
+    fn grid(rows: &[&str]) -> Grid {
+        let (h, w) = (rows.len(), rows[0].len());
+        let occupied = rows
+            .iter()
+            .flat_map(|r| r.chars().map(|c| c == '#'))
+            .collect();
+        let m =
+            OccupancyMap::new(std::path::Path::new("t"), w, h, 1.0, Point::ZERO, occupied).unwrap();
+        Grid::from_pixels(&m)
+    }
+
+    #[test]
+    fn matches_astar_and_repairs_after_a_new_obstacle() {
+        let rows = [
+            "..........",
+            "..######..",
+            "..#....#..",
+            "..#.##.#..",
+            "....#.....",
+            "..........",
+        ];
+        let g = grid(&rows);
+        let (s, t) = ((0, 0), (9, 5));
+        let mut d = DStarLite::new(g.clone(), s, t);
+        let first = d.plan();
+        let a = astar(&g, s, t);
+        assert!(
+            (first.cost - a.cost).abs() < 1e-9,
+            "{} vs {}",
+            first.cost,
+            a.cost
+        );
+        // Block a cell on the path; the repaired plan equals A* on the new grid.
+        let path = first.cells.unwrap();
+        let c = path[path.len() / 2];
+        let mut g2 = g.clone();
+        assert!(g2.block(c));
+        assert!(d.grid.block(c));
+        d.cells_blocked(&[c]);
+        let repaired = d.plan();
+        let a2 = astar(&g2, s, t);
+        assert!(
+            (repaired.cost - a2.cost).abs() < 1e-9,
+            "{} vs {}",
+            repaired.cost,
+            a2.cost
+        );
+        assert!(repaired.expansions < first.expansions + 1000);
+        assert!(!repaired.cells.unwrap().contains(&c));
+    }
+}
