@@ -177,7 +177,7 @@ impl Grid {
     pub fn cell_of(&self, p: Point) -> Option<Cell> {
         let q = (p - self.origin) / self.cell;
         (q.x >= 0.0 && q.y >= 0.0 && (q.x as usize) < self.width && (q.y as usize) < self.height)
-            .then(|| (q.x as usize, q.y as usize))
+            .then_some((q.x as usize, q.y as usize))
     }
 
     pub fn is_blocked(&self, (x, y): Cell) -> bool {

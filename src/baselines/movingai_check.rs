@@ -114,7 +114,7 @@ pub fn check(grid: &Grid, lines: &[ScenLine]) -> Vec<PlannerCheck> {
                 };
                 let d = (length - l.optimal).abs();
                 c.lines += 1;
-                if !(d <= 1e-4) {
+                if d.is_nan() || d > 1e-4 {
                     c.mismatches += 1;
                 }
                 if d.is_finite() {
