@@ -6,10 +6,13 @@
 pub mod astar;
 pub mod bfs;
 pub mod bidirectional_astar;
+pub mod bitstar;
 pub mod dstar_lite;
 pub mod grid;
 pub mod grid_path;
 pub mod movingai_check;
+pub mod rrt;
+pub mod sampling;
 pub mod visibility_graph;
 
 pub use grid::Grid;
