@@ -295,10 +295,13 @@ impl OccupancyMap {
         for from_bottom in b0..=b1 {
             let row = self.height - 1 - from_bottom;
             let line = &self.occupied[row * self.width..(row + 1) * self.width];
-            for col in c0..=c1 {
-                if !line[col] {
-                    continue;
-                }
+            for (col, _) in line
+                .iter()
+                .enumerate()
+                .take(c1 + 1)
+                .skip(c0)
+                .filter(|(_, o)| **o)
+            {
                 let lo = Point::new(col as f64, from_bottom as f64);
                 let d = segment_square_distance(qa, qb, lo, lo + Point::ONE) * res;
                 if d < best {
@@ -373,6 +376,44 @@ pub(crate) fn read(path: &Path) -> Result<Vec<u8>, MapError> {
     })
 }
 
+/// Distance between the segment a → b and the closed axis-aligned square [lo, hi] (0 when they
+/// meet): the segment is clipped to the square (Liang–Barsky); otherwise the nearest pair lies
+/// at a segment end or a square corner.
+fn segment_square_distance(a: Point, b: Point, lo: Point, hi: Point) -> f64 {
+    let d = b - a;
+    let (mut t0, mut t1) = (0.0f64, 1.0f64);
+    let mut inside = true;
+    for (p, q) in [
+        (-d.x, a.x - lo.x),
+        (d.x, hi.x - a.x),
+        (-d.y, a.y - lo.y),
+        (d.y, hi.y - a.y),
+    ] {
+        if p == 0.0 {
+            if q < 0.0 {
+                inside = false;
+                break;
+            }
+        } else {
+            let t = q / p;
+            if p < 0.0 {
+                t0 = t0.max(t);
+            } else {
+                t1 = t1.min(t);
+            }
+        }
+    }
+    if inside && t0 <= t1 {
+        return 0.0;
+    }
+    let point_square = |p: Point| (lo - p).max(p - hi).max(Point::ZERO).length();
+    let mut best = point_square(a).min(point_square(b));
+    for c in [lo, Point::new(hi.x, lo.y), hi, Point::new(lo.x, hi.y)] {
+        best = best.min(crate::geometry::distance_point_segment(c, a, b));
+    }
+    best
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -418,42 +459,4 @@ mod tests {
         let e = OccupancyMap::new(Path::new("x"), 2, 2, f64::NAN, Point::ZERO, vec![false; 4]);
         assert!(matches!(e, Err(MapError::BadValue { .. })));
     }
-}
-
-/// Distance between the segment a → b and the closed axis-aligned square [lo, hi] (0 when they
-/// meet): the segment is clipped to the square (Liang–Barsky); otherwise the nearest pair lies
-/// at a segment end or a square corner.
-fn segment_square_distance(a: Point, b: Point, lo: Point, hi: Point) -> f64 {
-    let d = b - a;
-    let (mut t0, mut t1) = (0.0f64, 1.0f64);
-    let mut inside = true;
-    for (p, q) in [
-        (-d.x, a.x - lo.x),
-        (d.x, hi.x - a.x),
-        (-d.y, a.y - lo.y),
-        (d.y, hi.y - a.y),
-    ] {
-        if p == 0.0 {
-            if q < 0.0 {
-                inside = false;
-                break;
-            }
-        } else {
-            let t = q / p;
-            if p < 0.0 {
-                t0 = t0.max(t);
-            } else {
-                t1 = t1.min(t);
-            }
-        }
-    }
-    if inside && t0 <= t1 {
-        return 0.0;
-    }
-    let point_square = |p: Point| (lo - p).max(p - hi).max(Point::ZERO).length();
-    let mut best = point_square(a).min(point_square(b));
-    for c in [lo, Point::new(hi.x, lo.y), hi, Point::new(lo.x, hi.y)] {
-        best = best.min(crate::geometry::distance_point_segment(c, a, b));
-    }
-    best
 }
