@@ -33,6 +33,12 @@ pub struct Timing {
     /// The clearance certification of the trajectory against the map.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub certify: Option<f64>,
+    /// A baseline planner (`--planner`): building its grid (once per map), ms.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub prepare: Option<f64>,
+    /// A baseline planner: planning the query, ms.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub plan: Option<f64>,
     /// The exact corridor optima and the visibility-graph reference (not part of the method).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub reference: Option<f64>,
@@ -219,6 +225,8 @@ pub fn prepare(
             optimize: None,
             smooth: None,
             certify: None,
+            prepare: None,
+            plan: None,
             reference: None,
             total: ms(t0, t3),
         },

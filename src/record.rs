@@ -716,6 +716,71 @@ pub fn log_trajectory(
     Ok(())
 }
 
+/// A baseline planner's run at stage 6: `world/baselines/{name}/path` and
+/// `world/baselines/{name}/visited` (expanded cells as squares, or the tree's edges).
+pub fn log_baseline(
+    rec: &RecordingStream,
+    run: &crate::baselines::BaselineRun,
+) -> rerun::RecordingStreamResult<()> {
+    let name = run.baseline.name();
+    let rgb = baseline_colour(run.baseline);
+    rec.set_time_sequence(timeline::STAGE, 6);
+    match &run.visited {
+        crate::baselines::Visited::Cells { centres, cell } => {
+            let pts: Vec<[f32; 2]> = centres.iter().map(|&p| xy32(p)).collect();
+            rec.log(
+                format!("world/baselines/{name}/visited"),
+                &rerun::Points2D::new(pts)
+                    .with_colors([rerun::Color::from_unmultiplied_rgba(rgb[0], rgb[1], rgb[2], 60)])
+                    .with_radii([rerun::Radius::new_scene_units(*cell as f32 / 2.0)]),
+            )?;
+        }
+        crate::baselines::Visited::Tree(edges) => {
+            let strips: Vec<Vec<[f32; 2]>> =
+                edges.iter().map(|&(a, b)| vec![xy32(a), xy32(b)]).collect();
+            rec.log(format!("world/baselines/{name}/visited"), &strips_rgba(strips, rgb, 0.4))?;
+        }
+    }
+    if let Some(path) = &run.path {
+        rec.log(
+            format!("world/baselines/{name}/path"),
+            &strips(vec![path_strip(path)], rgb, 2.0),
+        )?;
+    }
+    log_text(
+        rec,
+        &format!(
+            "baseline {name}: {} in {:.2} ms (+{:.2} ms preparing), {} {}",
+            run.path.as_ref().map_or("no path".to_string(), |_| format!("{:.3} m", run.length)),
+            run.plan_ms,
+            run.prepare_ms,
+            run.work,
+            if run.baseline.on_grid() { "expansions" } else { "samples" }
+        ),
+    )?;
+    rec.reset_time();
+    Ok(())
+}
+
+/// Each baseline's own colour.
+pub fn baseline_colour(b: crate::baselines::Baseline) -> [u8; 3] {
+    use crate::baselines::Baseline::*;
+    match b {
+        Astar => [230, 80, 20],
+        BidirAstar => [200, 40, 160],
+        DstarLite => [30, 160, 200],
+        Bfs => [120, 120, 0],
+        Rrt => [90, 60, 200],
+        Bitstar => [0, 140, 80],
+    }
+}
+
+fn strips_rgba(rings: Vec<Vec<[f32; 2]>>, rgb: [u8; 3], radius: f32) -> rerun::LineStrips2D {
+    rerun::LineStrips2D::new(rings)
+        .with_colors([rerun::Color::from_unmultiplied_rgba(rgb[0], rgb[1], rgb[2], 110)])
+        .with_radii([rerun::Radius::new_ui_points(radius)])
+}
+
 /// Another optimiser's run on the same corridor, for comparison: its convergence curve as
 /// `plots/optimize/compare/{name}` on the `iteration` timeline and its final path as
 /// `world/optimize/compare/{name}`.

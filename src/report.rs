@@ -44,6 +44,11 @@ pub struct PlanReport {
     /// Stage 5: the waypoints moved along their lines, on the best of the corridors.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub optimized: Option<OptimizedReport>,
+    /// `maklink` (the paper's method) or the baseline planner that ran.
+    pub planner: &'static str,
+    /// A baseline planner's own numbers (`--planner`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub baseline: Option<BaselineReport>,
     /// Stage 6: the Bezier trajectory, certified against the map.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub trajectory: Option<TrajectoryReport>,
@@ -153,12 +158,15 @@ pub struct TrajectoryReport {
     /// The dense trajectory, start to goal, points at most 0.1 m apart.
     pub points: Vec<[f64; 2]>,
     pub length_m: f64,
-    /// The largest analytic curvature |x'y'' − y'x''| / |v|³ over the curved pieces, 1/m.
-    pub max_curvature: f64,
+    /// Whether this is the Bezier trajectory (stage 6) or a baseline's polyline.
+    pub smoothed: bool,
+    /// The largest analytic curvature |x'y'' − y'x''| / |v|³ over the curved pieces, 1/m
+    /// (null for a polyline: unbounded at its corners).
+    pub max_curvature: Option<f64>,
     /// The paper's three-point estimate of it (Eq. 12), 1/m.
-    pub estimated_max_curvature: f64,
+    pub estimated_max_curvature: Option<f64>,
     /// κ_max asked for, 1/m.
-    pub max_curvature_limit: f64,
+    pub max_curvature_limit: Option<f64>,
     /// The certified minimum clearance to the obstacle pixel squares and the wall, m.
     pub min_clearance_m: f64,
     pub certified: bool,
@@ -171,6 +179,25 @@ pub struct TrajectoryReport {
     pub control_points: Vec<[[f64; 2]; 4]>,
     pub start_heading: Option<f64>,
     pub goal_heading: Option<f64>,
+}
+
+/// A baseline planner's run.
+#[derive(Debug, Serialize)]
+pub struct BaselineReport {
+    pub planner: &'static str,
+    pub found: bool,
+    pub length_m: Option<f64>,
+    /// Building the grid (once per map), ms.
+    pub prepare_ms: f64,
+    /// Planning the query, ms.
+    pub plan_ms: f64,
+    /// Expansions (grid planners) or samples (RRT, BIT*).
+    pub work: usize,
+    /// Cells expanded or tree edges: the search range.
+    pub visited: usize,
+    /// The grid's cell side, m (grid planners).
+    pub cell_m: Option<f64>,
+    pub failure: Option<String>,
 }
 
 /// A piece kept as its straight segment.
@@ -411,6 +438,8 @@ impl PlanReport {
                 })
                 .unwrap_or_default(),
             optimized: None,
+            planner: "maklink",
+            baseline: None,
             trajectory: None,
             reference: planned
                 .and_then(|p| p.reference.as_ref())
@@ -469,13 +498,15 @@ impl PlanReport {
         self.trajectory = Some(TrajectoryReport {
             points: ring(&t.sample(TRAJECTORY_SPACING)),
             length_m: t.length(),
-            max_curvature: t.max_curvature(),
-            estimated_max_curvature: t
-                .pieces
-                .iter()
-                .map(|p| p.estimated_curvature)
-                .fold(0.0, f64::max),
-            max_curvature_limit: params.max_curvature,
+            smoothed: true,
+            max_curvature: Some(t.max_curvature()),
+            estimated_max_curvature: Some(
+                t.pieces
+                    .iter()
+                    .map(|p| p.estimated_curvature)
+                    .fold(0.0, f64::max),
+            ),
+            max_curvature_limit: Some(params.max_curvature),
             min_clearance_m: sm.certificate.min_clearance_m,
             certified: sm.certificate.certified,
             certificate: sm.certificate.clone(),
@@ -493,6 +524,64 @@ impl PlanReport {
                 .collect(),
             start_heading: params.start_heading,
             goal_heading: params.goal_heading,
+        });
+    }
+
+    /// A baseline planner's run (`--planner`), its certified polyline, and the reference.
+    pub fn add_baseline(
+        &mut self,
+        run: &crate::baselines::BaselineRun,
+        path: Option<&crate::pipeline::Smoothed>,
+        reference: Option<&crate::baselines::ShortestPath>,
+    ) {
+        self.planner = run.baseline.name();
+        self.stages.push(run.baseline.name());
+        self.baseline = Some(BaselineReport {
+            planner: run.baseline.name(),
+            found: run.path.is_some(),
+            length_m: run.path.as_ref().map(|_| run.length),
+            prepare_ms: run.prepare_ms,
+            plan_ms: run.plan_ms,
+            work: run.work,
+            visited: match &run.visited {
+                crate::baselines::Visited::Cells { centres, .. } => centres.len(),
+                crate::baselines::Visited::Tree(edges) => edges.len(),
+            },
+            cell_m: match &run.visited {
+                crate::baselines::Visited::Cells { cell, .. } => Some(*cell),
+                crate::baselines::Visited::Tree(_) => None,
+            },
+            failure: run.failure.clone(),
+        });
+        if run.path.is_none() {
+            self.status = "no_path";
+        }
+        if let Some(sm) = path {
+            self.stages.push("certify");
+            if !sm.certificate.certified {
+                self.status = "not_certified";
+            }
+            let t = &sm.trajectory;
+            self.trajectory = Some(TrajectoryReport {
+                points: ring(&t.sample(TRAJECTORY_SPACING)),
+                length_m: t.length(),
+                smoothed: false,
+                max_curvature: None,
+                estimated_max_curvature: None,
+                max_curvature_limit: None,
+                min_clearance_m: sm.certificate.min_clearance_m,
+                certified: sm.certificate.certified,
+                certificate: sm.certificate.clone(),
+                waypoints: ring(&t.waypoints),
+                fallbacks: vec![],
+                control_points: vec![],
+                start_heading: None,
+                goal_heading: None,
+            });
+        }
+        self.reference = reference.map(|r| ReferenceReport {
+            visibility_optimum_m: r.length,
+            points: ring(&r.points),
         });
     }
 

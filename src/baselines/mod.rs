@@ -11,10 +11,12 @@ pub mod dstar_lite;
 pub mod grid;
 pub mod grid_path;
 pub mod movingai_check;
+pub mod planner;
 pub mod rrt;
 pub mod sampling;
 pub mod visibility_graph;
 
 pub use grid::Grid;
 pub use grid_path::GridSearch;
+pub use planner::{Baseline, BaselineRun, Limits, Visited};
 pub use visibility_graph::{ShortestPath, VisibilityGraph};

@@ -2,6 +2,7 @@
 //! Errors are one line on stderr; exit 2 for bad input, 1 for a planning failure.
 
 mod approx;
+mod baseline;
 mod movingai;
 mod optimizer_args;
 mod plan;

@@ -4,7 +4,9 @@ use std::path::{Path, PathBuf};
 
 use clap::Args;
 
+use super::baseline::PlannerArg;
 use super::optimizer_args::OptimizerArgs;
+use crate::baselines::{Baseline, Limits};
 use super::{Failure, MapArgs, Resolved, bad, parse_point};
 use crate::geometry::Point;
 use crate::map::{OccupancyMap, Scenario};
@@ -54,6 +56,12 @@ pub(super) struct PlanArgs {
     /// Heading at the goal, radians; default: along the path.
     #[arg(long, allow_hyphen_values = true)]
     goal_heading: Option<f64>,
+    /// The planner: the paper's method, or a baseline of its Table 3.
+    #[arg(long, value_enum, default_value = "maklink")]
+    planner: PlannerArg,
+    /// Cell side of the grid baselines, m.
+    #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
+    cell: f64,
 }
 
 /// What stages 4–6 are asked for.
@@ -62,6 +70,9 @@ struct PlanSettings {
     optimizer: Optimizer,
     seed: u64,
     smooth: SmoothParams,
+    /// A baseline instead of the paper's method.
+    baseline: Option<Baseline>,
+    limits: Limits,
 }
 
 impl PlanSettings {
@@ -71,6 +82,8 @@ impl PlanSettings {
             optimizer: Optimizer::Isoa(SeagullParams::isoa()),
             seed: DEFAULT_SEED,
             smooth: SmoothParams::new(SmoothParams::DEFAULT_MAX_CURVATURE),
+            baseline: None,
+            limits: Limits::default(),
         }
     }
 }
@@ -184,11 +197,28 @@ fn run_with(args: &PlanArgs, added: Option<Vec<Vec<Point>>>) -> Result<(), Failu
     let mut smooth = SmoothParams::new(args.max_curvature);
     smooth.start_heading = args.start_heading;
     smooth.goal_heading = args.goal_heading;
+    if !(args.cell.is_finite() && args.cell >= 0.01 && args.cell <= 100.0) {
+        return Err(bad(format!(
+            "--cell must be a cell side in [0.01, 100] m, got {}",
+            args.cell
+        )));
+    }
+    let baseline = args.planner.baseline();
+    if baseline.is_some() && added.is_some() {
+        return Err(bad(
+            "replan runs the paper's method; for D* Lite's replanning use the benchmark",
+        ));
+    }
     let settings = PlanSettings {
         corridors: args.corridors,
         optimizer,
         seed: args.optimizer.seed,
         smooth,
+        baseline,
+        limits: Limits {
+            cell: args.cell,
+            ..Limits::default()
+        },
     };
     execute(
         &resolved,
@@ -233,6 +263,24 @@ fn execute(
         check_position(&map, s, r, "start")?;
         check_position(&map, g, r, "goal")?;
     }
+    if let Some(b) = settings.baseline {
+        let Some(q) = query else {
+            return Err(bad(format!(
+                "--planner {} needs a query (--query, --start/--goal, or [[query]] in the scenario)",
+                b.name()
+            )));
+        };
+        return super::baseline::execute(
+            resolved,
+            &map,
+            load_ms,
+            q,
+            b,
+            (settings.seed, &settings.limits),
+            rrd,
+            json,
+        );
+    }
     let eps = resolved.epsilon.resolve(r);
     let mut prepared = prepare(&map, eps, r)?;
     prepared.timing.load = load_ms;
@@ -242,6 +290,7 @@ fn execute(
         optimizer,
         seed,
         smooth,
+        ..
     } = settings;
     let (corridors, seed) = (*corridors, *seed);
     let planned = plan_routes(&mut prepared, query, corridors).map_err(|e| match e {

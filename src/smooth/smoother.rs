@@ -125,6 +125,21 @@ impl Trajectory {
         out
     }
 
+    /// A polyline as a trajectory of straight pieces (the baselines' paths, for the certifier).
+    pub fn polyline(points: &[Point]) -> Trajectory {
+        let mut waypoints: Vec<Point> = Vec::with_capacity(points.len());
+        for &p in points {
+            if waypoints.last().is_none_or(|q| q.distance(p) > SAME_POINT) {
+                waypoints.push(p);
+            }
+        }
+        let pieces = waypoints
+            .windows(2)
+            .map(|w| straight(w[0], w[1], None))
+            .collect();
+        Trajectory { pieces, waypoints }
+    }
+
     /// Replaces piece `i` by its straight segment, for `reason`.
     pub fn fall_back(&mut self, i: usize, reason: FallbackReason) {
         let (a, b) = (self.waypoints[i], self.waypoints[i + 1]);
