@@ -13,8 +13,10 @@ Checks, for `trajectory` in PLAN_JSON:
   - every point keeps a Euclidean distance >= robot_radius from every occupied pixel square
     and from the border (reported: the minimum, and the number of violations);
   - the points run from start to goal, at most 0.1 m apart;
-  - length_m <= 1.05 x reference.visibility_optimum_m;
-  - max_curvature <= max_curvature_limit, or pieces are declared in `fallbacks`.
+  - length_m <= 1.05 x reference.visibility_optimum_m (the paper's method only: --max-ratio
+    sets it, e.g. higher for baselines);
+  - max_curvature <= max_curvature_limit, or pieces are declared in `fallbacks` (Bezier
+    trajectories; a baseline's polyline has no curvature bound).
 Prints one line; exits 1 on any failure.
 """
 
@@ -135,6 +137,7 @@ def main(argv: list[str]) -> int:
     parser.add_argument("plan_json", type=Path)
     parser.add_argument("--resolution", type=float)
     parser.add_argument("--unknown-free", action="store_true")
+    parser.add_argument("--max-ratio", type=float, default=1.05)
     a = parser.parse_args(argv)
     map_path, json_path, resolution = a.map, a.plan_json, a.resolution
     occ, res, (ox, oy) = load(map_path, resolution, a.unknown_free)
@@ -170,15 +173,21 @@ def main(argv: list[str]) -> int:
     if violations:
         errs.append(f"{violations} points closer than R = {r} m (min {min_clear:.5f} m at {worst})")
     ref = (doc.get("reference") or {}).get("visibility_optimum_m")
-    if ref is None or t["length_m"] > 1.05 * ref:
-        errs.append(f"length {t['length_m']:.3f} m > 1.05 x reference {ref}")
-    if t["max_curvature"] > t["max_curvature_limit"] + 1e-9:
+    if ref is None or t["length_m"] > a.max_ratio * ref:
+        errs.append(f"length {t['length_m']:.3f} m > {a.max_ratio} x reference {ref}")
+    smoothed = t.get("smoothed", True)
+    if smoothed and t["max_curvature"] > t["max_curvature_limit"] + 1e-9:
         errs.append(f"max curvature {t['max_curvature']} > limit {t['max_curvature_limit']}")
     shown = f"{min_clear:.4f}" if min_clear < r + reach * res else f">= {r + (reach - 1) * res:.2f}"
+    curvature = (
+        f"max curvature {t['max_curvature']:.3f} <= {t['max_curvature_limit']}, "
+        f"{len(t['fallbacks'])} straight fallbacks"
+        if smoothed
+        else f"a polyline from {doc.get('planner')}"
+    )
     summary = (
         f"{len(pts)} points, min clearance {shown} m (R = {r}), length {t['length_m']:.3f} m "
-        f"= {t['length_m'] / ref:.4f} x reference, max curvature {t['max_curvature']:.3f} <= "
-        f"{t['max_curvature_limit']}, {len(t['fallbacks'])} straight fallbacks"
+        f"= {t['length_m'] / ref:.4f} x reference, {curvature}"
         if ref
         else ""
     )

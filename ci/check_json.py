@@ -173,7 +173,8 @@ def check_trajectory(doc: dict) -> list[str]:
     length = t.get("length_m")
     if not is_num(length) or abs(polyline_length(pts) - length) > 0.01 * length:
         errs.append(f"trajectory.length_m {length} does not match its points ({polyline_length(pts)})")
-    for key in ("max_curvature", "max_curvature_limit", "min_clearance_m"):
+    keys = ("max_curvature", "max_curvature_limit", "min_clearance_m") if t.get("smoothed", True) else ("min_clearance_m",)
+    for key in keys:
         if not is_num(t.get(key)):
             errs.append(f"trajectory.{key} is {t.get(key)!r}, want a number")
     if is_num(t.get("max_curvature")) and is_num(t.get("max_curvature_limit")):

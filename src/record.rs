@@ -731,14 +731,19 @@ pub fn log_baseline(
             rec.log(
                 format!("world/baselines/{name}/visited"),
                 &rerun::Points2D::new(pts)
-                    .with_colors([rerun::Color::from_unmultiplied_rgba(rgb[0], rgb[1], rgb[2], 60)])
+                    .with_colors([rerun::Color::from_unmultiplied_rgba(
+                        rgb[0], rgb[1], rgb[2], 60,
+                    )])
                     .with_radii([rerun::Radius::new_scene_units(*cell as f32 / 2.0)]),
             )?;
         }
         crate::baselines::Visited::Tree(edges) => {
             let strips: Vec<Vec<[f32; 2]>> =
                 edges.iter().map(|&(a, b)| vec![xy32(a), xy32(b)]).collect();
-            rec.log(format!("world/baselines/{name}/visited"), &strips_rgba(strips, rgb, 0.4))?;
+            rec.log(
+                format!("world/baselines/{name}/visited"),
+                &strips_rgba(strips, rgb, 0.4),
+            )?;
         }
     }
     if let Some(path) = &run.path {
@@ -751,11 +756,17 @@ pub fn log_baseline(
         rec,
         &format!(
             "baseline {name}: {} in {:.2} ms (+{:.2} ms preparing), {} {}",
-            run.path.as_ref().map_or("no path".to_string(), |_| format!("{:.3} m", run.length)),
+            run.path
+                .as_ref()
+                .map_or("no path".to_string(), |_| format!("{:.3} m", run.length)),
             run.plan_ms,
             run.prepare_ms,
             run.work,
-            if run.baseline.on_grid() { "expansions" } else { "samples" }
+            if run.baseline.on_grid() {
+                "expansions"
+            } else {
+                "samples"
+            }
         ),
     )?;
     rec.reset_time();
@@ -777,7 +788,9 @@ pub fn baseline_colour(b: crate::baselines::Baseline) -> [u8; 3] {
 
 fn strips_rgba(rings: Vec<Vec<[f32; 2]>>, rgb: [u8; 3], radius: f32) -> rerun::LineStrips2D {
     rerun::LineStrips2D::new(rings)
-        .with_colors([rerun::Color::from_unmultiplied_rgba(rgb[0], rgb[1], rgb[2], 110)])
+        .with_colors([rerun::Color::from_unmultiplied_rgba(
+            rgb[0], rgb[1], rgb[2], 110,
+        )])
         .with_radii([rerun::Radius::new_ui_points(radius)])
 }
 

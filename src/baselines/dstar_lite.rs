@@ -3,12 +3,38 @@
 //! blocked only the affected part of the search is repaired. Keys are
 //! [min(g, rhs) + h(start, s) + k_m; min(g, rhs)] with the octile heuristic; k_m stays 0 here
 //! because the robot has not moved when the obstacle appears (the paper's Scenario 3).
+//!
+//! Costs are integers (1 = 1e-9 cell; a diagonal step is round(√2·1e9)), with the octile
+//! heuristic in the same units, so that keys tie exactly where they should: with floats, sums
+//! of √2 taken in different orders differ in the last bits and can end a repair early.
 
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
 use super::grid::{Cell, Grid};
-use super::grid_path::{GridSearch, Priority};
+use super::grid_path::GridSearch;
+
+/// A cost in 1e-9 cells.
+type Cost = u64;
+const INF: Cost = Cost::MAX;
+const ORTH: Cost = 1_000_000_000;
+const DIAG: Cost = 1_414_213_562;
+/// (k1, k2).
+type Key = (Cost, Cost);
+
+fn step_cost(len: f64) -> Cost {
+    if len > 1.0 { DIAG } else { ORTH }
+}
+
+fn octile(a: Cell, b: Cell) -> Cost {
+    let dx = a.0.abs_diff(b.0) as Cost;
+    let dy = a.1.abs_diff(b.1) as Cost;
+    DIAG * dx.min(dy) + ORTH * (dx.max(dy) - dx.min(dy))
+}
+
+fn add(a: Cost, b: Cost) -> Cost {
+    a.saturating_add(b)
+}
 
 /// A D* Lite search that can be repaired after cells become blocked.
 #[derive(Debug, Clone)]
@@ -16,12 +42,12 @@ pub struct DStarLite {
     pub grid: Grid,
     start: Cell,
     goal: Cell,
-    g: Vec<f64>,
-    rhs: Vec<f64>,
-    km: f64,
-    open: BinaryHeap<Reverse<(Priority, usize)>>,
+    g: Vec<Cost>,
+    rhs: Vec<Cost>,
+    km: Cost,
+    open: BinaryHeap<Reverse<(Key, usize)>>,
     /// The key each cell is queued with (stale heap entries are skipped).
-    queued: Vec<Option<Priority>>,
+    queued: Vec<Option<Key>>,
     /// Cells expanded since the last call, in order.
     visited: Vec<Cell>,
 }
@@ -34,34 +60,34 @@ impl DStarLite {
             grid,
             start,
             goal,
-            g: vec![f64::INFINITY; n],
-            rhs: vec![f64::INFINITY; n],
-            km: 0.0,
+            g: vec![INF; n],
+            rhs: vec![INF; n],
+            km: 0,
             open: BinaryHeap::new(),
             queued: vec![None; n],
             visited: Vec::new(),
         };
         let t = d.grid.index(goal);
-        d.rhs[t] = 0.0;
+        d.rhs[t] = 0;
         let k = d.key(t);
         d.push(t, k);
         d
     }
 
-    fn key(&self, s: usize) -> Priority {
+    fn key(&self, s: usize) -> Key {
         let m = self.g[s].min(self.rhs[s]);
-        Priority(
-            m + Grid::octile(self.start, self.grid.cell_at(s)) + self.km,
+        (
+            add(add(m, octile(self.start, self.grid.cell_at(s))), self.km),
             m,
         )
     }
 
-    fn push(&mut self, s: usize, k: Priority) {
+    fn push(&mut self, s: usize, k: Key) {
         self.queued[s] = Some(k);
         self.open.push(Reverse((k, s)));
     }
 
-    fn top(&mut self) -> Option<(Priority, usize)> {
+    fn top(&mut self) -> Option<(Key, usize)> {
         while let Some(&Reverse((k, s))) = self.open.peek() {
             if self.queued[s] == Some(k) {
                 return Some((k, s));
@@ -75,12 +101,13 @@ impl DStarLite {
         let cu = self.grid.cell_at(u);
         if cu != self.goal {
             self.rhs[u] = if self.grid.is_blocked(cu) {
-                f64::INFINITY
+                INF
             } else {
                 self.grid
                     .neighbours(cu)
-                    .map(|(c, step)| step + self.g[self.grid.index(c)])
-                    .fold(f64::INFINITY, f64::min)
+                    .map(|(c, step)| add(step_cost(step), self.g[self.grid.index(c)]))
+                    .min()
+                    .unwrap_or(INF)
             };
         }
         self.queued[u] = None;
@@ -129,7 +156,7 @@ impl DStarLite {
             if self.g[u] > self.rhs[u] {
                 self.g[u] = self.rhs[u];
             } else {
-                self.g[u] = f64::INFINITY;
+                self.g[u] = INF;
                 self.update_vertex(u);
             }
             for v in self.around(cu) {
@@ -152,7 +179,7 @@ impl DStarLite {
         };
         let s = self.grid.index(self.start);
         // The start itself need not be expanded: its rhs is the cost of the best path.
-        if !self.rhs[s].min(self.g[s]).is_finite() || self.grid.is_blocked(self.start) {
+        if self.rhs[s].min(self.g[s]) == INF || self.grid.is_blocked(self.start) {
             return out;
         }
         // Greedy descent on c(u, v) + g(v) from the start.
@@ -163,9 +190,9 @@ impl DStarLite {
             let next = self
                 .grid
                 .neighbours(at)
-                .map(|(c, step)| (c, step, step + self.g[self.grid.index(c)]))
-                .min_by(|a, b| a.2.total_cmp(&b.2));
-            let Some((c, step, _)) = next.filter(|n| n.2.is_finite()) else {
+                .map(|(c, step)| (c, step, add(step_cost(step), self.g[self.grid.index(c)])))
+                .min_by_key(|n| n.2);
+            let Some((c, step, _)) = next.filter(|n| n.2 != INF) else {
                 return out;
             };
             cost += step;

@@ -243,7 +243,9 @@ pub fn dstar_replan(
         length: path
             .as_ref()
             .map_or(0.0, |p| p.windows(2).map(|w| w[0].distance(w[1])).sum()),
-        failure: path.is_none().then(|| "no path after the obstacles appeared".into()),
+        failure: path
+            .is_none()
+            .then(|| "no path after the obstacles appeared".into()),
         path,
         prepare_ms: 0.0,
         plan_ms: replan_ms,

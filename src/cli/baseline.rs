@@ -112,7 +112,14 @@ pub(super) fn execute(
         rec.finish()?;
     }
     if json.is_none_or(|p| p.as_os_str() != "-") {
-        print_summary(&resolved.scenario.name, &prepared, &run, checked.as_ref(), reference.as_ref().map(|r| r.length), rrd);
+        print_summary(
+            &resolved.scenario.name,
+            &prepared,
+            &run,
+            checked.as_ref(),
+            reference.as_ref().map(|r| r.length),
+            rrd,
+        );
     }
     if let Some(f) = &run.failure {
         return Err(Failure::Planning(format!("{}: {f}", baseline.name())));
@@ -144,8 +151,17 @@ fn print_summary(
     );
     println!("{:<12} {:>10} {:>14}", "stage", "time (ms)", "result");
     println!("{:<12} {:>10.2}", "load", t.load);
-    let work = if run.baseline.on_grid() { "expansions" } else { "samples" };
-    println!("{:<12} {:>10.2} {:>14}", "prepare", run.prepare_ms, if run.baseline.on_grid() { "grid" } else { "-" });
+    let work = if run.baseline.on_grid() {
+        "expansions"
+    } else {
+        "samples"
+    };
+    println!(
+        "{:<12} {:>10.2} {:>14}",
+        "prepare",
+        run.prepare_ms,
+        if run.baseline.on_grid() { "grid" } else { "-" }
+    );
     println!(
         "{:<12} {:>10.2} {:>14}",
         "plan",
@@ -154,19 +170,35 @@ fn print_summary(
     );
     match (&run.path, checked) {
         (Some(_), Some(sm)) => {
-            let gap = reference.map_or(String::new(), |r| format!(" ({:+.2} % vs the visibility optimum {r:.3} m)", (run.length / r - 1.0) * 100.0));
+            let gap = reference.map_or(String::new(), |r| {
+                format!(
+                    " ({:+.2} % vs the visibility optimum {r:.3} m)",
+                    (run.length / r - 1.0) * 100.0
+                )
+            });
             println!("path: {:.3} m{gap}", run.length);
             println!(
                 "clearance: min {:.4} m for R = {} m — {}",
                 sm.certificate.min_clearance_m,
                 sm.certificate.robot_radius,
-                if sm.certificate.certified { "certified" } else { "NOT certified" }
+                if sm.certificate.certified {
+                    "certified"
+                } else {
+                    "NOT certified"
+                }
             );
         }
         _ => println!("no path: {}", run.failure.as_deref().unwrap_or("")),
     }
-    println!("{:<12} {:>10.2}   (load + prepare + plan)", "total", t.total);
+    println!(
+        "{:<12} {:>10.2}   (load + prepare + plan)",
+        "total", t.total
+    );
     if let Some(path) = rrd {
-        println!("recording: {} (open with `rerun {}`)", path.display(), path.display());
+        println!(
+            "recording: {} (open with `rerun {}`)",
+            path.display(),
+            path.display()
+        );
     }
 }

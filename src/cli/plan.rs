@@ -6,8 +6,8 @@ use clap::Args;
 
 use super::baseline::PlannerArg;
 use super::optimizer_args::OptimizerArgs;
-use crate::baselines::{Baseline, Limits};
 use super::{Failure, MapArgs, Resolved, bad, parse_point};
+use crate::baselines::{Baseline, Limits};
 use crate::geometry::Point;
 use crate::map::{OccupancyMap, Scenario};
 use crate::optimize::seagull::SeagullParams;
