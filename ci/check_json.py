@@ -196,7 +196,39 @@ def check_parse_only(doc: object) -> list[str]:
     return [] if "version" in doc else ["missing key 'version'"]
 
 
+def check_baseline(doc: object) -> list[str]:
+    """A `plan --planner P` report: the planner's section, its certified polyline from start
+    to goal, the reference, and timings."""
+    if not isinstance(doc, dict):
+        return ["top level is not an object"]
+    errs: list[str] = []
+    b = doc.get("baseline")
+    if not isinstance(b, dict) or doc.get("planner") != b.get("planner"):
+        return ["baseline section missing or planner mismatch"]
+    if b.get("found") is not True:
+        errs.append("baseline found no path")
+    for key in ("prepare_ms", "plan_ms"):
+        if not (is_num(b.get(key)) and b[key] >= 0):
+            errs.append(f"baseline.{key} is {b.get(key)!r}")
+    if not is_count(b.get("work")) or not is_count(b.get("visited")):
+        errs.append("baseline.work / visited are not counts")
+    errs += check_trajectory(doc)
+    for key in ("load", "plan", "total"):
+        if not (is_num((doc.get("timing_ms") or {}).get(key))):
+            errs.append(f"timing_ms.{key} missing")
+    if not is_num((doc.get("reference") or {}).get("visibility_optimum_m")):
+        errs.append("reference.visibility_optimum_m missing")
+    return errs
+
+
 def main(argv: list[str]) -> int:
+    if argv and argv[0] == "--baseline":
+        failed = 0
+        for p in argv[1:]:
+            errs = check_baseline(json.loads(Path(p).read_text()))
+            print(("FAIL " if errs else "ok   ") + p + (": " + "; ".join(errs) if errs else " (baseline)"))
+            failed += bool(errs)
+        return 1 if failed else 0
     if not argv or argv[0].startswith("-"):
         print(__doc__, file=sys.stderr)
         return 2

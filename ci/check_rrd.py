@@ -1,7 +1,10 @@
 #!/usr/bin/env python3
 """Check gullpath .rrd recordings with the real rerun-sdk (0.36.3) Python reader.
 
-Usage: check_rrd.py [--expect plan|route|optimize|replan|approx|auto] FILE...
+Usage: check_rrd.py [--expect plan|route|optimize|replan|approx|baseline|auto] [--name P] FILE...
+
+With --expect baseline, --name gives the planner whose world/baselines/{name}/path and
+.../visited must be present.
 
 For each file: read every recording store in it with
 `rerun.experimental.RrdReader(path).stream(store=...).collect()`, list
@@ -11,7 +14,8 @@ timeline are present. Entity paths are normalised to a single leading slash; a
 required path counts as present if it, or any path below it, holds data.
 
 With --expect auto (the default) a file whose name contains "approx" is checked
-as an approx recording, anything else as a plan/default recording.
+as an approx recording, one whose name starts with "base_" as a baseline recording,
+anything else as a plan/default recording.
 Prints one line per file; exits 1 if any file fails.
 """
 
@@ -66,6 +70,13 @@ REQUIRED = {
         "/world/added_obstacles",
         "/log",
     ],
+    "baseline": [
+        "/world/map",
+        "/world/cspace/0",
+        "/world/start",
+        "/world/goal",
+        "/log",
+    ],
     "approx": [
         "/world/map",
         "/world/mdp/0",
@@ -88,7 +99,9 @@ def present(required: str, entities: set[str]) -> bool:
 def expected_kind(path: Path, expect: str) -> str:
     if expect != "auto":
         return expect
-    return "approx" if "approx" in path.name else "plan"
+    if "approx" in path.name:
+        return "approx"
+    return "baseline" if path.name.startswith("base_") else "plan"
 
 
 def check_file(path: Path, kind: str) -> tuple[bool, str]:
@@ -136,7 +149,8 @@ def check_file(path: Path, kind: str) -> tuple[bool, str]:
 
 def main(argv: list[str]) -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--expect", choices=["plan", "route", "optimize", "replan", "approx", "auto"], default="auto")
+    parser.add_argument("--expect", choices=["plan", "route", "optimize", "replan", "approx", "baseline", "auto"], default="auto")
+    parser.add_argument("--name", default=None)
     parser.add_argument("files", nargs="+", type=Path)
     args = parser.parse_args(argv)
 
@@ -151,6 +165,11 @@ def main(argv: list[str]) -> int:
         print(f"check_rrd: warning: rerun-sdk {version} installed, this checker targets 0.36.3", file=sys.stderr)
 
     failed = 0
+    if args.expect == "baseline" and args.name:
+        REQUIRED["baseline"] = REQUIRED["baseline"] + [
+            f"/world/baselines/{args.name}/path",
+            f"/world/baselines/{args.name}/visited",
+        ]
     for path in args.files:
         kind = expected_kind(path, args.expect)
         try:

@@ -169,6 +169,10 @@ fn bad_parameters_are_one_line_errors() {
         ("--start-heading", "inf"),
         ("--goal-heading", "nan"),
         ("--goal-heading", "north"),
+        ("--planner", "dijkstra"),
+        ("--cell", "0"),
+        ("--cell", "nan"),
+        ("--cell", "1000"),
     ] {
         assert_bad(&["plan", s1, flag, value], &r, flag);
     }
@@ -231,6 +235,76 @@ fn plan_writes_a_certified_trajectory_with_headings() {
         .map(|s| s.as_str().unwrap())
         .collect();
     assert_eq!(stages.last(), Some(&"certify"));
+}
+
+#[test]
+fn every_baseline_plans_a_certified_path() {
+    let dir = tempfile::tempdir().unwrap();
+    for planner in ["astar", "bidir-astar", "dstar-lite", "bfs", "rrt", "bitstar"] {
+        let json = dir.path().join(format!("{planner}.json"));
+        let rrd = dir.path().join(format!("{planner}.rrd"));
+        let (code, out, err) = gullpath(
+            &[
+                "plan",
+                "maps/generated/map_s3.toml",
+                "--query",
+                "1",
+                "--planner",
+                planner,
+                "--json",
+                json.to_str().unwrap(),
+                "--rrd",
+                rrd.to_str().unwrap(),
+            ],
+            &root(),
+        );
+        assert_eq!(code, 0, "{planner}: {err}");
+        assert!(out.contains("certified"), "{planner}: {out}");
+        let v: serde_json::Value = serde_json::from_slice(&std::fs::read(&json).unwrap()).unwrap();
+        assert_eq!(v["planner"], planner);
+        assert_eq!(v["trajectory"]["certified"], true);
+        assert_eq!(v["trajectory"]["smoothed"], false);
+        assert!(v["trajectory"]["min_clearance_m"].as_f64().unwrap() >= 0.5);
+        assert!(v["baseline"]["plan_ms"].as_f64().unwrap() >= 0.0);
+        assert!(v["reference"]["visibility_optimum_m"].as_f64().is_some());
+        assert!(std::fs::metadata(&rrd).unwrap().len() > 1000);
+    }
+}
+
+#[test]
+fn movingai_check_matches_the_scen_optima() {
+    let (code, out, err) = gullpath(
+        &[
+            "movingai",
+            "maps/movingai/den312d.map",
+            "maps/movingai/den312d.map.scen",
+            "--limit",
+            "30",
+        ],
+        &root(),
+    );
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("astar") && out.contains("dstar-lite"), "{out}");
+    // A .scen whose optimum is wrong makes it exit 1.
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(root().join("maps/movingai/den312d.map.scen")).unwrap();
+    let mut lines: Vec<String> = text.lines().take(3).map(String::from).collect();
+    let mut f: Vec<String> = lines[1].split('\t').map(String::from).collect();
+    f[8] = "999.0".into();
+    lines[1] = f.join("\t");
+    let bad = dir.path().join("bad.scen");
+    std::fs::write(&bad, lines.join("\n")).unwrap();
+    let (code, _, err) = gullpath(
+        &["movingai", "maps/movingai/den312d.map", bad.to_str().unwrap()],
+        &root(),
+    );
+    assert_eq!(code, 1, "{err}");
+    assert_eq!(err.lines().count(), 1, "{err}");
+    let (code, _, err) = gullpath(
+        &["movingai", "maps/movingai/den312d.map", "Cargo.toml"],
+        &root(),
+    );
+    assert_eq!(code, 2, "{err}");
 }
 
 #[test]
