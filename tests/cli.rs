@@ -240,7 +240,14 @@ fn plan_writes_a_certified_trajectory_with_headings() {
 #[test]
 fn every_baseline_plans_a_certified_path() {
     let dir = tempfile::tempdir().unwrap();
-    for planner in ["astar", "bidir-astar", "dstar-lite", "bfs", "rrt", "bitstar"] {
+    for planner in [
+        "astar",
+        "bidir-astar",
+        "dstar-lite",
+        "bfs",
+        "rrt",
+        "bitstar",
+    ] {
         let json = dir.path().join(format!("{planner}.json"));
         let rrd = dir.path().join(format!("{planner}.rrd"));
         let (code, out, err) = gullpath(
@@ -295,7 +302,11 @@ fn movingai_check_matches_the_scen_optima() {
     let bad = dir.path().join("bad.scen");
     std::fs::write(&bad, lines.join("\n")).unwrap();
     let (code, _, err) = gullpath(
-        &["movingai", "maps/movingai/den312d.map", bad.to_str().unwrap()],
+        &[
+            "movingai",
+            "maps/movingai/den312d.map",
+            bad.to_str().unwrap(),
+        ],
         &root(),
     );
     assert_eq!(code, 1, "{err}");
