@@ -127,12 +127,7 @@ impl Trajectory {
 
     /// A polyline as a trajectory of straight pieces (the baselines' paths, for the certifier).
     pub fn polyline(points: &[Point]) -> Trajectory {
-        let mut waypoints: Vec<Point> = Vec::with_capacity(points.len());
-        for &p in points {
-            if waypoints.last().is_none_or(|q| q.distance(p) > SAME_POINT) {
-                waypoints.push(p);
-            }
-        }
+        let waypoints = dedup_keeping_ends(points);
         let pieces = waypoints
             .windows(2)
             .map(|w| straight(w[0], w[1], None))
@@ -208,12 +203,7 @@ const STRAIGHT_TURN: f64 = 1e-3;
 /// on — the optimiser leaves one on every Maklink line it crosses — so that pieces are not
 /// split needlessly; a waypoint is only dropped when the segment replacing it is free.
 fn simplify(path: &[Point], is_free: &impl Fn(Point, Point) -> bool) -> Vec<Point> {
-    let mut out: Vec<Point> = Vec::with_capacity(path.len());
-    for &p in path {
-        if out.last().is_none_or(|q| q.distance(p) > SAME_POINT) {
-            out.push(p);
-        }
-    }
+    let mut out = dedup_keeping_ends(path);
     let mut k = 1;
     while k + 1 < out.len() {
         let (a, b, c) = (out[k - 1], out[k], out[k + 1]);
@@ -223,6 +213,20 @@ fn simplify(path: &[Point], is_free: &impl Fn(Point, Point) -> bool) -> Vec<Poin
         } else {
             k += 1;
         }
+    }
+    out
+}
+
+/// The points without repeats (closer than [`SAME_POINT`]), ending exactly at the last one.
+fn dedup_keeping_ends(path: &[Point]) -> Vec<Point> {
+    let mut out: Vec<Point> = Vec::with_capacity(path.len());
+    for &p in path {
+        if out.last().is_none_or(|q| q.distance(p) > SAME_POINT) {
+            out.push(p);
+        }
+    }
+    if let (Some(last), Some(&end)) = (out.last_mut(), path.last()) {
+        *last = end;
     }
     out
 }
