@@ -189,7 +189,8 @@ fn moving_ai_optima_are_matched() {
             assert_eq!(c.lines, 40);
             if c.optimal {
                 assert_eq!(c.mismatches, 0, "{name}: {c:?}");
-                assert!(c.worst_difference <= 1e-4);
+                let tol = lines.iter().map(|l| l.tolerance).fold(0.0, f64::max);
+                assert!(c.worst_difference <= tol, "{name}: {c:?}");
             }
         }
     }

@@ -14,6 +14,9 @@ pub struct ScenLine {
     pub start: (usize, usize),
     pub goal: (usize, usize),
     pub optimal: f64,
+    /// How far a length may differ: 1e-4, or half a unit of the last digit the file prints
+    /// (den312d's `.scen` prints six significant digits, e.g. 125.87).
+    pub tolerance: f64,
 }
 
 /// Why a `.scen` file cannot be read.
@@ -51,10 +54,12 @@ pub fn parse_scen(text: &str) -> Result<Vec<ScenLine>, ScenError> {
                 .map_err(|_| bad("not a cell coordinate"))
         };
         let optimal: f64 = f[8].parse().map_err(|_| bad("not a length"))?;
+        let decimals = f[8].split_once('.').map_or(0, |(_, d)| d.len()) as i32;
         out.push(ScenLine {
             start: (n(4)?, n(5)?),
             goal: (n(6)?, n(7)?),
             optimal,
+            tolerance: (0.5 * 10f64.powi(-decimals)).max(1e-4),
         });
     }
     Ok(out)
@@ -67,7 +72,7 @@ pub struct PlannerCheck {
     pub lines: usize,
     /// The largest |length − optimal|.
     pub worst_difference: f64,
-    /// Lines where |length − optimal| > 1e-4 (or no path was found).
+    /// Lines where |length − optimal| exceeds the line's tolerance (or no path was found).
     pub mismatches: usize,
     /// Whether the planner is optimal in length (BFS is not: it is reported, not judged).
     pub optimal: bool,
@@ -114,7 +119,7 @@ pub fn check(grid: &Grid, lines: &[ScenLine]) -> Vec<PlannerCheck> {
                 };
                 let d = (length - l.optimal).abs();
                 c.lines += 1;
-                if d.is_nan() || d > 1e-4 {
+                if d.is_nan() || d > l.tolerance {
                     c.mismatches += 1;
                 }
                 if d.is_finite() {

@@ -1,5 +1,6 @@
 //! `gullpath movingai MAP.map SCEN.scen [--limit N]`: the grid planners on the benchmark's own
-//! grid against the `.scen` optima (exit 1 if an optimal planner is off by more than 1e-4).
+//! grid against the `.scen` optima (exit 1 if an optimal planner is off by more than 1e-4, or
+//! by more than half the last digit the `.scen` prints when it rounds more coarsely).
 
 use std::path::PathBuf;
 
@@ -60,7 +61,7 @@ pub(super) fn run(args: &MovingaiArgs) -> Result<(), Failure> {
     }
     if failed {
         return Err(Failure::Planning(
-            "an optimal planner differs from the .scen optimum by more than 1e-4".into(),
+            "an optimal planner differs from a .scen optimum by more than 1e-4 (or the file's printed precision)".into(),
         ));
     }
     Ok(())
