@@ -773,6 +773,44 @@ pub fn log_baseline(
     Ok(())
 }
 
+/// D* Lite's repair at stage 8 (after the added obstacles, as `replan` logs them at 7):
+/// `world/added_obstacles`, `world/baselines/dstar-lite/replanned` and its `visited` cells.
+pub fn log_baseline_replan(
+    rec: &RecordingStream,
+    d: &crate::baselines::planner::DstarReplan,
+    added: &[Polygon],
+) -> rerun::RecordingStreamResult<()> {
+    let rgb = baseline_colour(crate::baselines::Baseline::DstarLite);
+    rec.set_time_sequence(timeline::STAGE, 7);
+    let rings: Vec<Vec<[f32; 2]>> = added.iter().map(|p| closed_strip(&p.exterior)).collect();
+    rec.log(entity::ADDED_OBSTACLES, &strips(rings, [200, 0, 0], 2.0))?;
+    rec.set_time_sequence(timeline::STAGE, 8);
+    if let Some(path) = &d.replanned.path {
+        rec.log(
+            "world/baselines/dstar-lite/replanned",
+            &strips(vec![path_strip(path)], rgb, 2.5),
+        )?;
+    }
+    if let crate::baselines::Visited::Cells { centres, cell } = &d.replanned.visited {
+        let pts: Vec<[f32; 2]> = centres.iter().map(|&p| xy32(p)).collect();
+        rec.log(
+            "world/baselines/dstar-lite/replanned/visited",
+            &rerun::Points2D::new(pts)
+                .with_colors([rerun::Color::from_unmultiplied_rgba(255, 0, 0, 70)])
+                .with_radii([rerun::Radius::new_scene_units(*cell as f32 / 2.0)]),
+        )?;
+    }
+    log_text(
+        rec,
+        &format!(
+            "replan dstar-lite: {} cells blocked; repair {:.3} ms ({} expansions) vs A* {:.3} ms, D* Lite {:.3} ms from scratch",
+            d.blocked_cells, d.replan_ms, d.replanned.work, d.astar_scratch_ms, d.dstar_scratch_ms
+        ),
+    )?;
+    rec.reset_time();
+    Ok(())
+}
+
 /// Each baseline's own colour.
 pub fn baseline_colour(b: crate::baselines::Baseline) -> [u8; 3] {
     use crate::baselines::Baseline::*;

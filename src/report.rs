@@ -198,6 +198,25 @@ pub struct BaselineReport {
     /// The grid's cell side, m (grid planners).
     pub cell_m: Option<f64>,
     pub failure: Option<String>,
+    /// `replan --planner dstar-lite`: D* Lite's repair after the added obstacles.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub replan: Option<DstarReplanReport>,
+}
+
+/// D* Lite's repair against planning from scratch.
+#[derive(Debug, Serialize)]
+pub struct DstarReplanReport {
+    pub added_obstacles: usize,
+    pub blocked_cells: usize,
+    /// The repair: blocking the cells and repairing the search, ms.
+    pub replan_ms: f64,
+    pub expansions: usize,
+    pub astar_from_scratch_ms: f64,
+    pub dstar_from_scratch_ms: f64,
+    pub points: Option<Vec<[f64; 2]>>,
+    pub length_m: Option<f64>,
+    pub min_clearance_m: Option<f64>,
+    pub certified: bool,
 }
 
 /// A piece kept as its straight segment.
@@ -552,6 +571,7 @@ impl PlanReport {
                 crate::baselines::Visited::Tree(_) => None,
             },
             failure: run.failure.clone(),
+            replan: None,
         });
         if run.path.is_none() {
             self.status = "no_path";
@@ -583,6 +603,29 @@ impl PlanReport {
             visibility_optimum_m: r.length,
             points: ring(&r.points),
         });
+    }
+
+    /// Adds D* Lite's repair (`replan --planner dstar-lite`).
+    pub fn add_dstar_replan(
+        &mut self,
+        d: &crate::baselines::planner::DstarReplan,
+        added_obstacles: usize,
+        certificate: Option<&crate::certify::Certificate>,
+    ) {
+        if let Some(b) = &mut self.baseline {
+            b.replan = Some(DstarReplanReport {
+                added_obstacles,
+                blocked_cells: d.blocked_cells,
+                replan_ms: d.replan_ms,
+                expansions: d.replanned.work,
+                astar_from_scratch_ms: d.astar_scratch_ms,
+                dstar_from_scratch_ms: d.dstar_scratch_ms,
+                points: d.replanned.path.as_ref().map(|p| ring(p)),
+                length_m: d.replanned.path.as_ref().map(|_| d.replanned.length),
+                min_clearance_m: certificate.map(|c| c.min_clearance_m),
+                certified: certificate.is_some_and(|c| c.certified),
+            });
+        }
     }
 
     /// Adds the state after `gullpath replan`'s added obstacles.

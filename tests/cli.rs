@@ -279,6 +279,41 @@ fn every_baseline_plans_a_certified_path() {
 }
 
 #[test]
+fn dstar_lite_replans_after_the_added_obstacle() {
+    let dir = tempfile::tempdir().unwrap();
+    let json = dir.path().join("d.json");
+    let (code, out, err) = gullpath(
+        &[
+            "replan",
+            "maps/generated/map_s2_added.toml",
+            "--planner",
+            "dstar-lite",
+            "--json",
+            json.to_str().unwrap(),
+        ],
+        &root(),
+    );
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("D* Lite repair"), "{out}");
+    let v: serde_json::Value = serde_json::from_slice(&std::fs::read(&json).unwrap()).unwrap();
+    let r = &v["baseline"]["replan"];
+    assert_eq!(r["added_obstacles"], 1);
+    assert_eq!(r["certified"], true);
+    assert!(r["blocked_cells"].as_u64().unwrap() > 0);
+    assert!(r["length_m"].as_f64().unwrap() > v["baseline"]["length_m"].as_f64().unwrap());
+    let (code, _, err) = gullpath(
+        &[
+            "replan",
+            "maps/generated/map_s2_added.toml",
+            "--planner",
+            "rrt",
+        ],
+        &root(),
+    );
+    assert_eq!(code, 2, "{err}");
+}
+
+#[test]
 fn movingai_check_matches_the_scen_optima() {
     let (code, out, err) = gullpath(
         &[

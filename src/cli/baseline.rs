@@ -52,6 +52,7 @@ pub(super) fn execute(
     query: (Point, Point),
     baseline: Baseline,
     (seed, limits): (u64, &Limits),
+    added: Option<&[Vec<Point>]>,
     rrd: Option<&Path>,
     json: Option<&Path>,
 ) -> Result<(), Failure> {
@@ -93,6 +94,25 @@ pub(super) fn execute(
     );
     report.seed = seed;
     report.add_baseline(&run, checked.as_ref(), reference.as_ref());
+    // `replan --planner dstar-lite`: the obstacles appear after the first plan; D* Lite
+    // repairs its search, timed against planning again from scratch.
+    let replanned = match added {
+        Some(rings) if baseline == Baseline::DstarLite => {
+            let polys: Vec<crate::geometry::Polygon> = rings
+                .iter()
+                .map(|ring| crate::geometry::Polygon::new(ring.clone(), vec![]))
+                .collect();
+            let d = planner::dstar_replan(map, r, query, &polys, limits)
+                .ok_or_else(|| bad("the start or goal cell is blocked on the grid"))?;
+            let certified = d.replanned.path.as_ref().map(|p| {
+                let t = Trajectory::polyline(p);
+                crate::certify::certify(&t, map, r)
+            });
+            report.add_dstar_replan(&d, polys.len(), certified.as_ref());
+            Some((d, certified, polys))
+        }
+        _ => None,
+    };
     if let Some(path) = json {
         let text = serde_json::to_vec_pretty(&report)?;
         write_atomic(path, &text)
@@ -105,11 +125,33 @@ pub(super) fn execute(
             record::log_prepared(rec, map, &prepared)?;
             record::log_query(rec, query.0, query.1)?;
             record::log_baseline(rec, &run)?;
+            if let Some((d, _, polys)) = &replanned {
+                record::log_baseline_replan(rec, d, polys)?;
+            }
             Ok(())
         };
         write(rec.stream())
             .map_err(|e| bad(format!("cannot record to {}: {e}", path.display())))?;
         rec.finish()?;
+    }
+    if let Some((d, _, _)) = &replanned
+        && json.is_none_or(|p| p.as_os_str() != "-")
+    {
+        println!(
+            "replan: {} cells blocked; D* Lite repair {:.3} ms ({} expansions) against A* {:.3} ms and D* Lite {:.3} ms from scratch; new path {}",
+            d.blocked_cells,
+            d.replan_ms,
+            d.replanned.work,
+            d.astar_scratch_ms,
+            d.dstar_scratch_ms,
+            d.replanned
+                .path
+                .as_ref()
+                .map_or("none".to_string(), |_| format!(
+                    "{:.3} m",
+                    d.replanned.length
+                ))
+        );
     }
     if json.is_none_or(|p| p.as_os_str() != "-") {
         print_summary(
@@ -120,6 +162,18 @@ pub(super) fn execute(
             reference.as_ref().map(|r| r.length),
             rrd,
         );
+    }
+    if let Some((d, certified, _)) = &replanned {
+        if d.replanned.path.is_none() {
+            return Err(Failure::Planning(
+                "no path after adding the obstacles".into(),
+            ));
+        }
+        if certified.as_ref().is_some_and(|c| !c.certified) {
+            return Err(Failure::Planning(
+                "D* Lite's repaired path is not collision-free".into(),
+            ));
+        }
     }
     if let Some(f) = &run.failure {
         return Err(Failure::Planning(format!("{}: {f}", baseline.name())));

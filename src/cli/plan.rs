@@ -204,10 +204,13 @@ fn run_with(args: &PlanArgs, added: Option<Vec<Vec<Point>>>) -> Result<(), Failu
         )));
     }
     let baseline = args.planner.baseline();
-    if baseline.is_some() && added.is_some() {
-        return Err(bad(
-            "replan runs the paper's method; for D* Lite's replanning use the benchmark",
-        ));
+    if let (Some(b), Some(_)) = (baseline, &added)
+        && b != Baseline::DstarLite
+    {
+        return Err(bad(format!(
+            "replan --planner {}: only the paper's method (maklink) and dstar-lite replan",
+            b.name()
+        )));
     }
     let settings = PlanSettings {
         corridors: args.corridors,
@@ -277,6 +280,7 @@ fn execute(
             q,
             b,
             (settings.seed, &settings.limits),
+            added.as_deref(),
             rrd,
             json,
         );
