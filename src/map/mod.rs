@@ -239,37 +239,13 @@ impl OccupancyMap {
     /// pixel square, capped at `max`; only pixels within `max` are examined, so the cost is
     /// O((max/res)²).
     pub fn distance_to_occupied(&self, p: Point, max: f64) -> f64 {
-        let mut best = max;
-        let res = self.resolution;
-        let q = (p - self.origin) / res;
-        let reach = max / res;
-        let (w, h) = (self.width as f64, self.height as f64);
-        if q.x + reach < 0.0 || q.y + reach < 0.0 || q.x - reach > w || q.y - reach > h {
-            return best;
-        }
-        let c0 = (q.x - reach).floor().clamp(0.0, w - 1.0) as usize;
-        let c1 = (q.x + reach).floor().clamp(0.0, w - 1.0) as usize;
-        let b0 = (q.y - reach).floor().clamp(0.0, h - 1.0) as usize;
-        let b1 = (q.y + reach).floor().clamp(0.0, h - 1.0) as usize;
-        for from_bottom in b0..=b1 {
-            let row = self.height - 1 - from_bottom;
-            let line = &self.occupied[row * self.width..(row + 1) * self.width];
-            for (col, _) in line
-                .iter()
-                .enumerate()
-                .take(c1 + 1)
-                .skip(c0)
-                .filter(|(_, o)| **o)
-            {
-                let lo = Point::new(col as f64, from_bottom as f64);
-                let gap = (lo - q).max(q - (lo + Point::ONE)).max(Point::ZERO);
-                best = best.min(gap.length() * res);
-                if best == 0.0 {
-                    return 0.0;
-                }
-            }
-        }
-        best
+        let q = (p - self.origin) / self.resolution;
+        self.nearest_square(q, q, max, |lo| {
+            (lo - q)
+                .max(q - (lo + Point::ONE))
+                .max(Point::ZERO)
+                .length()
+        })
     }
 
     /// Exact clearance of the segment a → b (design.md §1): the smallest distance from any of
@@ -280,18 +256,37 @@ impl OccupancyMap {
         if !bounds.contains(a) || !bounds.contains(b) {
             return 0.0;
         }
-        let mut best = bounds
+        let wall = bounds
             .inner_distance(a)
             .min(bounds.inner_distance(b))
             .min(max);
         let res = self.resolution;
         let (qa, qb) = ((a - self.origin) / res, (b - self.origin) / res);
-        let reach = best / res;
+        self.nearest_square(qa.min(qb), qa.max(qb), wall, |lo| {
+            segment_square_distance(qa, qb, lo, lo + Point::ONE)
+        })
+    }
+
+    /// The smallest `distance(lower-left corner)` (in pixels, × resolution for metres) over the
+    /// occupied pixels within `max` of the pixel-space box [lo, hi], capped at `max`.
+    fn nearest_square(
+        &self,
+        lo: Point,
+        hi: Point,
+        max: f64,
+        distance: impl Fn(Point) -> f64,
+    ) -> f64 {
+        let mut best = max;
+        let res = self.resolution;
+        let reach = max / res;
         let (w, h) = (self.width as f64, self.height as f64);
-        let c0 = (qa.x.min(qb.x) - reach).floor().clamp(0.0, w - 1.0) as usize;
-        let c1 = (qa.x.max(qb.x) + reach).floor().clamp(0.0, w - 1.0) as usize;
-        let b0 = (qa.y.min(qb.y) - reach).floor().clamp(0.0, h - 1.0) as usize;
-        let b1 = (qa.y.max(qb.y) + reach).floor().clamp(0.0, h - 1.0) as usize;
+        if hi.x + reach < 0.0 || hi.y + reach < 0.0 || lo.x - reach > w || lo.y - reach > h {
+            return best;
+        }
+        let c0 = (lo.x - reach).floor().clamp(0.0, w - 1.0) as usize;
+        let c1 = (hi.x + reach).floor().clamp(0.0, w - 1.0) as usize;
+        let b0 = (lo.y - reach).floor().clamp(0.0, h - 1.0) as usize;
+        let b1 = (hi.y + reach).floor().clamp(0.0, h - 1.0) as usize;
         for from_bottom in b0..=b1 {
             let row = self.height - 1 - from_bottom;
             let line = &self.occupied[row * self.width..(row + 1) * self.width];
@@ -302,13 +297,9 @@ impl OccupancyMap {
                 .skip(c0)
                 .filter(|(_, o)| **o)
             {
-                let lo = Point::new(col as f64, from_bottom as f64);
-                let d = segment_square_distance(qa, qb, lo, lo + Point::ONE) * res;
-                if d < best {
-                    best = d;
-                    if best == 0.0 {
-                        return 0.0;
-                    }
+                best = best.min(distance(Point::new(col as f64, from_bottom as f64)) * res);
+                if best == 0.0 {
+                    return 0.0;
                 }
             }
         }
