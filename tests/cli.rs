@@ -173,6 +173,8 @@ fn bad_parameters_are_one_line_errors() {
         ("--cell", "0"),
         ("--cell", "nan"),
         ("--cell", "1000"),
+        ("--max-samples", "0"),
+        ("--max-samples", "10000000"),
     ] {
         assert_bad(&["plan", s1, flag, value], &r, flag);
     }

@@ -62,6 +62,9 @@ pub(super) struct PlanArgs {
     /// Cell side of the grid baselines, m.
     #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
     cell: f64,
+    /// Most iterations (RRT) or samples (BIT*) of the sampling baselines.
+    #[arg(long, default_value_t = 10_000)]
+    max_samples: usize,
 }
 
 /// What stages 4–6 are asked for.
@@ -203,6 +206,12 @@ fn run_with(args: &PlanArgs, added: Option<Vec<Vec<Point>>>) -> Result<(), Failu
             args.cell
         )));
     }
+    if !(1..=1_000_000).contains(&args.max_samples) {
+        return Err(bad(format!(
+            "--max-samples must be between 1 and 1000000, got {}",
+            args.max_samples
+        )));
+    }
     let baseline = args.planner.baseline();
     if let (Some(b), Some(_)) = (baseline, &added)
         && b != Baseline::DstarLite
@@ -218,9 +227,14 @@ fn run_with(args: &PlanArgs, added: Option<Vec<Vec<Point>>>) -> Result<(), Failu
         seed: args.optimizer.seed,
         smooth,
         baseline,
-        limits: Limits {
-            cell: args.cell,
-            ..Limits::default()
+        limits: {
+            let mut l = Limits {
+                cell: args.cell,
+                ..Limits::default()
+            };
+            l.rrt.max_iterations = args.max_samples;
+            l.bitstar.max_samples = args.max_samples;
+            l
         },
     };
     execute(
