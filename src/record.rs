@@ -716,8 +716,9 @@ pub fn log_trajectory(
     Ok(())
 }
 
-/// A baseline planner's run at stage 6: `world/baselines/{name}/path` and
-/// `world/baselines/{name}/visited` (expanded cells as squares, or the tree's edges).
+/// A baseline planner's run at stage 6: `world/baselines/{name}/path` (dark, on top) and
+/// `world/baselines/{name}/visited` (expanded cells as squares, or the tree's edges, in the
+/// planner's own translucent colour).
 pub fn log_baseline(
     rec: &RecordingStream,
     run: &crate::baselines::BaselineRun,
@@ -749,7 +750,7 @@ pub fn log_baseline(
     if let Some(path) = &run.path {
         rec.log(
             format!("world/baselines/{name}/path"),
-            &strips(vec![path_strip(path)], rgb, 2.0),
+            &strips(vec![path_strip(path)], [20, 20, 20], 3.0),
         )?;
     }
     log_text(
