@@ -828,7 +828,7 @@ pub fn baseline_colour(b: crate::baselines::Baseline) -> [u8; 3] {
 fn strips_rgba(rings: Vec<Vec<[f32; 2]>>, rgb: [u8; 3], radius: f32) -> rerun::LineStrips2D {
     rerun::LineStrips2D::new(rings)
         .with_colors([rerun::Color::from_unmultiplied_rgba(
-            rgb[0], rgb[1], rgb[2], 110,
+            rgb[0], rgb[1], rgb[2], 45,
         )])
         .with_radii([rerun::Radius::new_ui_points(radius)])
 }
