@@ -10,7 +10,8 @@
 //! Likhachev & Kumar (2012, "Topological constraints in search-based robot path planning"),
 //! which tells shortest paths around point-like obstacles apart. The search is Dijkstra's on
 //! the midpoint graph augmented with the signature: a state is (node, signature), and the
-//! first k states that reach the goal are the k shortest classes.
+//! first k states that reach the goal are the k shortest classes (within the limits of
+//! [`homotopy_routes`]).
 
 use std::cmp::Reverse;
 use std::collections::{BinaryHeap, HashMap};
@@ -25,6 +26,10 @@ type Signature = Vec<(u32, i32)>;
 
 /// Most search states expanded before giving up on finding more classes.
 const MAX_STATES: usize = 200_000;
+/// Classes whose midpoint route is longer than this many times the Dijkstra route's are not
+/// searched for (on maps with few classes the search would otherwise wind around every
+/// free-standing obstacle again and again before giving up).
+const MAX_STRETCH: f64 = 3.0;
 
 /// Representative points of the obstacles around which routes can wind: one inside each hole
 /// of the free space and inside each added obstacle, sorted by x.
@@ -83,7 +88,9 @@ pub fn signature(maklink: &Maklink, points: &[Point]) -> Vec<(u32, i32)> {
 
 /// Up to `k` corridors from `start` to `goal`, each the shortest midpoint route of its
 /// homotopy class, shortest first (the first is the Dijkstra route's class). Fewer when the
-/// free space has fewer classes within the search limit.
+/// free space has fewer classes within the search limits: routes at most 3 × the Dijkstra
+/// route's length, and at most 2k + 2 classes expanded per node (the shortest arrivals), so
+/// that maps with many free-standing obstacles do not make the search explode.
 pub fn homotopy_routes(
     maklink: &Maklink,
     start: Point,
@@ -99,9 +106,15 @@ pub fn homotopy_routes(
     let mut heap = BinaryHeap::from([Reverse((0u64, 0usize))]);
     let mut out: Vec<Corridor> = Vec::with_capacity(k);
     let mut expanded = 0;
+    let mut limit = u64::MAX;
+    let per_node = 2 * k + 2;
+    let mut popped = vec![0usize; maklink.lines.len() + 2];
     while let Some(Reverse((d, s))) = heap.pop() {
         if d > dist[s] {
             continue;
+        }
+        if d > limit {
+            break;
         }
         let node = states[s].0;
         if node == Node::Goal {
@@ -114,6 +127,9 @@ pub fn homotopy_routes(
             nodes.reverse();
             let c = g.corridor(&nodes);
             let c = proper_corridor(maklink, &c).unwrap_or(c);
+            if out.is_empty() {
+                limit = (d as f64 * MAX_STRETCH) as u64;
+            }
             if !out.iter().any(|o| o.lines == c.lines) {
                 out.push(c);
             }
@@ -122,6 +138,17 @@ pub fn homotopy_routes(
             }
             continue;
         }
+        // At most a few classes per node are expanded: its shortest arrivals. The first
+        // arrival at every node is its shortest, so the Dijkstra route is always found.
+        let slot = match node {
+            Node::Start => 0,
+            Node::Goal => 1,
+            Node::Line(i) => i + 2,
+        };
+        if popped[slot] >= per_node {
+            continue;
+        }
+        popped[slot] += 1;
         expanded += 1;
         if expanded > MAX_STATES {
             break;
