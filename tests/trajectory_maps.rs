@@ -75,6 +75,16 @@ fn certified_on_the_generated_maps() {
 }
 
 #[test]
+fn certified_on_the_paper_scenarios_and_real_robot_maps() {
+    let n = check("maps/scenario1.toml")
+        + check("maps/scenario2.toml")
+        + check("maps/ros/tb3_sandbox.toml")
+        + check("maps/ros/depot.toml")
+        + check("maps/ros/willow.toml");
+    assert_eq!(n, 25);
+}
+
+#[test]
 fn certified_on_unseen_maps() {
     let n = check("maps/movingai/Berlin_0_256.toml")
         + check("maps/movingai/64room_000.toml")
