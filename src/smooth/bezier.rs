@@ -59,10 +59,32 @@ impl CubicBezier {
         3.0 * a.distance(b).max(b.distance(c)).max(c.distance(d))
     }
 
-    /// Points along the curve at most `spacing` apart (evenly spaced in t, from T0 to T3).
+    /// Points along the curve at most `spacing` apart, from T0 to T3: t ∈ [0, 1] is cut into 8
+    /// parts, and each part evenly into as many steps as its own speed bound needs. On a part
+    /// [a, b] the velocity is a quadratic Bezier whose control points are the blossom values
+    /// D(a, a), D(a, b), D(b, b) of B'; |B'| stays below the largest of their lengths (the
+    /// norm is convex), so the bound is rigorous and much tighter than one for the whole curve.
     pub fn sample(&self, spacing: f64) -> Vec<Point> {
-        let n = ((self.speed_bound() / spacing).ceil() as usize).max(1);
-        (0..=n).map(|i| self.point(i as f64 / n as f64)).collect()
+        const PARTS: usize = 8;
+        let [a, b, c, d] = self.control;
+        let (p0, p1, p2) = ((b - a) * 3.0, (c - b) * 3.0, (d - c) * 3.0);
+        let blossom = |u: f64, v: f64| {
+            p0 * ((1.0 - u) * (1.0 - v)) + p1 * ((1.0 - u) * v + u * (1.0 - v)) + p2 * (u * v)
+        };
+        let mut out = vec![a];
+        for k in 0..PARTS {
+            let (t0, t1) = (k as f64 / PARTS as f64, (k + 1) as f64 / PARTS as f64);
+            let bound = blossom(t0, t0)
+                .length()
+                .max(blossom(t0, t1).length())
+                .max(blossom(t1, t1).length());
+            let n = ((bound * (t1 - t0) / spacing).ceil() as usize).max(1);
+            out.extend((1..=n).map(|i| self.point(t0 + (t1 - t0) * i as f64 / n as f64)));
+        }
+        if let Some(last) = out.last_mut() {
+            *last = d;
+        }
+        out
     }
 
     /// The arc length, by Gauss–Legendre quadrature (5 points) on 16 sub-intervals.
@@ -162,6 +184,25 @@ mod tests {
         assert_eq!(
             three_point_curvature(Point::ZERO, Point::new(1.0, 1.0), Point::new(2.0, 2.0)),
             0.0
+        );
+    }
+
+    #[test]
+    fn samples_are_dense_enough_and_not_wasteful() {
+        // A tight turn with short arms: the whole-curve speed bound would oversample ~3×.
+        let b = CubicBezier::new(
+            Point::ZERO,
+            Point::new(0.3, 0.0),
+            Point::new(9.7, 0.2),
+            Point::new(10.0, 3.0),
+        );
+        let pts = b.sample(0.05);
+        assert!(pts.windows(2).all(|w| w[0].distance(w[1]) <= 0.05 + 1e-12));
+        let needed = (b.length() / 0.05).ceil() as usize;
+        assert!(pts.len() < 2 * needed, "{} samples for {needed}", pts.len());
+        assert!(
+            pts.len() > needed,
+            "spacing ≤ 0.05 needs more than length / 0.05 points"
         );
     }
 
