@@ -428,19 +428,7 @@ impl PlanReport {
                     .collect(),
             },
             totals,
-            maklink: planned.map(|p| MaklinkReport {
-                lines: p
-                    .maklink
-                    .lines
-                    .iter()
-                    .map(|l| [xy(&l.a), xy(&l.b)])
-                    .collect(),
-                cells: p.maklink.cells.len(),
-                nodes: p.maklink.lines.len() + if p.query.is_some() { 2 } else { 0 },
-                edges: p.maklink.edges.len(),
-                cell_polygons: p.maklink.cells.iter().map(|c| ring(&c.ring)).collect(),
-                free_area_m2: p.maklink.free_area(),
-            }),
+            maklink: planned.map(|p| MaklinkReport::new(&p.maklink, p.query.is_some())),
             route: planned.and_then(|p| {
                 p.routes
                     .first()

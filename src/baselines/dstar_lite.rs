@@ -118,21 +118,11 @@ impl DStarLite {
     }
 
     /// Every cell in the 3 × 3 block around `c` (the cells whose edges a change of `c` affects).
-    fn around(&self, c: Cell) -> Vec<usize> {
-        let mut out = Vec::with_capacity(9);
-        for dy in -1isize..=1 {
-            for dx in -1isize..=1 {
-                let (x, y) = (c.0 as isize + dx, c.1 as isize + dy);
-                if x >= 0
-                    && y >= 0
-                    && (x as usize) < self.grid.width
-                    && (y as usize) < self.grid.height
-                {
-                    out.push(self.grid.index((x as usize, y as usize)));
-                }
-            }
-        }
-        out
+    fn around(&self, c: Cell) -> impl Iterator<Item = usize> + use<> {
+        let (w, h) = (self.grid.width, self.grid.height);
+        let (x0, x1) = (c.0.saturating_sub(1), (c.0 + 1).min(w - 1));
+        let (y0, y1) = (c.1.saturating_sub(1), (c.1 + 1).min(h - 1));
+        (y0..=y1).flat_map(move |y| (x0..=x1).map(move |x| y * w + x))
     }
 
     fn compute_shortest_path(&mut self) -> usize {

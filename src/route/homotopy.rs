@@ -158,7 +158,8 @@ pub fn homotopy_routes(
             let mut sig = states[s].1.clone();
             add_crossings(&reps, from, g.position(next), &mut sig);
             let nd = d + cost;
-            match index.get(&(next, sig.clone())) {
+            let key = (next, sig);
+            match index.get(&key) {
                 Some(&t) if dist[t] <= nd => {}
                 Some(&t) => {
                     dist[t] = nd;
@@ -167,8 +168,8 @@ pub fn homotopy_routes(
                 }
                 None => {
                     let t = states.len();
-                    index.insert((next, sig.clone()), t);
-                    states.push((next, sig, Some(s)));
+                    states.push((next, key.1.clone(), Some(s)));
+                    index.insert(key, t);
                     dist.push(nd);
                     heap.push(Reverse((nd, t)));
                 }

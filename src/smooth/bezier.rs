@@ -53,12 +53,6 @@ impl CubicBezier {
             .fold(0.0, f64::max)
     }
 
-    /// An upper bound of the speed |B'(t)|: 3 × the longest control-polygon edge.
-    pub fn speed_bound(&self) -> f64 {
-        let [a, b, c, d] = self.control;
-        3.0 * a.distance(b).max(b.distance(c)).max(c.distance(d))
-    }
-
     /// Points along the curve at most `spacing` apart, from T0 to T3: t ∈ [0, 1] is cut into 8
     /// parts, and each part evenly into as many steps as its own speed bound needs. On a part
     /// [a, b] the velocity is a quadratic Bezier whose control points are the blossom values
