@@ -77,6 +77,19 @@ fn bench(c: &mut Criterion) {
     c.bench_function("plan/smooth_and_certify", |b| {
         b.iter(|| smooth_and_certify(&mut prepared, &map, &best, &params))
     });
+    // The certifier with the map's distance field (built once per map, as `gullpath bench`
+    // does): the same certificate, fewer exact distance computations.
+    c.bench_function("plan/distance_field", |b| {
+        b.iter(|| gullpath::map::DistanceField::new(&map))
+    });
+    let field = gullpath::map::DistanceField::new(&map);
+    let trajectory = smooth_and_certify(&mut prepared, &map, &best, &params).trajectory;
+    c.bench_function("plan/certify", |b| {
+        b.iter(|| gullpath::certify::certify(&trajectory, &map, r))
+    });
+    c.bench_function("plan/certify_with_field", |b| {
+        b.iter(|| gullpath::certify::certify_with_field(&trajectory, &map, &field, r))
+    });
 }
 
 criterion_group!(benches, bench);

@@ -5,7 +5,8 @@
 //! examined, so a sample far from everything costs little and the minimum stays exact.
 //! A trajectory is certified when no sample comes closer than the robot radius.
 
-use crate::map::OccupancyMap;
+use crate::geometry::Point;
+use crate::map::{DistanceField, OccupancyMap};
 use crate::smooth::Trajectory;
 
 /// The verdict on one trajectory.
@@ -88,6 +89,68 @@ pub fn certify(trajectory: &Trajectory, map: &OccupancyMap, robot_radius: f64) -
     }
 }
 
+/// [`certify`] with a precomputed [`DistanceField`] of the map (build it once per map): the
+/// same certificate, but the exact distance is computed only for the samples whose lower bound
+/// could still be the minimum or a violation, nearest first.
+pub fn certify_with_field(
+    trajectory: &Trajectory,
+    map: &OccupancyMap,
+    field: &DistanceField,
+    robot_radius: f64,
+) -> Certificate {
+    let spacing = map.resolution() / 4.0;
+    let bounds = map.bounds();
+    let mut samples: Vec<(Point, usize)> = Vec::new();
+    let mut max_gap = 0.0f64;
+    for (k, piece) in trajectory.pieces.iter().enumerate() {
+        let pts = piece.curve.sample(spacing);
+        max_gap = pts
+            .windows(2)
+            .map(|w| w[0].distance(w[1]))
+            .fold(max_gap, f64::max);
+        samples.extend(pts.into_iter().map(|p| (p, k)));
+    }
+    if samples.is_empty() {
+        return certify(trajectory, map, robot_radius);
+    }
+    let lower: Vec<f64> = samples
+        .iter()
+        .map(|&(p, _)| field.lower_bound(p).min(bounds.inner_distance(p).max(0.0)))
+        .collect();
+    let mut order: Vec<usize> = (0..samples.len()).collect();
+    order.sort_by(|&a, &b| lower[a].total_cmp(&lower[b]).then(a.cmp(&b)));
+    let (mut min, mut worst_index) = (f64::INFINITY, 0usize);
+    let mut violations = 0;
+    let mut bad = vec![false; trajectory.pieces.len()];
+    for &i in &order {
+        // Nothing further along the order can be below the minimum or below R.
+        if lower[i] > min.max(robot_radius) {
+            break;
+        }
+        let (p, k) = samples[i];
+        let d = map.clearance(p, field.upper_bound(p).min(map.width_m() + map.height_m()));
+        if d < robot_radius {
+            violations += 1;
+            bad[k] = true;
+        }
+        if d < min || (d == min && i < worst_index) {
+            min = d;
+            worst_index = i;
+        }
+    }
+    let worst = samples[worst_index].0;
+    Certificate {
+        min_clearance_m: min,
+        worst_point: [worst.x, worst.y],
+        samples: samples.len(),
+        spacing_m: max_gap,
+        violations,
+        violating_pieces: (0..bad.len()).filter(|&k| bad[k]).collect(),
+        robot_radius,
+        certified: violations == 0,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -134,5 +197,46 @@ mod tests {
             0.1,
         );
         assert!((c.min_clearance_m - 1.0).abs() < 1e-12, "{c:?}");
+    }
+
+    #[test]
+    fn the_distance_field_gives_the_same_certificate() {
+        let map = block();
+        let field = DistanceField::new(&map);
+        let paths: [&[Point]; 4] = [
+            &[Point::new(2.0, 3.45), Point::new(8.0, 3.45)],
+            &[
+                Point::new(1.0, 1.0),
+                Point::new(3.5, 5.0),
+                Point::new(5.0, 7.0),
+            ],
+            &[Point::new(0.5, 9.5), Point::new(9.5, 0.5)],
+            &[
+                Point::new(3.0, 3.0),
+                Point::new(7.0, 3.3),
+                Point::new(6.5, 6.8),
+                Point::new(2.0, 8.0),
+            ],
+        ];
+        for path in paths {
+            for curved in [false, true] {
+                let t = if curved {
+                    smooth(path, &SmoothParams::new(2.0), |_, _| true)
+                } else {
+                    Trajectory::polyline(path)
+                };
+                for r in [0.05, 0.3, 0.55, 0.9] {
+                    let plain = certify(&t, &map, r);
+                    let fast = certify_with_field(&t, &map, &field, r);
+                    assert_eq!(plain.min_clearance_m, fast.min_clearance_m, "{path:?} {r}");
+                    assert_eq!(plain.violations, fast.violations, "{path:?} {r}");
+                    assert_eq!(plain.violating_pieces, fast.violating_pieces);
+                    assert_eq!(
+                        (plain.samples, plain.certified),
+                        (fast.samples, fast.certified)
+                    );
+                }
+            }
+        }
     }
 }

@@ -7,6 +7,7 @@
 
 pub mod approx;
 pub mod baselines;
+pub mod bench;
 pub mod certify;
 pub mod cli;
 pub mod geometry;

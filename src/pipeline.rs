@@ -160,28 +160,78 @@ pub fn smooth_and_certify(
     path: &[Point],
     params: &crate::smooth::SmoothParams,
 ) -> Smoothed {
-    let r = prepared.cspace.robot_radius;
+    let (smoothed, times) = smooth_certified(&prepared.cspace, map, None, path, params);
+    prepared.timing.smooth = Some(times.smooth);
+    prepared.timing.certify = Some(times.certify);
+    prepared.timing.total += times.smooth + times.certify;
+    smoothed
+}
+
+/// The times of [`smooth_certified`], ms.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct SmoothTimes {
+    pub smooth: f64,
+    pub certify: f64,
+}
+
+/// [`smooth_and_certify`] without the bookkeeping: shares nothing mutable, so queries on one
+/// prepared map can run in parallel (`gullpath bench`).
+pub fn smooth_certified(
+    cspace: &Cspace,
+    map: &OccupancyMap,
+    field: Option<&crate::map::DistanceField>,
+    path: &[Point],
+    params: &crate::smooth::SmoothParams,
+) -> (Smoothed, SmoothTimes) {
+    let t = Instant::now();
+    let free = crate::baselines::VisibilityGraph::new(&cspace.free, &cspace.workspace);
+    let index_ms = t.elapsed().as_secs_f64() * 1e3;
+    let (smoothed, mut times) =
+        smooth_certified_with(map, field, cspace.robot_radius, path, params, |a, b| {
+            free.segment_is_free(a, b)
+        });
+    times.smooth += index_ms;
+    (smoothed, times)
+}
+
+/// Stage 6 with a caller's free-space test `is_free(a, b)` for the smoother's safety checks
+/// (e.g. the configuration space minus obstacles added later), certified against `map` for
+/// robot radius `r` (with the map's distance field when there is one: same verdict, faster);
+/// rejected pieces fall back to straight segments.
+pub fn smooth_certified_with(
+    map: &OccupancyMap,
+    field: Option<&crate::map::DistanceField>,
+    r: f64,
+    path: &[Point],
+    params: &crate::smooth::SmoothParams,
+    is_free: impl Fn(Point, Point) -> bool,
+) -> (Smoothed, SmoothTimes) {
     let t0 = Instant::now();
-    let free =
-        crate::baselines::VisibilityGraph::new(&prepared.cspace.free, &prepared.cspace.workspace);
-    let mut trajectory = crate::smooth::smooth(path, params, |a, b| free.segment_is_free(a, b));
+    let mut trajectory = crate::smooth::smooth(path, params, is_free);
     let t1 = Instant::now();
-    let mut certificate = crate::certify::certify(&trajectory, map, r);
+    let check = |t: &crate::smooth::Trajectory| match field {
+        Some(f) => crate::certify::certify_with_field(t, map, f, r),
+        None => crate::certify::certify(t, map, r),
+    };
+    let mut certificate = check(&trajectory);
     if !certificate.violating_pieces.is_empty() {
         for &k in &certificate.violating_pieces {
             trajectory.fall_back(k, crate::smooth::FallbackReason::Certification);
         }
-        certificate = crate::certify::certify(&trajectory, map, r);
+        certificate = check(&trajectory);
     }
     let t2 = Instant::now();
     let ms = |a: Instant, b: Instant| (b - a).as_secs_f64() * 1e3;
-    prepared.timing.smooth = Some(ms(t0, t1));
-    prepared.timing.certify = Some(ms(t1, t2));
-    prepared.timing.total += ms(t0, t2);
-    Smoothed {
-        trajectory,
-        certificate,
-    }
+    (
+        Smoothed {
+            trajectory,
+            certificate,
+        },
+        SmoothTimes {
+            smooth: ms(t0, t1),
+            certify: ms(t1, t2),
+        },
+    )
 }
 
 /// Why stages 3–4 failed.

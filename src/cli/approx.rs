@@ -146,7 +146,7 @@ pub(super) fn run(args: &ApproxArgs) -> Result<(), Failure> {
 }
 
 /// The Markdown tables: one row per ε, then the stable intervals (Table 2's layout).
-fn table(s: &Sweep, name: &str, obstacles: usize) -> String {
+pub(super) fn table(s: &Sweep, name: &str, obstacles: usize) -> String {
     let mut out = String::new();
     let what = match s.obstacle {
         Some(k) => format!("obstacle {k} of {obstacles}"),
@@ -186,7 +186,7 @@ fn table(s: &Sweep, name: &str, obstacles: usize) -> String {
 }
 
 /// CSV: a row per ε and obstacle (`total` for the sum over the swept obstacles).
-fn csv(s: &Sweep) -> String {
+pub(super) fn csv(s: &Sweep) -> String {
     let mut out = String::from("epsilon,obstacle,dp_vertices,mdp_vertices,redundant_area_ratio\n");
     let mut row = |r: &SweepRow, who: &str| {
         let _ = writeln!(

@@ -3,6 +3,7 @@
 
 mod approx;
 mod baseline;
+mod bench;
 mod movingai;
 mod optimizer_args;
 mod plan;
@@ -37,6 +38,9 @@ enum Command {
     /// Grid A*, bidirectional A*, D* Lite and BFS on a Moving AI benchmark map against its
     /// .scen optima.
     Movingai(movingai::MovingaiArgs),
+    /// The paper's evaluation (Tables 1–3): every planner on every scenario, N seeded runs,
+    /// as Markdown, CSV and JSON.
+    Bench(bench::BenchArgs),
 }
 
 /// Map and robot options shared by the subcommands; each overrides the scenario's value.
@@ -181,6 +185,7 @@ pub fn main() -> ExitCode {
         Some(Command::Approx(args)) => approx::run(&args),
         Some(Command::Replan(args)) => plan::run_replan(&args),
         Some(Command::Movingai(args)) => movingai::run(&args),
+        Some(Command::Bench(args)) => bench::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -248,7 +248,12 @@ fn run_with(args: &PlanArgs, added: Option<Vec<Vec<Point>>>) -> Result<(), Failu
 }
 
 /// Checks that `p` is a valid robot position: inside the map and ≥ R from every obstacle.
-fn check_position(map: &OccupancyMap, p: Point, r: f64, what: &str) -> Result<(), Failure> {
+pub(super) fn check_position(
+    map: &OccupancyMap,
+    p: Point,
+    r: f64,
+    what: &str,
+) -> Result<(), Failure> {
     let b = map.bounds();
     if !b.contains(p) {
         return Err(bad(format!(

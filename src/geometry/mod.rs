@@ -12,8 +12,8 @@ mod ring;
 mod segment_grid;
 
 pub use predicates::{
-    SegmentIntersection, cross, distance_point_segment, line_intersection, orient,
-    segment_intersection, segments_cross,
+    SegmentIntersection, cross, distance_point_segment, distance_segment_polygon,
+    line_intersection, orient, segment_intersection, segments_cross,
 };
 pub use ring::{
     Containment, clip_ring_to_rect, convex_hull, farthest_pair, interior_point, point_in_ring,

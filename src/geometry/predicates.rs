@@ -24,6 +24,26 @@ pub fn distance_point_segment(p: Point, a: Point, b: Point) -> f64 {
     p.distance(a + ab * t)
 }
 
+/// Distance from the closed segment `ab` to the closed polygon region `poly` (0 when the
+/// segment touches, crosses or lies inside it).
+pub fn distance_segment_polygon(a: Point, b: Point, poly: &super::Polygon) -> f64 {
+    if poly.containment(a, 0.0) != super::Containment::Outside {
+        return 0.0;
+    }
+    let mut best = f64::INFINITY;
+    for (c, d) in poly.edges() {
+        if segments_cross(a, b, c, d, 0.0) {
+            return 0.0;
+        }
+        best = best
+            .min(distance_point_segment(a, c, d))
+            .min(distance_point_segment(b, c, d))
+            .min(distance_point_segment(c, a, b))
+            .min(distance_point_segment(d, a, b));
+    }
+    best
+}
+
 /// Intersection of the infinite lines `p + s·d` and `q + t·e`; `None` when they are parallel
 /// (|sin angle| below 1e-12).
 pub fn line_intersection(p: Point, d: Point, q: Point, e: Point) -> Option<Point> {

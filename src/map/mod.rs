@@ -6,6 +6,7 @@
 //! outer border is a wall.
 
 pub mod contours;
+mod distance_field;
 mod image_file;
 mod movingai;
 mod ros;
@@ -16,6 +17,7 @@ use std::path::{Path, PathBuf};
 use crate::geometry::{Point, Rect};
 
 pub use contours::{TracedObstacle, trace_contours};
+pub use distance_field::DistanceField;
 pub use image_file::image_map_from_bytes;
 pub use scenario::{Epsilon, MapSource, Query, Scenario};
 
@@ -194,6 +196,48 @@ impl OccupancyMap {
 
     pub fn occupied_count(&self) -> usize {
         self.occupied.iter().filter(|&&o| o).count()
+    }
+
+    /// This map with `polygons` (world metres) drawn in as obstacles: every pixel whose square
+    /// shares area with a polygon becomes occupied, so the obstacle model (design.md §1)
+    /// covers each polygon; exact for polygons on pixel edges. Used when obstacles appear
+    /// later (paper §6.2, Scenario 3) and a planner starts again from scratch.
+    pub fn with_polygons(&self, polygons: &[crate::geometry::Polygon]) -> OccupancyMap {
+        use crate::geometry::Containment;
+        let mut out = self.clone();
+        for poly in polygons {
+            let Some(bb) = poly.bounding_box() else {
+                continue;
+            };
+            let (Some((r_top, c_lo)), Some((r_bot, c_hi))) = (
+                self.pixel_at(
+                    Point::new(bb.min.x, bb.max.y).clamp(self.bounds().min, self.bounds().max),
+                ),
+                self.pixel_at(
+                    Point::new(bb.max.x, bb.min.y).clamp(self.bounds().min, self.bounds().max),
+                ),
+            ) else {
+                continue;
+            };
+            for row in r_top..=r_bot {
+                for col in c_lo..=c_hi {
+                    let sq = self.pixel_square(row, col);
+                    let centre = (sq.min + sq.max) * 0.5;
+                    let inside = |p: Point| {
+                        p.x > sq.min.x && p.x < sq.max.x && p.y > sq.min.y && p.y < sq.max.y
+                    };
+                    let overlaps = poly.containment(centre, 0.0) == Containment::Inside
+                        || poly.exterior.iter().any(|&v| inside(v))
+                        || poly
+                            .edges()
+                            .any(|(a, b)| clipped_midpoint(a, b, &sq).is_some_and(inside));
+                    if overlaps {
+                        out.occupied[row * self.width + col] = true;
+                    }
+                }
+            }
+        }
+        out
     }
 
     /// The closed square of pixel (row, col) in world metres.
@@ -405,6 +449,33 @@ fn segment_square_distance(a: Point, b: Point, lo: Point, hi: Point) -> f64 {
     best
 }
 
+/// The midpoint of the part of segment a → b inside the closed rectangle `r` (Liang–Barsky),
+/// if any: inside the open rectangle exactly when the segment passes through its interior.
+fn clipped_midpoint(a: Point, b: Point, r: &Rect) -> Option<Point> {
+    let d = b - a;
+    let (mut t0, mut t1) = (0.0f64, 1.0f64);
+    for (p, q) in [
+        (-d.x, a.x - r.min.x),
+        (d.x, r.max.x - a.x),
+        (-d.y, a.y - r.min.y),
+        (d.y, r.max.y - a.y),
+    ] {
+        if p == 0.0 {
+            if q < 0.0 {
+                return None;
+            }
+        } else {
+            let t = q / p;
+            if p < 0.0 {
+                t0 = t0.max(t);
+            } else {
+                t1 = t1.min(t);
+            }
+        }
+    }
+    (t0 <= t1).then(|| a + d * ((t0 + t1) * 0.5))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -425,6 +496,47 @@ mod tests {
         assert_eq!(m.pixel_at(Point::new(2.4, 2.1)), Some((1, 2)));
         assert_eq!(m.pixel_at(Point::new(0.9, 2.1)), None);
         assert_eq!(m.corner(0, 0), Point::new(1.0, 3.0));
+    }
+
+    #[test]
+    fn polygons_are_drawn_in_exactly_on_pixel_edges_and_conservatively_elsewhere() {
+        use crate::geometry::Polygon;
+        let empty = vec![false; 10 * 10];
+        let m = OccupancyMap::new(Path::new("t"), 10, 10, 1.0, Point::ZERO, empty).unwrap();
+        let rect = |x0: f64, y0: f64, x1: f64, y1: f64| {
+            Polygon::new(
+                vec![
+                    Point::new(x0, y0),
+                    Point::new(x1, y0),
+                    Point::new(x1, y1),
+                    Point::new(x0, y1),
+                ],
+                vec![],
+            )
+        };
+        // On pixel edges: exactly the 2 × 3 pixels inside, none of the neighbours it touches.
+        let a = m.with_polygons(&[rect(2.0, 3.0, 4.0, 6.0)]);
+        assert_eq!(a.occupied_count(), 6);
+        for (row, col) in [(4, 2), (4, 3), (5, 2), (6, 3)] {
+            assert!(a.is_occupied(row, col), "({row}, {col})");
+        }
+        assert!(!a.is_occupied(3, 2) && !a.is_occupied(7, 2) && !a.is_occupied(5, 4));
+        // Off the edges: every pixel it overlaps, so it covers the polygon.
+        let b = m.with_polygons(&[rect(2.5, 3.5, 3.2, 3.6)]);
+        assert_eq!(b.occupied_count(), 2);
+        // A thin diagonal sliver still marks the pixels its edges pass through.
+        let tri = Polygon::new(
+            vec![
+                Point::new(0.5, 0.5),
+                Point::new(5.5, 5.4),
+                Point::new(5.5, 5.5),
+            ],
+            vec![],
+        );
+        let c = m.with_polygons(&[tri]);
+        for k in 0..6 {
+            assert!(c.is_occupied(9 - k, k), "diagonal pixel {k}");
+        }
     }
 
     #[test]

@@ -1,0 +1,197 @@
+//! The planners a bench compares, named as on the command line: the paper's method with one of
+//! its optimisers (`isoa`, `soa`, `exact`), or a baseline, grid baselines with their cell side
+//! (`astar@0.1` = 8-connected A* on 0.1 m cells; `astar` = 1 m cells, the paper's grid).
+
+use std::fmt;
+use std::str::FromStr;
+
+use crate::baselines::Baseline;
+
+/// One planner of a bench.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum PlannerSpec {
+    /// Maklink corridors, the named optimiser, Bezier smoothing, certification.
+    Method(MethodOptimizer),
+    /// A grid baseline on cells of `cell` metres.
+    Grid { baseline: Baseline, cell: f64 },
+    /// RRT or BIT* in the continuous space.
+    Sampling(Baseline),
+}
+
+/// The optimiser of the paper's method (stage 5).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum MethodOptimizer {
+    Isoa,
+    Soa,
+    Exact,
+}
+
+/// The default cell side of the grid baselines, m (the paper's 1 m grid).
+pub const DEFAULT_CELL: f64 = 1.0;
+
+/// The planners `gullpath bench` runs by default: the method with each optimiser, the grid
+/// baselines on the paper's 1 m grid, A* also on 0.1 m cells, and the sampling planners.
+pub const DEFAULT_PLANNERS: &str =
+    "isoa,soa,exact,astar,astar@0.1,bidir-astar,dstar-lite,bfs,rrt,bitstar";
+
+impl PlannerSpec {
+    /// Whether this is the paper's method.
+    pub fn is_method(&self) -> bool {
+        matches!(self, PlannerSpec::Method(_))
+    }
+
+    /// The per-map preparation this planner needs: the Maklink model, a grid of one cell side,
+    /// or nothing.
+    pub fn preparation(&self) -> Preparation {
+        match *self {
+            PlannerSpec::Method(_) => Preparation::Maklink,
+            PlannerSpec::Grid { cell, .. } => Preparation::Grid { cell },
+            PlannerSpec::Sampling(_) => Preparation::None,
+        }
+    }
+
+    /// Parses a comma-separated list (`isoa,astar@0.1,bitstar`), rejecting duplicates.
+    pub fn parse_list(text: &str) -> Result<Vec<PlannerSpec>, String> {
+        let mut out: Vec<PlannerSpec> = Vec::new();
+        for item in text.split(',').map(str::trim) {
+            if item.is_empty() {
+                return Err(format!("empty planner name in {text:?}"));
+            }
+            let spec: PlannerSpec = item.parse()?;
+            if out.contains(&spec) {
+                return Err(format!("planner {spec} is listed twice"));
+            }
+            out.push(spec);
+        }
+        Ok(out)
+    }
+}
+
+/// What a planner builds once per map.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Preparation {
+    /// Contours, mDP polygons, configuration space, Maklink decomposition.
+    Maklink,
+    /// An 8-connected grid of this cell side, blocked within R of the obstacles.
+    Grid {
+        cell: f64,
+    },
+    None,
+}
+
+impl fmt::Display for Preparation {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Preparation::Maklink => write!(f, "maklink"),
+            Preparation::Grid { cell } => write!(f, "grid@{cell}"),
+            Preparation::None => write!(f, "none"),
+        }
+    }
+}
+
+impl fmt::Display for PlannerSpec {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            PlannerSpec::Method(MethodOptimizer::Isoa) => write!(f, "isoa"),
+            PlannerSpec::Method(MethodOptimizer::Soa) => write!(f, "soa"),
+            PlannerSpec::Method(MethodOptimizer::Exact) => write!(f, "exact"),
+            PlannerSpec::Grid { baseline, cell } if *cell == DEFAULT_CELL => {
+                write!(f, "{}", baseline.name())
+            }
+            PlannerSpec::Grid { baseline, cell } => write!(f, "{}@{cell}", baseline.name()),
+            PlannerSpec::Sampling(b) => write!(f, "{}", b.name()),
+        }
+    }
+}
+
+impl FromStr for PlannerSpec {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        let (name, cell) = match s.split_once('@') {
+            Some((n, c)) => {
+                let cell: f64 = c
+                    .parse()
+                    .map_err(|_| format!("planner {s:?}: the cell side after @ is not a number"))?;
+                if !(cell.is_finite() && (0.01..=100.0).contains(&cell)) {
+                    return Err(format!(
+                        "planner {s:?}: the cell side must be in [0.01, 100] m"
+                    ));
+                }
+                (n, Some(cell))
+            }
+            None => (s, None),
+        };
+        let method = match name {
+            "isoa" => Some(MethodOptimizer::Isoa),
+            "soa" => Some(MethodOptimizer::Soa),
+            "exact" => Some(MethodOptimizer::Exact),
+            _ => None,
+        };
+        if let Some(m) = method {
+            if cell.is_some() {
+                return Err(format!("planner {s:?}: only grid planners take @CELL"));
+            }
+            return Ok(PlannerSpec::Method(m));
+        }
+        let baseline = [
+            Baseline::Astar,
+            Baseline::BidirAstar,
+            Baseline::DstarLite,
+            Baseline::Bfs,
+            Baseline::Rrt,
+            Baseline::Bitstar,
+        ]
+        .into_iter()
+        .find(|b| b.name() == name)
+        .ok_or_else(|| {
+            format!(
+                "unknown planner {name:?} (isoa, soa, exact, astar, bidir-astar, dstar-lite, bfs, rrt, bitstar; grid ones as NAME@CELL)"
+            )
+        })?;
+        if baseline.on_grid() {
+            Ok(PlannerSpec::Grid {
+                baseline,
+                cell: cell.unwrap_or(DEFAULT_CELL),
+            })
+        } else if cell.is_some() {
+            Err(format!("planner {s:?}: only grid planners take @CELL"))
+        } else {
+            Ok(PlannerSpec::Sampling(baseline))
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_round_trip() {
+        let list = PlannerSpec::parse_list(DEFAULT_PLANNERS).unwrap();
+        assert_eq!(list.len(), 10);
+        let text: Vec<String> = list.iter().map(|p| p.to_string()).collect();
+        assert_eq!(text.join(","), DEFAULT_PLANNERS);
+        assert_eq!(
+            "astar@0.1".parse::<PlannerSpec>().unwrap(),
+            PlannerSpec::Grid {
+                baseline: Baseline::Astar,
+                cell: 0.1
+            }
+        );
+        assert_eq!(
+            "astar@1".parse::<PlannerSpec>().unwrap().to_string(),
+            "astar"
+        );
+    }
+
+    #[test]
+    fn bad_names_are_rejected() {
+        for bad in [
+            "", "dijkstra", "isoa@1", "rrt@0.5", "astar@x", "astar@0", "astar@-1",
+        ] {
+            assert!(PlannerSpec::parse_list(bad).is_err(), "{bad}");
+        }
+        assert!(PlannerSpec::parse_list("astar,astar@1").is_err());
+    }
+}

@@ -1,0 +1,520 @@
+//! Runs the bench's jobs: prepares every map once (untimed, shared by the runs), then the
+//! jobs of the shard in parallel with rayon, each timed on the thread that runs it.
+
+use std::time::Instant;
+
+use rayon::prelude::*;
+
+use super::jobs::{self, Job};
+use super::{
+    BenchConfig, BenchError, BenchResults, BenchScenario, ConfigRecord, MapVariant,
+    MethodOptimizer, Phase, PlannerSpec, PrepRecord, Preparation, ReferenceRecord, RunRecord,
+    ScenarioRecord, summarize,
+};
+use crate::baselines::{Baseline, Grid, Limits, VisibilityGraph, planner};
+use crate::geometry::{Point, Polygon, distance_segment_polygon};
+use crate::maklink::{Maklink, decompose};
+use crate::map::{DistanceField, OccupancyMap};
+use crate::optimize::seagull::SeagullParams;
+use crate::optimize::{Optimizer, optimize_corridors};
+use crate::pipeline::{
+    Planned, Prepared, prepare, replan, smooth_certified, smooth_certified_with,
+};
+use crate::route::homotopy_routes;
+use crate::smooth::Trajectory;
+
+/// One map prepared for every planner: the method's model and each grid.
+struct MapData {
+    map: OccupancyMap,
+    prepared: Prepared,
+    maklink: Maklink,
+    /// For the certifier (part of the method's preparation).
+    field: DistanceField,
+    grids: Vec<(f64, Grid)>,
+}
+
+impl MapData {
+    fn new(
+        map: OccupancyMap,
+        s: &BenchScenario,
+        preps: &[Preparation],
+    ) -> Result<MapData, BenchError> {
+        let err = |e: &dyn std::fmt::Display| BenchError::Scenario {
+            scenario: s.name.clone(),
+            message: e.to_string(),
+        };
+        let prepared = prepare(&map, s.epsilon, s.robot_radius).map_err(|e| err(&e))?;
+        let maklink = decompose(&prepared.cspace).map_err(|e| err(&e))?;
+        let grids = preps
+            .iter()
+            .filter_map(|p| match *p {
+                Preparation::Grid { cell } => {
+                    Some((cell, Grid::from_map(&map, cell, s.robot_radius)))
+                }
+                _ => None,
+            })
+            .collect();
+        Ok(MapData {
+            field: DistanceField::new(&map),
+            map,
+            prepared,
+            maklink,
+            grids,
+        })
+    }
+
+    fn grid(&self, cell: f64) -> Option<&Grid> {
+        self.grids.iter().find(|(c, _)| *c == cell).map(|(_, g)| g)
+    }
+}
+
+/// A scenario's maps: as given, and with the added obstacles.
+struct ScenarioData {
+    original: MapData,
+    updated: Option<MapData>,
+    added: Vec<Polygon>,
+}
+
+impl ScenarioData {
+    fn map(&self, v: MapVariant) -> &MapData {
+        match v {
+            MapVariant::Updated => self.updated.as_ref().unwrap_or(&self.original),
+            MapVariant::Original => &self.original,
+        }
+    }
+}
+
+/// What a job produced.
+enum Outcome {
+    Prep(PrepRecord),
+    Run(RunRecord),
+}
+
+pub(super) fn run(
+    scenarios: &[BenchScenario],
+    config: &BenchConfig,
+    tick: &(dyn Fn() + Sync),
+) -> Result<BenchResults, BenchError> {
+    let preps = jobs::preparations(config);
+    let all = jobs::list(scenarios, config);
+    let total_jobs = all.len();
+    let mine: Vec<Job> = all
+        .into_iter()
+        .enumerate()
+        .filter(|(j, _)| config.shard.owns(*j))
+        .map(|(_, job)| job)
+        .collect();
+    let needed = |si: usize| {
+        mine.iter().any(|j| match j {
+            Job::Prepare { scenario, .. } | Job::Query { scenario, .. } => *scenario == si,
+        })
+    };
+    // Every map is prepared once, untimed; the timed preparations are jobs of their own.
+    let data: Vec<Option<ScenarioData>> = scenarios
+        .par_iter()
+        .enumerate()
+        .map(|(si, s)| {
+            if !needed(si) {
+                return Ok(None);
+            }
+            let added: Vec<Polygon> = s.added.iter().map(|r| counter_clockwise(r)).collect();
+            let original = MapData::new(s.map.clone(), s, &preps)?;
+            let updated = if added.is_empty() {
+                None
+            } else {
+                Some(MapData::new(s.map.with_polygons(&added), s, &preps)?)
+            };
+            Ok(Some(ScenarioData {
+                original,
+                updated,
+                added,
+            }))
+        })
+        .collect::<Result<_, BenchError>>()?;
+
+    let outcomes: Vec<Outcome> = mine
+        .par_iter()
+        .map(|job| {
+            let out = match *job {
+                Job::Prepare {
+                    scenario,
+                    map,
+                    preparation,
+                } => {
+                    let s = &scenarios[scenario];
+                    let d = data[scenario].as_ref().map(|d| d.map(map));
+                    Outcome::Prep(time_preparation(s, d, map, preparation, config))
+                }
+                Job::Query {
+                    scenario,
+                    query,
+                    planner,
+                    phase,
+                    run,
+                } => {
+                    let s = &scenarios[scenario];
+                    let seed = config.seed.wrapping_add(run as u64);
+                    let rec = match &data[scenario] {
+                        Some(d) => {
+                            run_query(s, d, query, &config.planners[planner], phase, seed, config)
+                        }
+                        None => unreachable!("scenario data is built for every job's scenario"),
+                    };
+                    Outcome::Run(RunRecord {
+                        scenario: s.name.clone(),
+                        query,
+                        planner: config.planners[planner].to_string(),
+                        phase,
+                        run,
+                        seed,
+                        ..rec
+                    })
+                }
+            };
+            tick();
+            out
+        })
+        .collect();
+
+    let mut preparations = Vec::new();
+    let mut runs = Vec::new();
+    for o in outcomes {
+        match o {
+            Outcome::Prep(p) => preparations.push(p),
+            Outcome::Run(r) => runs.push(r),
+        }
+    }
+    let references = scenarios
+        .iter()
+        .zip(&data)
+        .filter_map(|(s, d)| d.as_ref().map(|d| (s, d)))
+        .flat_map(|(s, d)| {
+            let mut variants = vec![MapVariant::Original];
+            if d.updated.is_some() {
+                variants.push(MapVariant::Updated);
+            }
+            variants.into_iter().flat_map(move |v| {
+                let md = d.map(v);
+                let vis =
+                    VisibilityGraph::new(&md.prepared.cspace.free, &md.prepared.cspace.workspace);
+                s.queries
+                    .iter()
+                    .enumerate()
+                    .map(|(q, &(a, b))| ReferenceRecord {
+                        scenario: s.name.clone(),
+                        map: v,
+                        query: q,
+                        start: [a.x, a.y],
+                        goal: [b.x, b.y],
+                        visibility_optimum_m: vis.shortest_path(a, b).map(|p| p.length),
+                    })
+                    .collect::<Vec<_>>()
+            })
+        })
+        .collect();
+    let mut out = BenchResults {
+        version: env!("CARGO_PKG_VERSION").to_string(),
+        config: ConfigRecord {
+            planners: config.planners.iter().map(|p| p.to_string()).collect(),
+            runs: config.runs,
+            seed: config.seed,
+            corridors: config.corridors,
+            prep_repeats: config.prep_repeats,
+            max_curvature: config.smooth.max_curvature,
+            rrt_max_iterations: config.limits.rrt.max_iterations,
+            bitstar_max_samples: config.limits.bitstar.max_samples,
+            jobs: total_jobs,
+        },
+        shards: vec![config.shard],
+        scenarios: scenarios.iter().map(scenario_record).collect(),
+        references,
+        preparations,
+        runs,
+        rows: Vec::new(),
+    };
+    out.rows = summarize(&out);
+    Ok(out)
+}
+
+fn scenario_record(s: &BenchScenario) -> ScenarioRecord {
+    ScenarioRecord {
+        name: s.name.clone(),
+        width_m: s.map.width_m(),
+        height_m: s.map.height_m(),
+        resolution: s.map.resolution(),
+        robot_radius: s.robot_radius,
+        epsilon: s.epsilon,
+        queries: s.queries.len(),
+        added_obstacles: s.added.len(),
+    }
+}
+
+fn counter_clockwise(ring: &[Point]) -> Polygon {
+    let mut ring = ring.to_vec();
+    if crate::geometry::signed_area(&ring) < 0.0 {
+        ring.reverse();
+    }
+    Polygon::new(ring, vec![])
+}
+
+/// Times one preparation `prep_repeats` times on the map variant `v` of scenario `s`.
+fn time_preparation(
+    s: &BenchScenario,
+    d: Option<&MapData>,
+    v: MapVariant,
+    preparation: Preparation,
+    config: &BenchConfig,
+) -> PrepRecord {
+    let times_ms = match d {
+        Some(d) => (0..config.prep_repeats.max(1))
+            .map(|_| {
+                let t = Instant::now();
+                match preparation {
+                    Preparation::Maklink => {
+                        // Contours, mDP, inflation, the decomposition and the certifier's
+                        // distance field; the map as loaded.
+                        if let Ok(p) = prepare(&d.map, s.epsilon, s.robot_radius) {
+                            std::hint::black_box(decompose(&p.cspace).is_ok());
+                        }
+                        std::hint::black_box(DistanceField::new(&d.map));
+                    }
+                    Preparation::Grid { cell } => {
+                        std::hint::black_box(Grid::from_map(&d.map, cell, s.robot_radius));
+                    }
+                    Preparation::None => {}
+                }
+                t.elapsed().as_secs_f64() * 1e3
+            })
+            .collect(),
+        None => Vec::new(),
+    };
+    PrepRecord {
+        scenario: s.name.clone(),
+        map: v,
+        preparation: preparation.to_string(),
+        times_ms,
+    }
+}
+
+/// The result of one run before it is labelled.
+fn record(
+    path: Option<(f64, crate::certify::Certificate)>,
+    plan_ms: f64,
+    work: usize,
+    failure: Option<String>,
+) -> RunRecord {
+    RunRecord {
+        scenario: String::new(),
+        query: 0,
+        planner: String::new(),
+        phase: Phase::Plan,
+        run: 0,
+        seed: 0,
+        found: path.is_some(),
+        certified: path.as_ref().is_some_and(|(_, c)| c.certified),
+        length_m: path.as_ref().map(|(l, _)| *l),
+        min_clearance_m: path.as_ref().map(|(_, c)| c.min_clearance_m),
+        plan_ms,
+        work,
+        failure: match (&path, failure) {
+            (Some((_, c)), None) if !c.certified => Some(format!(
+                "min clearance {:.4} m < R = {} m",
+                c.min_clearance_m, c.robot_radius
+            )),
+            (_, f) => f,
+        },
+    }
+}
+
+fn run_query(
+    s: &BenchScenario,
+    d: &ScenarioData,
+    query: usize,
+    planner: &PlannerSpec,
+    phase: Phase,
+    seed: u64,
+    config: &BenchConfig,
+) -> RunRecord {
+    let (start, goal) = s.queries[query];
+    let r = s.robot_radius;
+    let md = d.map(phase.map());
+    let check = d.map(phase.certified_on());
+    let certify_path = |p: &[Point]| {
+        let length = p.windows(2).map(|w| w[0].distance(w[1])).sum();
+        let t = Trajectory::polyline(p);
+        (
+            length,
+            crate::certify::certify_with_field(&t, &check.map, &check.field, r),
+        )
+    };
+    match (*planner, phase) {
+        (PlannerSpec::Method(m), Phase::Replan) => {
+            run_method_replan(s, d, (start, goal), m, seed, config)
+        }
+        (PlannerSpec::Method(m), _) => run_method(md, check, (start, goal), m, seed, config),
+        (PlannerSpec::Grid { baseline, cell }, Phase::Replan) => {
+            let limits = Limits {
+                cell,
+                ..config.limits
+            };
+            match planner::dstar_replan(&d.original.map, r, (start, goal), &d.added, &limits) {
+                Some(rep) => {
+                    let path = rep.replanned.path.as_deref().map(certify_path);
+                    debug_assert_eq!(baseline, Baseline::DstarLite);
+                    record(
+                        path,
+                        rep.replan_ms,
+                        rep.replanned.work,
+                        rep.replanned.failure,
+                    )
+                }
+                None => record(
+                    None,
+                    0.0,
+                    0,
+                    Some("the start or goal cell is blocked".into()),
+                ),
+            }
+        }
+        (PlannerSpec::Grid { baseline, cell }, _) => match md.grid(cell) {
+            Some(grid) => {
+                let out = planner::run_on_grid(baseline, grid, start, goal);
+                let path = out.path.as_deref().map(certify_path);
+                record(path, out.plan_ms, out.work, out.failure)
+            }
+            None => record(
+                None,
+                0.0,
+                0,
+                Some(format!("no grid of {cell} m was prepared")),
+            ),
+        },
+        (PlannerSpec::Sampling(b), _) => {
+            let out = planner::run(b, &md.map, r, (start, goal), seed, &config.limits);
+            let path = out.path.as_deref().map(certify_path);
+            record(path, out.plan_ms, out.work, out.failure)
+        }
+    }
+}
+
+fn optimizer(m: MethodOptimizer) -> Optimizer {
+    match m {
+        MethodOptimizer::Isoa => Optimizer::Isoa(SeagullParams::isoa()),
+        MethodOptimizer::Soa => Optimizer::Soa(SeagullParams::soa()),
+        MethodOptimizer::Exact => Optimizer::Exact,
+    }
+}
+
+/// The paper's method on a prepared map: K homotopy corridors, the optimiser on each, the
+/// shortest smoothed and certified (against `check_map`).
+fn run_method(
+    md: &MapData,
+    check: &MapData,
+    (start, goal): (Point, Point),
+    m: MethodOptimizer,
+    seed: u64,
+    config: &BenchConfig,
+) -> RunRecord {
+    let t = Instant::now();
+    let routes = match homotopy_routes(&md.maklink, start, goal, config.corridors) {
+        Ok(r) => r,
+        Err(e) => {
+            return record(
+                None,
+                t.elapsed().as_secs_f64() * 1e3,
+                0,
+                Some(e.to_string()),
+            );
+        }
+    };
+    let optimized = optimize_corridors(&md.maklink, &routes, &optimizer(m), seed, false);
+    let work = optimized.runs.iter().map(|r| r.evaluations).sum();
+    let Some(best) = optimized.best_run() else {
+        return record(
+            None,
+            t.elapsed().as_secs_f64() * 1e3,
+            work,
+            Some("no corridor".into()),
+        );
+    };
+    let (smoothed, _) = smooth_certified(
+        &md.prepared.cspace,
+        &check.map,
+        Some(&check.field),
+        &best.points,
+        &config.smooth,
+    );
+    let plan_ms = t.elapsed().as_secs_f64() * 1e3;
+    let length = smoothed.trajectory.length();
+    record(Some((length, smoothed.certificate)), plan_ms, work, None)
+}
+
+/// The method after the obstacles appear (paper §6.2, Scenario 3): the Maklink local update,
+/// the routes again, the optimiser, and the smoother checked against the configuration space
+/// minus the added obstacles grown by R; certified on the updated map. The full rebuild that
+/// [`replan`] also times for comparison is not counted.
+fn run_method_replan(
+    s: &BenchScenario,
+    d: &ScenarioData,
+    (start, goal): (Point, Point),
+    m: MethodOptimizer,
+    seed: u64,
+    config: &BenchConfig,
+) -> RunRecord {
+    let r = s.robot_radius;
+    let planned = Planned {
+        maklink: d.original.maklink.clone(),
+        query: Some((start, goal)),
+        routes: Vec::new(),
+        optima: Vec::new(),
+        reference: None,
+    };
+    let check = d.map(MapVariant::Updated);
+    let replanned = match replan(
+        &d.original.prepared,
+        &planned,
+        s.map.bounds(),
+        &s.added,
+        config.corridors,
+    ) {
+        Ok(x) => x,
+        Err(e) => return record(None, 0.0, 0, Some(e.to_string())),
+    };
+    let t = Instant::now();
+    let optimized = optimize_corridors(
+        &replanned.maklink,
+        &replanned.routes,
+        &optimizer(m),
+        seed,
+        false,
+    );
+    let work = optimized.runs.iter().map(|x| x.evaluations).sum();
+    let update_ms = replanned.timing.local_update + replanned.timing.route;
+    let Some(best) = optimized.best_run() else {
+        let ms = update_ms + t.elapsed().as_secs_f64() * 1e3;
+        return record(
+            None,
+            ms,
+            work,
+            Some("no corridor after the obstacles appeared".into()),
+        );
+    };
+    let cspace = &d.original.prepared.cspace;
+    let free = VisibilityGraph::new(&cspace.free, &cspace.workspace);
+    let (smoothed, _) = smooth_certified_with(
+        &check.map,
+        Some(&check.field),
+        r,
+        &best.points,
+        &config.smooth,
+        |a, b| {
+            free.segment_is_free(a, b)
+                && d.added
+                    .iter()
+                    .all(|p| distance_segment_polygon(a, b, p) >= r)
+        },
+    );
+    let plan_ms = update_ms + t.elapsed().as_secs_f64() * 1e3;
+    let length = smoothed.trajectory.length();
+    record(Some((length, smoothed.certificate)), plan_ms, work, None)
+}

@@ -1,0 +1,323 @@
+//! `gullpath bench`: the paper's evaluation (§6, Tables 1–3) in one command: every planner
+//! on every scenario's queries, N seeded runs each, as Markdown on stdout and `results.md`,
+//! `results.csv`, `results.json` in the output directory, with Tables 1–2 (the ε sweep).
+//! `--shard I/N` runs a deterministic slice; `--merge DIR…` joins the slices.
+
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+
+use clap::Args;
+
+use super::{Failure, Resolved, bad};
+use crate::approx::sweep::{EpsilonRange, sweep};
+use crate::baselines::Limits;
+use crate::bench::{
+    BenchConfig, BenchResults, BenchScenario, DEFAULT_PLANNERS, PlannerSpec, Shard, job_count,
+    run_bench, tables,
+};
+use crate::map::{Scenario, trace_contours};
+use crate::report::write_atomic;
+use crate::smooth::SmoothParams;
+
+#[derive(Debug, Args)]
+pub(super) struct BenchArgs {
+    /// Scenario .toml files (each with at least one [[query]]).
+    #[arg(required_unless_present = "merge")]
+    scenarios: Vec<PathBuf>,
+    /// Seeded runs per scenario, query and planner (run i uses seed SEED + i).
+    #[arg(long, default_value_t = 50)]
+    runs: usize,
+    /// Planners, comma-separated: isoa, soa, exact (the method with that optimiser), astar,
+    /// bidir-astar, dstar-lite, bfs (grid; NAME@CELL for cells of CELL m, default 1 m), rrt,
+    /// bitstar.
+    #[arg(long, default_value = DEFAULT_PLANNERS)]
+    planners: String,
+    /// Output directory.
+    #[arg(long, default_value = "results")]
+    out: PathBuf,
+    /// Seed of run 0.
+    #[arg(long, default_value_t = super::plan::DEFAULT_SEED)]
+    seed: u64,
+    /// Homotopy corridors the method optimises.
+    #[arg(long, default_value_t = super::plan::DEFAULT_CORRIDORS)]
+    corridors: usize,
+    /// How often each per-map preparation is timed (its median is reported).
+    #[arg(long, default_value_t = 5)]
+    prep_repeats: usize,
+    /// Curvature bound of the method's trajectory, 1/m.
+    #[arg(long, default_value_t = SmoothParams::DEFAULT_MAX_CURVATURE, allow_hyphen_values = true)]
+    max_curvature: f64,
+    /// Most iterations (RRT) or samples (BIT*).
+    #[arg(long, default_value_t = 10_000)]
+    max_samples: usize,
+    /// Run only slice I of N (0-based) of the job list: for a Slurm job array or GNU parallel.
+    #[arg(long, conflicts_with = "merge")]
+    shard: Option<String>,
+    /// Join the results of shards: their output directories (or results.json files).
+    #[arg(long, num_args = 1.., conflicts_with = "scenarios")]
+    merge: Vec<PathBuf>,
+    /// Worker threads (default: all cores). Each run is timed on the one thread it runs on.
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Tables 1–2 (the ε sweep) on this scenario's map; default: the first scenario.
+    #[arg(long)]
+    tables: Option<PathBuf>,
+    /// Tolerances of Tables 1–2, metres, A..B[:STEP].
+    #[arg(long, default_value = "0.1..3:0.1")]
+    table_eps: String,
+}
+
+const TABLE_FILES: [&str; 4] = ["table1.md", "table1.csv", "table2.md", "table2.csv"];
+
+pub(super) fn run(args: &BenchArgs) -> Result<(), Failure> {
+    if !args.merge.is_empty() {
+        return merge(args);
+    }
+    if !(1..=100_000).contains(&args.runs) {
+        return Err(bad(format!(
+            "--runs must be in 1..=100000, got {}",
+            args.runs
+        )));
+    }
+    if !(1..=1000).contains(&args.prep_repeats) {
+        return Err(bad(format!(
+            "--prep-repeats must be in 1..=1000, got {}",
+            args.prep_repeats
+        )));
+    }
+    if !(1..=super::plan::MAX_CORRIDORS).contains(&args.corridors) {
+        return Err(bad(format!(
+            "--corridors must be between 1 and {}, got {}",
+            super::plan::MAX_CORRIDORS,
+            args.corridors
+        )));
+    }
+    if !(args.max_curvature.is_finite() && args.max_curvature > 0.0 && args.max_curvature <= 1e6) {
+        return Err(bad(format!(
+            "--max-curvature must be a number in (0, 1e6] (1/m), got {}",
+            args.max_curvature
+        )));
+    }
+    if !(1..=10_000_000).contains(&args.max_samples) {
+        return Err(bad(format!(
+            "--max-samples must be in 1..=10000000, got {}",
+            args.max_samples
+        )));
+    }
+    let planners =
+        PlannerSpec::parse_list(&args.planners).map_err(|e| bad(format!("--planners: {e}")))?;
+    let shard = match &args.shard {
+        Some(s) => s
+            .parse::<Shard>()
+            .map_err(|e| bad(format!("--shard: {e}")))?,
+        None => Shard::ALL,
+    };
+    let table_eps: EpsilonRange = args
+        .table_eps
+        .parse()
+        .map_err(|e| bad(format!("--table-eps: {e}")))?;
+    let threads = match args.threads {
+        Some(0) => return Err(bad("--threads must be at least 1")),
+        Some(n) => n,
+        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
+    };
+    let mut scenarios = Vec::new();
+    for path in &args.scenarios {
+        scenarios.push(load_scenario(path)?);
+    }
+    let mut names = std::collections::HashSet::new();
+    for s in &scenarios {
+        if !names.insert(s.name.clone()) {
+            return Err(bad(format!("scenario name {:?} is given twice", s.name)));
+        }
+    }
+    let mut limits = Limits::default();
+    limits.rrt.max_iterations = args.max_samples;
+    limits.bitstar.max_samples = args.max_samples;
+    let config = BenchConfig {
+        planners,
+        runs: args.runs,
+        seed: args.seed,
+        corridors: args.corridors,
+        prep_repeats: args.prep_repeats,
+        limits,
+        smooth: SmoothParams::new(args.max_curvature),
+        shard,
+    };
+    create_dir(&args.out)?;
+
+    let jobs = job_count(&scenarios, &config);
+    let bar = progress_bar(jobs as u64);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| bad(format!("cannot start {threads} threads: {e}")))?;
+    let tick = || bar.inc(1);
+    let results = pool
+        .install(|| run_bench(&scenarios, &config, &tick))
+        .map_err(|e| bad(e.to_string()))?;
+    bar.finish_and_clear();
+
+    if shard.index == 0 {
+        let table_path = args.tables.as_ref().unwrap_or(&args.scenarios[0]);
+        write_tables(table_path, &table_eps, &args.out)?;
+    }
+    write_results(&results, &args.out)
+}
+
+/// Loads a scenario file with its own settings and checks its queries.
+fn load_scenario(path: &Path) -> Result<BenchScenario, Failure> {
+    let resolved = Resolved::new(Scenario::load(path)?, None)?;
+    let (map, _) = resolved.load_map()?;
+    let r = resolved.robot_radius;
+    let s = &resolved.scenario;
+    if s.queries.is_empty() {
+        return Err(bad(format!(
+            "{}: the scenario has no [[query]] to plan",
+            path.display()
+        )));
+    }
+    for (i, q) in s.queries.iter().enumerate() {
+        super::plan::check_position(
+            &map,
+            q.start,
+            r,
+            &format!("{}: query {i}'s start", path.display()),
+        )?;
+        super::plan::check_position(
+            &map,
+            q.goal,
+            r,
+            &format!("{}: query {i}'s goal", path.display()),
+        )?;
+    }
+    Ok(BenchScenario {
+        name: s.name.clone(),
+        robot_radius: r,
+        epsilon: resolved.epsilon.resolve(r),
+        queries: s.queries.iter().map(|q| (q.start, q.goal)).collect(),
+        added: s.added_obstacles.clone(),
+        map,
+    })
+}
+
+fn progress_bar(n: u64) -> indicatif::ProgressBar {
+    if !std::io::stderr().is_terminal() {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::new(n);
+    if let Ok(style) = indicatif::ProgressStyle::with_template(
+        "{elapsed_precise} [{bar:40}] {pos}/{len} runs, eta {eta}",
+    ) {
+        bar.set_style(style.progress_chars("=> "));
+    }
+    bar
+}
+
+fn create_dir(dir: &Path) -> Result<(), Failure> {
+    std::fs::create_dir_all(dir)
+        .map_err(|e| bad(format!("cannot create --out {}: {e}", dir.display())))
+}
+
+fn write(path: &Path, bytes: &[u8]) -> Result<(), Failure> {
+    write_atomic(path, bytes).map_err(|e| bad(format!("cannot write {}: {e}", path.display())))
+}
+
+/// Tables 1–2 of the paper on `scenario`'s map: the ε sweep on its largest obstacle
+/// (Table 1) and on all its obstacles (Table 2).
+fn write_tables(scenario: &Path, eps: &EpsilonRange, out: &Path) -> Result<(), Failure> {
+    let resolved = Resolved::new(Scenario::load(scenario)?, None)?;
+    let (map, _) = resolved.load_map()?;
+    let obstacles = trace_contours(&map);
+    if obstacles.is_empty() {
+        return Err(bad(format!(
+            "--tables {}: the map has no obstacles to approximate",
+            scenario.display()
+        )));
+    }
+    let name = &resolved.scenario.name;
+    for (file, which) in [("table1", Some(0)), ("table2", None)] {
+        let s = sweep(&obstacles, which, eps, &map.bounds(), |_, _| {})?;
+        write(
+            &out.join(format!("{file}.md")),
+            super::approx::table(&s, name, obstacles.len()).as_bytes(),
+        )?;
+        write(
+            &out.join(format!("{file}.csv")),
+            super::approx::csv(&s).as_bytes(),
+        )?;
+    }
+    Ok(())
+}
+
+fn write_results(results: &BenchResults, out: &Path) -> Result<(), Failure> {
+    let md = tables::markdown(results);
+    print!("{md}");
+    write(&out.join("results.md"), md.as_bytes())?;
+    write(&out.join("results.csv"), tables::csv(results).as_bytes())?;
+    let json = serde_json::to_vec_pretty(results)?;
+    write(&out.join("results.json"), &json)?;
+    eprintln!(
+        "wrote {} (results.md, results.csv, results.json{})",
+        out.display(),
+        if out.join("table1.md").exists() {
+            ", table1/2.md/.csv"
+        } else {
+            ""
+        }
+    );
+    Ok(())
+}
+
+/// `--merge`: joins shards' results.json and writes the whole result.
+fn merge(args: &BenchArgs) -> Result<(), Failure> {
+    let mut parts = Vec::new();
+    let mut table_dir = None;
+    for p in &args.merge {
+        let file = if p.is_dir() {
+            p.join("results.json")
+        } else {
+            p.clone()
+        };
+        let text = std::fs::read(&file)
+            .map_err(|e| bad(format!("--merge: cannot read {}: {e}", file.display())))?;
+        let part: BenchResults = serde_json::from_slice(&text).map_err(|e| {
+            bad(format!(
+                "--merge: {} is not a gullpath bench results.json: {e}",
+                file.display()
+            ))
+        })?;
+        let dir = file.parent().map(Path::to_path_buf).unwrap_or_default();
+        if dir.join(TABLE_FILES[0]).exists() {
+            table_dir = Some(dir);
+        }
+        parts.push(part);
+    }
+    let merged = BenchResults::merge(parts).map_err(|e| bad(e.to_string()))?;
+    if !merged.is_complete() {
+        eprintln!(
+            "warning: shards {:?} of {} are missing",
+            missing(&merged),
+            merged.shards.first().map_or(1, |s| s.count)
+        );
+    }
+    create_dir(&args.out)?;
+    if let Some(dir) = table_dir {
+        for f in TABLE_FILES {
+            let from: PathBuf = dir.join(f);
+            if from != args.out.join(f) {
+                let bytes = std::fs::read(&from)
+                    .map_err(|e| bad(format!("cannot read {}: {e}", from.display())))?;
+                write(&args.out.join(f), &bytes)?;
+            }
+        }
+    }
+    write_results(&merged, &args.out)
+}
+
+fn missing(r: &BenchResults) -> Vec<usize> {
+    let count = r.shards.first().map_or(1, |s| s.count);
+    (0..count)
+        .filter(|i| !r.shards.iter().any(|s| s.index == *i))
+        .collect()
+}

@@ -1,0 +1,209 @@
+//! The Euclidean distance from every pixel centre to the nearest occupied pixel centre
+//! (Felzenszwalb & Huttenlocher 2012, "Distance transforms of sampled functions": two passes
+//! of the 1D lower envelope of parabolas, O(pixels)). It is *not* the obstacle model of
+//! design.md §1 (that measures to pixel squares), but it bounds it from below, cheaply:
+//! for a point p in the pixel with centre c, the distance from p to the nearest occupied
+//! square is at least `field(c) − √2·res` ([`DistanceField::lower_bound`]). The certifier uses
+//! this to skip the exact computation where it cannot matter.
+
+use super::OccupancyMap;
+use crate::geometry::Point;
+
+/// Squared distances, in pixels², from each pixel centre to the nearest occupied centre.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DistanceField {
+    width: usize,
+    height: usize,
+    resolution: f64,
+    origin: Point,
+    /// Row-major like the map (row 0 at the top); `f64::INFINITY` when nothing is occupied.
+    squared: Vec<f64>,
+}
+
+/// The 1D squared distance transform of `f` (0 at occupied samples, ∞ elsewhere) into `out`.
+fn transform_1d(f: &[f64], out: &mut [f64], v: &mut [usize], z: &mut [f64]) {
+    let n = f.len();
+    let mut k = 0usize;
+    let first = match f.iter().position(|x| x.is_finite()) {
+        Some(i) => i,
+        None => {
+            out.fill(f64::INFINITY);
+            return;
+        }
+    };
+    v[0] = first;
+    z[0] = f64::NEG_INFINITY;
+    z[1] = f64::INFINITY;
+    for q in first + 1..n {
+        if !f[q].is_finite() {
+            continue;
+        }
+        // Drop the parabolas the new one hides (z[0] = −∞ keeps k ≥ 0).
+        let s = loop {
+            let p = v[k];
+            let s = ((f[q] + (q * q) as f64) - (f[p] + (p * p) as f64)) / (2.0 * (q - p) as f64);
+            if s <= z[k] {
+                k -= 1;
+            } else {
+                break s;
+            }
+        };
+        k += 1;
+        v[k] = q;
+        z[k] = s;
+        z[k + 1] = f64::INFINITY;
+    }
+    let mut k = 0usize;
+    for (q, o) in out.iter_mut().enumerate() {
+        while z[k + 1] < q as f64 {
+            k += 1;
+        }
+        let p = v[k];
+        let d = q as f64 - p as f64;
+        *o = d * d + f[p];
+    }
+}
+
+impl DistanceField {
+    /// The field of `map` (about 10 ns per pixel).
+    pub fn new(map: &OccupancyMap) -> DistanceField {
+        let (w, h) = (map.width(), map.height());
+        let occ = map.occupancy();
+        let n = w.max(h);
+        let (mut v, mut z) = (vec![0usize; n], vec![0.0f64; n + 1]);
+        let (mut f, mut out) = (vec![0.0f64; n], vec![0.0f64; n]);
+        // Phase 1 (Meijster et al. 2000): the vertical distance to the nearest occupied pixel
+        // of each column, by a downward and an upward sweep over whole rows (cache-friendly).
+        let mut vertical = vec![f64::INFINITY; w * h];
+        for r in 0..h {
+            for c in 0..w {
+                vertical[r * w + c] = if occ[r * w + c] {
+                    0.0
+                } else if r > 0 {
+                    vertical[(r - 1) * w + c] + 1.0
+                } else {
+                    f64::INFINITY
+                };
+            }
+        }
+        for r in (0..h.saturating_sub(1)).rev() {
+            for c in 0..w {
+                let below = vertical[(r + 1) * w + c] + 1.0;
+                if below < vertical[r * w + c] {
+                    vertical[r * w + c] = below;
+                }
+            }
+        }
+        // Phase 2: along each row, the lower envelope of the parabolas (c − c')² + vertical².
+        let mut squared = vertical;
+        for r in 0..h {
+            let row = &mut squared[r * w..(r + 1) * w];
+            for (x, y) in f[..w].iter_mut().zip(row.iter()) {
+                *x = y * y;
+            }
+            transform_1d(&f[..w], &mut out[..w], &mut v, &mut z);
+            row.copy_from_slice(&out[..w]);
+        }
+        DistanceField {
+            width: w,
+            height: h,
+            resolution: map.resolution(),
+            origin: map.origin(),
+            squared,
+        }
+    }
+
+    /// Distance from the centre of pixel (row, col) to the nearest occupied centre, m.
+    pub fn centre_distance(&self, row: usize, col: usize) -> f64 {
+        self.squared[row * self.width + col].sqrt() * self.resolution
+    }
+
+    /// A lower bound of the distance from `p` (inside the map) to the nearest occupied pixel
+    /// square, m: the centre distance of p's pixel less √2·res (half a diagonal from p to its
+    /// centre, half a diagonal from the nearest centre to its square). 0 outside the map.
+    pub fn lower_bound(&self, p: Point) -> f64 {
+        let q = (p - self.origin) / self.resolution;
+        if !(q.x >= 0.0 && q.y >= 0.0 && q.x <= self.width as f64 && q.y <= self.height as f64) {
+            return 0.0;
+        }
+        let col = (q.x.floor() as usize).min(self.width - 1);
+        let row = self.height - 1 - (q.y.floor() as usize).min(self.height - 1);
+        (self.centre_distance(row, col) - std::f64::consts::SQRT_2 * self.resolution).max(0.0)
+    }
+
+    /// An upper bound of the same distance, m: the centre distance plus the way from p to its
+    /// pixel's centre (≤ res/√2, rounded up to res); ∞ when nothing is occupied.
+    pub fn upper_bound(&self, p: Point) -> f64 {
+        let q = ((p - self.origin) / self.resolution).clamp(
+            Point::ZERO,
+            Point::new(self.width as f64, self.height as f64),
+        );
+        let col = (q.x.floor() as usize).min(self.width - 1);
+        let row = self.height - 1 - (q.y.floor() as usize).min(self.height - 1);
+        let outside = (p - self.origin) / self.resolution - q;
+        self.centre_distance(row, col) + self.resolution * (1.0 + outside.length())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::path::Path;
+
+    fn random_map(seed: u64, w: usize, h: usize) -> OccupancyMap {
+        let mut x = seed.wrapping_mul(6364136223846793005).wrapping_add(1);
+        let occ = (0..w * h)
+            .map(|_| {
+                x = x
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                (x >> 33).is_multiple_of(17)
+            })
+            .collect();
+        OccupancyMap::new(Path::new("t"), w, h, 0.1, Point::new(-1.0, 2.0), occ).unwrap()
+    }
+
+    #[test]
+    fn matches_brute_force_and_bounds_the_square_distance() {
+        for seed in 0..6 {
+            let (w, h) = (23 + seed as usize, 17);
+            let map = random_map(seed, w, h);
+            let field = DistanceField::new(&map);
+            let occupied: Vec<(usize, usize)> = (0..h)
+                .flat_map(|r| (0..w).map(move |c| (r, c)))
+                .filter(|&(r, c)| map.is_occupied(r as isize, c as isize))
+                .collect();
+            for r in 0..h {
+                for c in 0..w {
+                    let brute = occupied
+                        .iter()
+                        .map(|&(a, b)| {
+                            let (dr, dc) = (a as f64 - r as f64, b as f64 - c as f64);
+                            dr * dr + dc * dc
+                        })
+                        .fold(f64::INFINITY, f64::min);
+                    assert_eq!(field.squared[r * w + c], brute, "seed {seed} ({r}, {c})");
+                }
+            }
+            // The lower bound never exceeds the exact distance to the squares.
+            for i in 0..400 {
+                let p = map.origin()
+                    + Point::new(
+                        (i % 20) as f64 / 20.0 * map.width_m(),
+                        (i / 20) as f64 / 20.0 * map.height_m(),
+                    );
+                let exact = map.distance_to_occupied(p, 100.0);
+                assert!(field.lower_bound(p) <= exact + 1e-12, "{p} {exact}");
+                assert!(field.upper_bound(p) >= exact - 1e-12, "{p} {exact}");
+            }
+        }
+    }
+
+    #[test]
+    fn an_empty_map_is_infinitely_far_from_everything() {
+        let map =
+            OccupancyMap::new(Path::new("t"), 4, 3, 1.0, Point::ZERO, vec![false; 12]).unwrap();
+        let field = DistanceField::new(&map);
+        assert!(field.lower_bound(Point::new(1.5, 1.5)).is_infinite());
+    }
+}
