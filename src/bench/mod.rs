@@ -115,7 +115,7 @@ impl Phase {
         }
     }
 
-    /// Which map the phase's preparation and reference belong to.
+    /// Which map the phase's preparation belongs to.
     pub fn map(self) -> MapVariant {
         match self {
             Phase::Plan | Phase::Replan => MapVariant::Original,
@@ -123,7 +123,8 @@ impl Phase {
         }
     }
 
-    /// The map the phase's answers are certified on (with the added obstacles after replanning).
+    /// The map the phase's answers are certified on and compared with the optimum of (with
+    /// the added obstacles after replanning).
     pub fn certified_on(self) -> MapVariant {
         match self {
             Phase::Plan => MapVariant::Original,

@@ -115,7 +115,7 @@ fn row(
     let reference = results
         .references
         .iter()
-        .find(|r| r.scenario == scenario && r.map == phase.map() && r.query == query)
+        .find(|r| r.scenario == scenario && r.map == phase.certified_on() && r.query == query)
         .and_then(|r| r.visibility_optimum_m);
     let stats = mean_std(&lengths);
     let min = lengths.iter().copied().reduce(f64::min);

@@ -223,8 +223,13 @@ impl OccupancyMap {
                 for col in c_lo..=c_hi {
                     let sq = self.pixel_square(row, col);
                     let centre = (sq.min + sq.max) * 0.5;
+                    // Strictly inside, by more than rounding (38.4 m / 0.1 m is not 384).
+                    let t = 1e-6 * self.resolution;
                     let inside = |p: Point| {
-                        p.x > sq.min.x && p.x < sq.max.x && p.y > sq.min.y && p.y < sq.max.y
+                        p.x > sq.min.x + t
+                            && p.x < sq.max.x - t
+                            && p.y > sq.min.y + t
+                            && p.y < sq.max.y - t
                     };
                     let overlaps = poly.containment(centre, 0.0) == Containment::Inside
                         || poly.exterior.iter().any(|&v| inside(v))
@@ -517,6 +522,18 @@ mod tests {
         // On pixel edges: exactly the 2 × 3 pixels inside, none of the neighbours it touches.
         let a = m.with_polygons(&[rect(2.0, 3.0, 4.0, 6.0)]);
         assert_eq!(a.occupied_count(), 6);
+        // Also where the edges are not exact multiples of the resolution in floating point.
+        let fine = OccupancyMap::new(
+            Path::new("t"),
+            600,
+            300,
+            0.1,
+            Point::ZERO,
+            vec![false; 180_000],
+        )
+        .unwrap()
+        .with_polygons(&[rect(38.4, 14.4, 41.4, 17.4)]);
+        assert_eq!(fine.occupied_count(), 30 * 30);
         for (row, col) in [(4, 2), (4, 3), (5, 2), (6, 3)] {
             assert!(a.is_occupied(row, col), "({row}, {col})");
         }
