@@ -1,10 +1,12 @@
 #!/usr/bin/env python3
 """Check gullpath .rrd recordings with the real rerun-sdk (0.36.3) Python reader.
 
-Usage: check_rrd.py [--expect plan|route|optimize|replan|approx|baseline|auto] [--name P] FILE...
+Usage: check_rrd.py [--expect plan|route|optimize|replan|approx|baseline|compare|auto] [--name P] FILE...
 
 With --expect baseline, --name gives the planner whose world/baselines/{name}/path and
-.../visited must be present.
+.../visited must be present. With --expect compare (a `gullpath compare` recording), --name
+gives the planners, comma-separated, each of which must have world/planners/{name}/path and
+.../visited (with "@" and "." in a name spelled "_").
 
 For each file: read every recording store in it with
 `rerun.experimental.RrdReader(path).stream(store=...).collect()`, list
@@ -82,6 +84,14 @@ REQUIRED = {
         "/world/mdp/0",
         "/log",
     ],
+    "compare": [
+        "/world/map",
+        "/world/cspace/0",
+        "/world/start",
+        "/world/goal",
+        "/summary",
+        "/log",
+    ],
 }
 REQUIRED_TIMELINE = "stage"
 # Extra timelines a kind needs (stage 5 logs its populations per optimiser iteration).
@@ -149,7 +159,7 @@ def check_file(path: Path, kind: str) -> tuple[bool, str]:
 
 def main(argv: list[str]) -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--expect", choices=["plan", "route", "optimize", "replan", "approx", "baseline", "auto"], default="auto")
+    parser.add_argument("--expect", choices=["plan", "route", "optimize", "replan", "approx", "baseline", "compare", "auto"], default="auto")
     parser.add_argument("--name", default=None)
     parser.add_argument("files", nargs="+", type=Path)
     args = parser.parse_args(argv)
@@ -170,6 +180,10 @@ def main(argv: list[str]) -> int:
             f"/world/baselines/{args.name}/path",
             f"/world/baselines/{args.name}/visited",
         ]
+    if args.expect == "compare" and args.name:
+        for name in args.name.split(","):
+            part = "".join(c if c.isalnum() or c == "-" else "_" for c in name)
+            REQUIRED["compare"] += [f"/world/planners/{part}/path", f"/world/planners/{part}/visited"]
     for path in args.files:
         kind = expected_kind(path, args.expect)
         try:

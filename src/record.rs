@@ -868,6 +868,121 @@ pub fn log_comparison(
     Ok(())
 }
 
+/// One planner's answer in a `gullpath compare` recording.
+pub struct PlannerRun<'a> {
+    /// The planner's name (`isoa`, `astar@0.1`, …).
+    pub name: &'a str,
+    pub rgb: [u8; 3],
+    /// Start … goal, if found.
+    pub path: Option<&'a [Point]>,
+    /// What it searched: grid cells, tree edges, or (the method) its corridors' Maklink lines.
+    pub visited: &'a crate::baselines::Visited,
+    /// A line for the log and the summary table.
+    pub summary: String,
+}
+
+/// The entity under which `compare` logs a planner: `world/planners/{name}` with `@` and `.`
+/// spelled `_` (so `astar@0.1` is `world/planners/astar_0_1`).
+pub fn planner_entity(name: &str) -> String {
+    let part: String = name
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect();
+    format!("world/planners/{part}")
+}
+
+/// A planner's run for `compare`: `…/path` in its colour (on top), `…/visited` translucent.
+pub fn log_planner_run(
+    rec: &RecordingStream,
+    run: &PlannerRun,
+) -> rerun::RecordingStreamResult<()> {
+    let base = planner_entity(run.name);
+    let rgb = run.rgb;
+    match run.visited {
+        crate::baselines::Visited::Cells { centres, cell } => {
+            let pts: Vec<[f32; 2]> = centres.iter().map(|&p| xy32(p)).collect();
+            rec.log(
+                format!("{base}/visited"),
+                &rerun::Points2D::new(pts)
+                    .with_colors([rerun::Color::from_unmultiplied_rgba(
+                        rgb[0], rgb[1], rgb[2], 60,
+                    )])
+                    .with_radii([rerun::Radius::new_scene_units(*cell as f32 / 2.0)]),
+            )?;
+        }
+        crate::baselines::Visited::Tree(edges) => {
+            let strips: Vec<Vec<[f32; 2]>> =
+                edges.iter().map(|&(a, b)| vec![xy32(a), xy32(b)]).collect();
+            rec.log(format!("{base}/visited"), &strips_rgba(strips, rgb, 0.6))?;
+        }
+    }
+    if let Some(path) = run.path {
+        rec.log(
+            format!("{base}/path"),
+            &strips(vec![path_strip(path)], rgb, 2.5).with_labels([run.name]),
+        )?;
+    }
+    log_text(rec, &run.summary)
+}
+
+/// The `compare` blueprint: every planner's own view of the same map side by side (a grid),
+/// one view with all the paths together, and the summary table and log.
+pub fn send_compare_blueprint(
+    rec: &RecordingStream,
+    names: &[&str],
+) -> rerun::RecordingStreamResult<()> {
+    use rerun::blueprint::{
+        Blueprint, BlueprintActivation, Grid, Horizontal, Spatial2DView, TextDocumentView,
+        TextLogView, Vertical,
+    };
+    let context = [
+        "/world",
+        "/world/map",
+        "/world/cspace/**",
+        "/world/start",
+        "/world/goal",
+    ];
+    let views: Vec<_> = names
+        .iter()
+        .map(|n| {
+            let own = format!("{}/**", planner_entity(n));
+            let mut contents: Vec<String> = context.iter().map(|s| s.to_string()).collect();
+            contents.push(format!("/{own}"));
+            Spatial2DView::new(*n)
+                .with_origin("/")
+                .with_contents(contents)
+                .into()
+        })
+        .collect();
+    let mut all: Vec<String> = context.iter().map(|s| s.to_string()).collect();
+    all.extend(names.iter().map(|n| format!("/{}/path", planner_entity(n))));
+    Blueprint::new(
+        Horizontal::new([
+            Grid::new(views).into(),
+            Vertical::new([
+                Spatial2DView::new("all paths")
+                    .with_origin("/")
+                    .with_contents(all)
+                    .into(),
+                TextDocumentView::new("summary")
+                    .with_origin("/summary")
+                    .into(),
+                TextLogView::new("log").with_origin("/log").into(),
+            ])
+            .with_row_shares([2.0, 1.0, 1.0])
+            .into(),
+        ])
+        .with_column_shares([3.0, 1.2]),
+    )
+    .send(rec, BlueprintActivation::default())
+}
+
 pub fn send_blueprint(rec: &RecordingStream) -> rerun::RecordingStreamResult<()> {
     use rerun::blueprint::{
         Blueprint, BlueprintActivation, Horizontal, Spatial2DView, TextLogView, TimeSeriesView,

@@ -285,3 +285,48 @@ fn bench_rejects_bad_input_with_one_line() {
     }
     let _ = std::fs::remove_dir_all(out);
 }
+
+#[test]
+fn compare_writes_one_recording_with_every_planner() {
+    let dir = tmp("compare");
+    std::fs::create_dir_all(&dir).unwrap();
+    let rrd = dir.join("c.rrd");
+    let (code, stdout, err) = gullpath(&[
+        "compare",
+        "maps/scenario1.toml",
+        "--query",
+        "2",
+        "--planners",
+        "isoa,exact,astar@0.5,rrt",
+        "--rrd",
+        rrd.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(std::fs::metadata(&rrd).unwrap().len() > 10_000);
+    for p in ["| isoa |", "| exact |", "| astar@0.5 |", "| rrt |"] {
+        assert!(stdout.contains(p), "{p} missing from {stdout}");
+    }
+    // The method's answer is certified.
+    let exact = stdout.lines().find(|l| l.starts_with("| exact |")).unwrap();
+    assert!(exact.contains("| yes |"), "{exact}");
+    for (args, mentions) in [
+        (
+            vec!["compare", "maps/scenario1.toml", "--planners", "x", "--rrd"],
+            "--planners",
+        ),
+        (
+            vec!["compare", "maps/scenario1.toml", "--query", "9", "--rrd"],
+            "--query 9",
+        ),
+    ] {
+        let mut args = args;
+        args.push(rrd.to_str().unwrap());
+        let (code, _, err) = gullpath(&args);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(
+            err.contains(mentions) && err.trim_end().lines().count() == 1,
+            "{err}"
+        );
+    }
+    let _ = std::fs::remove_dir_all(dir);
+}

@@ -4,6 +4,7 @@
 mod approx;
 mod baseline;
 mod bench;
+mod compare;
 mod movingai;
 mod optimizer_args;
 mod plan;
@@ -41,6 +42,8 @@ enum Command {
     /// The paper's evaluation (Tables 1–3): every planner on every scenario, N seeded runs,
     /// as Markdown, CSV and JSON.
     Bench(bench::BenchArgs),
+    /// Every planner on one query in one Rerun recording, side by side.
+    Compare(compare::CompareArgs),
 }
 
 /// Map and robot options shared by the subcommands; each overrides the scenario's value.
@@ -186,6 +189,7 @@ pub fn main() -> ExitCode {
         Some(Command::Replan(args)) => plan::run_replan(&args),
         Some(Command::Movingai(args)) => movingai::run(&args),
         Some(Command::Bench(args)) => bench::run(&args),
+        Some(Command::Compare(args)) => compare::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
