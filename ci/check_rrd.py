@@ -16,7 +16,8 @@ timeline are present. Entity paths are normalised to a single leading slash; a
 required path counts as present if it, or any path below it, holds data.
 
 With --expect auto (the default) a file whose name contains "approx" is checked
-as an approx recording, one whose name starts with "base_" as a baseline recording,
+as an approx recording, one whose name starts with "base_" as a baseline recording, one
+whose name starts with "compare" as a compare recording,
 anything else as a plan/default recording.
 Prints one line per file; exits 1 if any file fails.
 """
@@ -111,6 +112,8 @@ def expected_kind(path: Path, expect: str) -> str:
         return expect
     if "approx" in path.name:
         return "approx"
+    if path.name.startswith("compare"):
+        return "compare"
     return "baseline" if path.name.startswith("base_") else "plan"
 
 
