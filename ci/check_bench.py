@@ -6,9 +6,10 @@ Usage: check_bench.py RESULTS.json [--same OTHER.json ...]
 - Every summary row is recomputed from the raw runs (count, found, certified, success rate,
   min / mean / sample standard deviation of length, mean and median planning time, gap to
   the reference) and must match.
-- Every run of the paper's method (isoa, soa, exact) before obstacles are added must be
-  certified, and never shorter than the visibility-graph optimum of its own configuration
-  space (to 1e-6 relative): that optimum is a lower bound for any path in that space.
+- Every run of the paper's method (isoa, soa, exact, also at another ε: isoa@0.2) before
+  obstacles are added must be certified; at the scenario's ε it must never be shorter than
+  the visibility-graph optimum of that configuration space (to 1e-6 relative): that optimum
+  is a lower bound for any path in it.
 - Every run that claims certification must report a clearance of at least the robot radius.
 - With --same, the other results (a rerun, or merged shards) must hold the same runs with
   bit-identical lengths.
@@ -50,11 +51,13 @@ def check(results: dict) -> None:
         groups.setdefault(key(run), []).append(run)
         if run["certified"] and run["min_clearance_m"] < radius[run["scenario"]]:
             fail(f"{key(run)} run {run['run']}: certified with clearance {run['min_clearance_m']}")
-        if run["phase"] == "plan" and run["planner"] in METHOD:
+        if run["phase"] == "plan" and run["planner"].split("@")[0] in METHOD:
             if not run["certified"]:
                 fail(f"{key(run)} run {run['run']}: the method's path is not certified ({run.get('failure')})")
             ref = refs.get((run["scenario"], "original", run["query"]))
-            if ref is not None and run["length_m"] < ref * (1 - 1e-6):
+            # The reference is the optimum at the scenario's ε; `isoa@0.2` plans in another space.
+            same_space = "@" not in run["planner"]
+            if same_space and ref is not None and run["length_m"] < ref * (1 - 1e-6):
                 fail(f"{key(run)} run {run['run']}: {run['length_m']} m below the optimum {ref} m")
     rows = {key(r): r for r in results["rows"]}
     if set(rows) != set(groups):

@@ -27,7 +27,7 @@ pub(super) enum Job {
 pub(super) fn replans(planner: &PlannerSpec) -> bool {
     matches!(
         planner,
-        PlannerSpec::Method(_)
+        PlannerSpec::Method { .. }
             | PlannerSpec::Grid {
                 baseline: Baseline::DstarLite,
                 ..

@@ -23,11 +23,17 @@ use crate::pipeline::{
 use crate::route::homotopy_routes;
 use crate::smooth::Trajectory;
 
-/// One map prepared for every planner: the method's model and each grid.
-struct MapData {
-    map: OccupancyMap,
+/// The method's model of a map at one ε.
+struct MethodModel {
     prepared: Prepared,
     maklink: Maklink,
+}
+
+/// One map prepared for every planner: the method's model at each ε (`None` = the
+/// scenario's, always built: the references use it) and each grid.
+struct MapData {
+    map: OccupancyMap,
+    models: Vec<(Option<f64>, MethodModel)>,
     /// For the certifier (part of the method's preparation).
     field: DistanceField,
     grids: Vec<(f64, Grid)>,
@@ -43,8 +49,19 @@ impl MapData {
             scenario: s.name.clone(),
             message: e.to_string(),
         };
-        let prepared = prepare(&map, s.epsilon, s.robot_radius).map_err(|e| err(&e))?;
-        let maklink = decompose(&prepared.cspace).map_err(|e| err(&e))?;
+        let mut epsilons = vec![None];
+        for p in preps {
+            if let Preparation::Maklink { epsilon: Some(e) } = *p {
+                epsilons.push(Some(e));
+            }
+        }
+        let mut models = Vec::new();
+        for eps in epsilons {
+            let prepared =
+                prepare(&map, eps.unwrap_or(s.epsilon), s.robot_radius).map_err(|e| err(&e))?;
+            let maklink = decompose(&prepared.cspace).map_err(|e| err(&e))?;
+            models.push((eps, MethodModel { prepared, maklink }));
+        }
         let grids = preps
             .iter()
             .filter_map(|p| match *p {
@@ -57,10 +74,19 @@ impl MapData {
         Ok(MapData {
             field: DistanceField::new(&map),
             map,
-            prepared,
-            maklink,
+            models,
             grids,
         })
+    }
+
+    /// The method's model at `epsilon` (built for every ε a planner asks for).
+    fn model(&self, epsilon: Option<f64>) -> &MethodModel {
+        self.models
+            .iter()
+            .find(|(e, _)| *e == epsilon)
+            .or(self.models.first())
+            .map(|(_, m)| m)
+            .expect("the scenario's model is always built")
     }
 
     fn grid(&self, cell: f64) -> Option<&Grid> {
@@ -195,8 +221,8 @@ pub(super) fn run(
             }
             variants.into_iter().flat_map(move |v| {
                 let md = d.map(v);
-                let vis =
-                    VisibilityGraph::new(&md.prepared.cspace.free, &md.prepared.cspace.workspace);
+                let cspace = &md.model(None).prepared.cspace;
+                let vis = VisibilityGraph::new(&cspace.free, &cspace.workspace);
                 s.queries
                     .iter()
                     .enumerate()
@@ -270,10 +296,11 @@ fn time_preparation(
             .map(|_| {
                 let t = Instant::now();
                 match preparation {
-                    Preparation::Maklink => {
+                    Preparation::Maklink { epsilon } => {
                         // Contours, mDP, inflation, the decomposition and the certifier's
                         // distance field; the map as loaded.
-                        if let Ok(p) = prepare(&d.map, s.epsilon, s.robot_radius) {
+                        let eps = epsilon.unwrap_or(s.epsilon);
+                        if let Ok(p) = prepare(&d.map, eps, s.robot_radius) {
                             std::hint::black_box(decompose(&p.cspace).is_ok());
                         }
                         std::hint::black_box(DistanceField::new(&d.map));
@@ -348,10 +375,13 @@ fn run_query(
         )
     };
     match (*planner, phase) {
-        (PlannerSpec::Method(m), Phase::Replan) => {
-            run_method_replan(s, d, (start, goal), m, seed, config)
+        (PlannerSpec::Method { optimizer, epsilon }, Phase::Replan) => {
+            run_method_replan(s, d, (start, goal), (optimizer, epsilon), seed, config)
         }
-        (PlannerSpec::Method(m), _) => run_method(md, check, (start, goal), m, seed, config),
+        (PlannerSpec::Method { optimizer, epsilon }, _) => {
+            let model = md.model(epsilon);
+            run_method(model, check, (start, goal), optimizer, seed, config)
+        }
         (PlannerSpec::Grid { baseline, cell }, Phase::Replan) => {
             let limits = Limits {
                 cell,
@@ -408,7 +438,7 @@ fn optimizer(m: MethodOptimizer) -> Optimizer {
 /// The paper's method on a prepared map: K homotopy corridors, the optimiser on each, the
 /// shortest smoothed and certified (against `check_map`).
 fn run_method(
-    md: &MapData,
+    md: &MethodModel,
     check: &MapData,
     (start, goal): (Point, Point),
     m: MethodOptimizer,
@@ -457,13 +487,14 @@ fn run_method_replan(
     s: &BenchScenario,
     d: &ScenarioData,
     (start, goal): (Point, Point),
-    m: MethodOptimizer,
+    (m, epsilon): (MethodOptimizer, Option<f64>),
     seed: u64,
     config: &BenchConfig,
 ) -> RunRecord {
     let r = s.robot_radius;
+    let model = d.original.model(epsilon);
     let planned = Planned {
-        maklink: d.original.maklink.clone(),
+        maklink: model.maklink.clone(),
         query: Some((start, goal)),
         routes: Vec::new(),
         optima: Vec::new(),
@@ -471,7 +502,7 @@ fn run_method_replan(
     };
     let check = d.map(MapVariant::Updated);
     let replanned = match replan(
-        &d.original.prepared,
+        &model.prepared,
         &planned,
         s.map.bounds(),
         &s.added,
@@ -499,7 +530,7 @@ fn run_method_replan(
             Some("no corridor after the obstacles appeared".into()),
         );
     };
-    let cspace = &d.original.prepared.cspace;
+    let cspace = &model.prepared.cspace;
     let free = VisibilityGraph::new(&cspace.free, &cspace.workspace);
     let (smoothed, _) = smooth_certified_with(
         &check.map,

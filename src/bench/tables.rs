@@ -233,7 +233,15 @@ pub fn checks(results: &BenchResults, scenario: &str) -> Vec<String> {
         )),
     }
     let find = |name: &str| agg.iter().find(|a| a.planner == name);
-    if let Some(m) = find("isoa").or_else(|| agg.iter().find(|a| is_method(&a.planner))) {
+    // Speed: iSOA and the exact optimiser, and the configuration with the shortest paths.
+    let mut fast: Vec<&PlannerOverQueries> =
+        ["isoa", "exact"].into_iter().filter_map(find).collect();
+    if let Some(m) = best_method
+        && !fast.iter().any(|f| f.planner == m.planner)
+    {
+        fast.push(m);
+    }
+    for m in fast {
         for other in ["bitstar", "astar@0.1"] {
             if let Some(o) = find(other)
                 && m.plan_ms_median > 0.0

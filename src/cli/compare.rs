@@ -127,7 +127,23 @@ pub(super) fn run(args: &CompareArgs) -> Result<(), Failure> {
     for spec in &planners {
         let name = spec.to_string();
         let answer = match *spec {
-            PlannerSpec::Method(m) => {
+            PlannerSpec::Method {
+                optimizer: m,
+                epsilon,
+            } => {
+                // Its own ε: the model again (timed as its preparation).
+                let own;
+                let (prepared, planned, method_prep_ms) = match epsilon {
+                    Some(e) => {
+                        let mut p = prepare(&map, e, r)?;
+                        let pl = plan_routes(&mut p, Some((start, goal)), args.corridors)
+                            .map_err(|e| bad(e.to_string()))?;
+                        let ms = p.timing.total - p.timing.route.unwrap_or(0.0);
+                        own = (p, pl);
+                        (&own.0, &own.1, ms)
+                    }
+                    None => (&prepared, &planned, method_prep_ms),
+                };
                 let optimizer = match m {
                     MethodOptimizer::Isoa => Optimizer::Isoa(SeagullParams::isoa()),
                     MethodOptimizer::Soa => Optimizer::Soa(SeagullParams::soa()),
@@ -155,7 +171,8 @@ pub(super) fn run(args: &CompareArgs) -> Result<(), Failure> {
                     .collect();
                 Answer {
                     name,
-                    rgb: method_colour(m),
+                    // Another ε than the scenario's: a darker shade.
+                    rgb: method_colour(m).map(|c| if epsilon.is_some() { c / 2 } else { c }),
                     length: smoothed.as_ref().map(|s| s.trajectory.length()),
                     clearance: smoothed.as_ref().map(|s| s.certificate.min_clearance_m),
                     certified: smoothed.as_ref().is_some_and(|s| s.certificate.certified),
