@@ -15,6 +15,7 @@ pub mod map;
 pub mod optimize;
 pub mod pipeline;
 pub mod record;
+pub mod render;
 pub mod report;
 pub mod route;
 pub mod smooth;

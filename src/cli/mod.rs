@@ -6,6 +6,7 @@ mod baseline;
 mod movingai;
 mod optimizer_args;
 mod plan;
+mod render;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -37,6 +38,9 @@ enum Command {
     /// Grid A*, bidirectional A*, D* Lite and BFS on a Moving AI benchmark map against its
     /// .scen optima.
     Movingai(movingai::MovingaiArgs),
+    /// The paper's figures for one query (Figs. 8–12) as PNG and SVG: polygons per ε, the
+    /// Maklink model and paths, the trajectory, convergence, each baseline, planner bars.
+    Render(render::RenderArgs),
 }
 
 /// Map and robot options shared by the subcommands; each overrides the scenario's value.
@@ -181,6 +185,7 @@ pub fn main() -> ExitCode {
         Some(Command::Approx(args)) => approx::run(&args),
         Some(Command::Replan(args)) => plan::run_replan(&args),
         Some(Command::Movingai(args)) => movingai::run(&args),
+        Some(Command::Render(args)) => render::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -17,6 +17,7 @@ use crate::pipeline::{
     replan, smooth_and_certify,
 };
 use crate::record::{self, Recording};
+use crate::render::{self, PlanFigure, Target};
 use crate::report::{PlanReport, write_atomic};
 use crate::smooth::SmoothParams;
 
@@ -42,6 +43,10 @@ pub(super) struct PlanArgs {
     /// Write the JSON result (design.md §5) here; `-` for stdout.
     #[arg(long)]
     json: Option<PathBuf>,
+    /// Write the main figure (Maklink model, route, optimized path, trajectory; paper
+    /// Fig. 11(a)) here: PATH.png or PATH.svg.
+    #[arg(long)]
+    figure: Option<PathBuf>,
     /// How many best corridors (Yen's k shortest routes) to compute, the Dijkstra route first.
     #[arg(long, default_value_t = DEFAULT_CORRIDORS)]
     corridors: usize,
@@ -76,6 +81,8 @@ struct PlanSettings {
     /// A baseline instead of the paper's method.
     baseline: Option<Baseline>,
     limits: Limits,
+    /// `--figure`: where the main figure goes.
+    figure: Option<Target>,
 }
 
 impl PlanSettings {
@@ -87,6 +94,7 @@ impl PlanSettings {
             smooth: SmoothParams::new(SmoothParams::DEFAULT_MAX_CURVATURE),
             baseline: None,
             limits: Limits::default(),
+            figure: None,
         }
     }
 }
@@ -160,22 +168,18 @@ pub(super) fn run_replan(args: &ReplanArgs) -> Result<(), Failure> {
 
 fn run_with(args: &PlanArgs, added: Option<Vec<Vec<Point>>>) -> Result<(), Failure> {
     let resolved = Resolved::from_args(&args.map)?;
-    let query = match (&args.start, &args.goal, args.query) {
-        (Some(s), Some(g), _) => Some((
-            parse_point(s).map_err(|e| bad(format!("--start: {e}")))?,
-            parse_point(g).map_err(|e| bad(format!("--goal: {e}")))?,
-        )),
-        (_, _, Some(i)) => {
-            let n = resolved.scenario.queries.len();
-            let q = resolved.scenario.queries.get(i).ok_or_else(|| {
-                bad(format!(
-                    "--query {i}: the scenario has {n} queries (0..{n})"
-                ))
-            })?;
-            Some((q.start, q.goal))
-        }
-        _ => resolved.scenario.queries.first().map(|q| (q.start, q.goal)),
-    };
+    let query = select_query(
+        &resolved,
+        args.start.as_deref(),
+        args.goal.as_deref(),
+        args.query,
+    )?;
+    let figure = args
+        .figure
+        .as_deref()
+        .map(Target::file)
+        .transpose()
+        .map_err(|e| bad(format!("--figure {e}")))?;
     if !(1..=MAX_CORRIDORS).contains(&args.corridors) {
         return Err(bad(format!(
             "--corridors must be between 1 and {MAX_CORRIDORS}, got {}",
@@ -221,6 +225,11 @@ fn run_with(args: &PlanArgs, added: Option<Vec<Vec<Point>>>) -> Result<(), Failu
             b.name()
         )));
     }
+    if figure.is_some() && baseline.is_some() {
+        return Err(bad(
+            "--figure draws the paper's method; for a baseline's figure use `gullpath render`",
+        ));
+    }
     let settings = PlanSettings {
         corridors: args.corridors,
         optimizer,
@@ -236,6 +245,7 @@ fn run_with(args: &PlanArgs, added: Option<Vec<Vec<Point>>>) -> Result<(), Failu
             l.bitstar.max_samples = args.max_samples;
             l
         },
+        figure,
     };
     execute(
         &resolved,
@@ -247,8 +257,34 @@ fn run_with(args: &PlanArgs, added: Option<Vec<Vec<Point>>>) -> Result<(), Failu
     )
 }
 
+/// The query to plan: `--start`/`--goal`, else the scenario's query `index`, else its first
+/// (`None` when it has none).
+pub(super) fn select_query(
+    resolved: &Resolved,
+    start: Option<&str>,
+    goal: Option<&str>,
+    index: Option<usize>,
+) -> Result<Option<(Point, Point)>, Failure> {
+    Ok(match (start, goal, index) {
+        (Some(s), Some(g), _) => Some((
+            parse_point(s).map_err(|e| bad(format!("--start: {e}")))?,
+            parse_point(g).map_err(|e| bad(format!("--goal: {e}")))?,
+        )),
+        (_, _, Some(i)) => {
+            let n = resolved.scenario.queries.len();
+            let q = resolved.scenario.queries.get(i).ok_or_else(|| {
+                bad(format!(
+                    "--query {i}: the scenario has {n} queries (0..{n})"
+                ))
+            })?;
+            Some((q.start, q.goal))
+        }
+        _ => resolved.scenario.queries.first().map(|q| (q.start, q.goal)),
+    })
+}
+
 /// Checks that `p` is a valid robot position: inside the map and ≥ R from every obstacle.
-fn check_position(map: &OccupancyMap, p: Point, r: f64, what: &str) -> Result<(), Failure> {
+pub(super) fn check_position(map: &OccupancyMap, p: Point, r: f64, what: &str) -> Result<(), Failure> {
     let b = map.bounds();
     if !b.contains(p) {
         return Err(bad(format!(
@@ -391,6 +427,22 @@ fn execute(
             replanned.as_ref(),
         )?;
     }
+    if let Some(target) = &settings.figure {
+        let figure = PlanFigure {
+            map: &map,
+            prepared: &prepared,
+            planned: &planned,
+            optimized: optimized.as_ref(),
+        };
+        let title = super::render::main_title(&resolved.scenario.name, settings.optimizer.name());
+        render::maklink(
+            &figure,
+            smoothed.as_ref().map(|s| &s.trajectory),
+            &title,
+            target,
+        )
+        .map_err(|e| bad(e.to_string()))?;
+    }
     if json.is_none_or(|p| p.as_os_str() != "-") {
         print_summary(
             &resolved.scenario.name,
@@ -403,6 +455,9 @@ fn execute(
         );
         if let Some(r) = &replanned {
             print_replan(r, query.is_some());
+        }
+        for path in settings.figure.iter().flat_map(Target::paths) {
+            println!("figure: {}", path.display());
         }
     }
     let replan_lost = replanned

@@ -1,0 +1,320 @@
+//! `gullpath render`: the paper's figures for one query of a scenario (issue 7, item 4) —
+//! the DP/mDP polygons for several ε (Figs. 8–9), the Maklink model with the Dijkstra route
+//! and the optimized path (Fig. 11(a)), the trajectory (Fig. 11(b)), the iSOA and SOA
+//! convergence curves (Fig. 12(c)), each baseline with its search range (Fig. 11(c)–(h)), and
+//! the length and time per planner; PNG and SVG each, under stable names.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use clap::Args;
+
+use super::plan::{DEFAULT_CORRIDORS, DEFAULT_SEED, check_position, select_query};
+use super::{Failure, MapArgs, Resolved, bad};
+use crate::baselines::{Baseline, BaselineRun, Limits, planner};
+use crate::map::Query;
+use crate::optimize::seagull::SeagullParams;
+use crate::optimize::{Optimizer, optimize_corridors};
+use crate::pipeline::{PlanError, optimize, plan_routes, prepare, smooth_and_certify};
+use crate::render::{self, Convergence, PlanFigure, PlannerBar, Target};
+use crate::smooth::SmoothParams;
+
+#[derive(Debug, Args)]
+pub(super) struct RenderArgs {
+    #[command(flatten)]
+    map: MapArgs,
+    /// Directory for the figures (created if missing).
+    #[arg(long)]
+    out: PathBuf,
+    /// Which of the scenario's queries to draw (0-based; default the first).
+    #[arg(long, conflicts_with_all = ["start", "goal"])]
+    query: Option<usize>,
+    /// Start X,Y in metres (with --goal), e.g. for a plain map.
+    #[arg(long, requires = "goal", allow_hyphen_values = true)]
+    start: Option<String>,
+    /// Goal X,Y in metres (with --start).
+    #[arg(long, requires = "start", allow_hyphen_values = true)]
+    goal: Option<String>,
+    /// Seed of iSOA, SOA and the sampling baselines.
+    #[arg(long, default_value_t = DEFAULT_SEED)]
+    seed: u64,
+    /// The ε values of the polygon figures, metres, comma-separated (e.g. 0.5,1,2); default:
+    /// half, once and twice the planning ε.
+    #[arg(long, allow_hyphen_values = true)]
+    eps: Option<String>,
+}
+
+/// The baselines drawn, in the paper's order (Fig. 11(c)–(h)).
+const BASELINES: [Baseline; 6] = [
+    Baseline::Astar,
+    Baseline::BidirAstar,
+    Baseline::DstarLite,
+    Baseline::Bfs,
+    Baseline::Rrt,
+    Baseline::Bitstar,
+];
+
+/// Most ε values one run draws.
+const MAX_EPS: usize = 12;
+
+/// Parses `--eps`: finite lengths > 0, duplicates dropped, in the given order.
+fn parse_eps(text: &str) -> Result<Vec<f64>, Failure> {
+    let mut out: Vec<f64> = Vec::new();
+    for t in text.split(',').map(str::trim).filter(|t| !t.is_empty()) {
+        let e = t
+            .parse::<f64>()
+            .ok()
+            .filter(|e| e.is_finite() && *e > 0.0)
+            .ok_or_else(|| bad(format!("--eps: '{t}' is not a length in metres > 0")))?;
+        if !out.contains(&e) {
+            out.push(e);
+        }
+    }
+    if out.is_empty() || out.len() > MAX_EPS {
+        return Err(bad(format!(
+            "--eps needs 1 to {MAX_EPS} comma-separated lengths in metres, got '{text}'"
+        )));
+    }
+    Ok(out)
+}
+
+/// The file stem of the polygon figure for ε (`polygons_eps1.0`).
+fn polygons_stem(dir: &Path, eps: f64) -> PathBuf {
+    dir.join(format!("polygons_eps{eps:?}"))
+}
+
+/// The title of the main figure (also `plan --figure`'s).
+pub(super) fn main_title(scenario: &str, optimizer: &str) -> String {
+    format!(
+        "{scenario}: Maklink model, Dijkstra route and {} path (Fig. 11(a))",
+        render::optimizer_label(optimizer)
+    )
+}
+
+fn fig_err(e: render::RenderError) -> Failure {
+    bad(e.to_string())
+}
+
+pub(super) fn run(args: &RenderArgs) -> Result<(), Failure> {
+    let t0 = Instant::now();
+    let resolved = Resolved::from_args(&args.map)?;
+    let r = resolved.robot_radius;
+    let eps = resolved.epsilon.resolve(r);
+    let eps_list = match &args.eps {
+        Some(text) => parse_eps(text)?,
+        None => vec![eps / 2.0, eps, eps * 2.0],
+    };
+    let (s, g) = select_query(
+        &resolved,
+        args.start.as_deref(),
+        args.goal.as_deref(),
+        args.query,
+    )?
+    .ok_or_else(|| {
+        bad(format!(
+            "render needs a query: {} has no [[query]]; give --start X,Y --goal X,Y",
+            args.map.input.display()
+        ))
+    })?;
+    let (map, _) = resolved.load_map()?;
+    check_position(&map, s, r, "start")?;
+    check_position(&map, g, r, "goal")?;
+    let out = &args.out;
+    std::fs::create_dir_all(out)
+        .map_err(|e| bad(format!("--out {}: {e}", out.display())))?;
+    let name = &resolved.scenario.name;
+    let seed = args.seed;
+
+    // The paper's method, as `plan` runs it.
+    let mut prepared = prepare(&map, eps, r)?;
+    let planned = plan_routes(&mut prepared, Some((s, g)), DEFAULT_CORRIDORS).map_err(|e| match e {
+        PlanError::Route(e) => bad(format!(
+            "{e}; at ε = {eps} m the mDP polygons may cover it: try a smaller --epsilon"
+        )),
+        other => bad(other.to_string()),
+    })?;
+    if planned.routes.is_empty() {
+        return Err(Failure::Planning(
+            "no path: the start and goal are in different components of the free space".into(),
+        ));
+    }
+    let isoa = Optimizer::Isoa(SeagullParams::isoa());
+    let optimized = optimize(&mut prepared, &planned, &isoa, seed);
+    let best = optimized
+        .best_run()
+        .ok_or_else(|| Failure::Planning("the optimiser returned no path".into()))?;
+    let smooth = SmoothParams::new(SmoothParams::DEFAULT_MAX_CURVATURE);
+    let smoothed = smooth_and_certify(&mut prepared, &map, &best.points.clone(), &smooth);
+    // SOA on the Dijkstra corridor; iSOA's run there is `optimized.runs[0]` (corridor k draws
+    // from stream k, so it is the run a single-corridor call would make).
+    let soa = optimize_corridors(
+        &planned.maklink,
+        &planned.routes[..1],
+        &Optimizer::Soa(SeagullParams::soa()),
+        seed,
+        false,
+    );
+    let baselines: Vec<BaselineRun> = BASELINES
+        .iter()
+        .map(|&b| planner::run(b, &map, r, (s, g), seed, &Limits::default()))
+        .collect();
+    let computed_ms = t0.elapsed().as_secs_f64() * 1e3;
+
+    let t1 = Instant::now();
+    let mut written: Vec<PathBuf> = Vec::new();
+    for &e in &eps_list {
+        let p = if e == eps {
+            prepared.clone()
+        } else {
+            prepare(&map, e, r)?
+        };
+        written.extend(
+            render::polygons(
+                &map,
+                &p,
+                &format!("{name}: DP and mDP polygons at ε = {e} m (Figs. 8–9)"),
+                &Target::both(&polygons_stem(out, e)),
+            )
+            .map_err(fig_err)?,
+        );
+    }
+    let fig = PlanFigure {
+        map: &map,
+        prepared: &prepared,
+        planned: &planned,
+        optimized: Some(&optimized),
+    };
+    written.extend(
+        render::maklink(
+            &fig,
+            None,
+            &main_title(name, isoa.name()),
+            &Target::both(&out.join("maklink")),
+        )
+        .map_err(fig_err)?,
+    );
+    written.extend(
+        render::trajectory(
+            &fig,
+            &smoothed,
+            &format!("{name}: smoothed cubic Bezier trajectory (Fig. 11(b))"),
+            &Target::both(&out.join("trajectory")),
+        )
+        .map_err(fig_err)?,
+    );
+    let mut curves = vec![];
+    if let Some(run) = optimized.runs.first() {
+        curves.push(Convergence {
+            optimizer: isoa.name(),
+            run,
+        });
+    }
+    if let Some(run) = soa.runs.first() {
+        curves.push(Convergence {
+            optimizer: "soa",
+            run,
+        });
+    }
+    written.extend(
+        render::convergence(
+            &curves,
+            &format!("{name}: iSOA and SOA on the Dijkstra corridor, seed {seed} (Fig. 12(c))"),
+            &Target::both(&out.join("convergence")),
+        )
+        .map_err(fig_err)?,
+    );
+    let query = Query { start: s, goal: g };
+    for run in &baselines {
+        let b = run.baseline.name();
+        written.extend(
+            render::baseline(
+                &map,
+                Some(&prepared.cspace),
+                run,
+                query,
+                &format!("{name}: {b} path and search range (Fig. 11(c)–(h))"),
+                &Target::both(&out.join(format!("baseline_{b}"))),
+            )
+            .map_err(fig_err)?,
+        );
+    }
+    let rows = planner_rows(&prepared, &planned, &optimized, &smoothed, &baselines);
+    written.extend(
+        render::planner_bars(
+            &rows,
+            &format!("{name}: length and per-query planning time, one query (seed {seed})"),
+            &out.join("planners"),
+        )
+        .map_err(fig_err)?,
+    );
+    let render_ms = t1.elapsed().as_secs_f64() * 1e3;
+    for p in &written {
+        println!("{}", p.display());
+    }
+    println!(
+        "{} files in {}: planning {computed_ms:.0} ms, drawing {render_ms:.0} ms",
+        written.len(),
+        out.display()
+    );
+    Ok(())
+}
+
+/// The bars of one query: the method's optimized polyline and its trajectory, the exact
+/// reference, and every baseline that found a path.
+fn planner_rows(
+    prepared: &crate::pipeline::Prepared,
+    planned: &crate::pipeline::Planned,
+    optimized: &crate::optimize::Optimized,
+    smoothed: &crate::pipeline::Smoothed,
+    baselines: &[BaselineRun],
+) -> Vec<PlannerBar> {
+    let t = &prepared.timing;
+    let route_opt = t.route.unwrap_or(0.0) + t.optimize.unwrap_or(0.0);
+    let bar = |planner: &str, length_m: f64, plan_ms: f64| PlannerBar {
+        planner: planner.to_string(),
+        length_m,
+        length_std_m: 0.0,
+        plan_ms,
+    };
+    let mut rows = Vec::new();
+    if let Some(b) = optimized.best_run() {
+        rows.push(bar(optimized.optimizer.name(), b.length, route_opt));
+    }
+    rows.push(bar(
+        &format!("{}+bezier", optimized.optimizer.name()),
+        smoothed.trajectory.length(),
+        route_opt + t.smooth.unwrap_or(0.0),
+    ));
+    if let Some(r) = &planned.reference {
+        rows.push(bar(
+            "visibility-graph",
+            r.length,
+            t.reference.unwrap_or(0.0),
+        ));
+    }
+    for run in baselines.iter().filter(|r| r.path.is_some()) {
+        rows.push(bar(run.baseline.name(), run.length, run.plan_ms));
+    }
+    rows
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn eps_lists() {
+        assert_eq!(parse_eps("0.5, 1,2,1").unwrap(), vec![0.5, 1.0, 2.0]);
+        for bad in ["", "0", "-1", "a", "1,,x", "inf"] {
+            assert!(parse_eps(bad).is_err(), "{bad}");
+        }
+        assert_eq!(
+            polygons_stem(Path::new("out"), 1.0),
+            PathBuf::from("out/polygons_eps1.0")
+        );
+        assert_eq!(
+            polygons_stem(Path::new("out"), 0.25),
+            PathBuf::from("out/polygons_eps0.25")
+        );
+    }
+}
