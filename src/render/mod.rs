@@ -24,6 +24,7 @@ mod map_figure;
 mod polygons;
 pub mod raster;
 mod style;
+mod text;
 mod trajectory;
 
 use std::path::{Path, PathBuf};
@@ -151,9 +152,10 @@ pub(crate) trait Figure {
 
 /// Draws `figure` into every file of `target`; returns the files written.
 pub(crate) fn write<F: Figure>(figure: &F, target: &Target) -> Result<Vec<PathBuf>, RenderError> {
-    if !style::ensure_font() {
+    let font = style::font_ref().filter(|_| style::ensure_font());
+    let Some(font) = font else {
         return Err(RenderError::Font);
-    }
+    };
     let FigureSize { width, height } = figure.size();
     let mut written = Vec::new();
     for (format, path) in &target.files {
@@ -165,8 +167,11 @@ pub(crate) fn write<F: Figure>(figure: &F, target: &Target) -> Result<Vec<PathBu
             Format::Png => {
                 let mut buf = vec![255u8; (width * height * 3) as usize];
                 {
-                    let root =
-                        BitMapBackend::with_buffer(&mut buf, (width, height)).into_drawing_area();
+                    let root = text::GlyphText::new(
+                        BitMapBackend::with_buffer(&mut buf, (width, height)),
+                        font.clone(),
+                    )
+                    .into_drawing_area();
                     figure
                         .draw(&root, &mut canvas::RasterSink::Blit)
                         .map_err(draw_err)?;

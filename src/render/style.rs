@@ -23,6 +23,14 @@ pub fn ensure_font() -> bool {
     })
 }
 
+/// The bundled font for [`super::text::GlyphText`].
+pub fn font_ref() -> Option<ab_glyph::FontRef<'static>> {
+    static FONT_REF: OnceLock<Option<ab_glyph::FontRef<'static>>> = OnceLock::new();
+    FONT_REF
+        .get_or_init(|| ab_glyph::FontRef::try_from_slice(FONT_BYTES).ok())
+        .clone()
+}
+
 pub type Rgb = [u8; 3];
 
 pub const CONTOUR: Rgb = [40, 40, 40];
