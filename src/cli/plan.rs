@@ -284,7 +284,12 @@ pub(super) fn select_query(
 }
 
 /// Checks that `p` is a valid robot position: inside the map and ≥ R from every obstacle.
-pub(super) fn check_position(map: &OccupancyMap, p: Point, r: f64, what: &str) -> Result<(), Failure> {
+pub(super) fn check_position(
+    map: &OccupancyMap,
+    p: Point,
+    r: f64,
+    what: &str,
+) -> Result<(), Failure> {
     let b = map.bounds();
     if !b.contains(p) {
         return Err(bad(format!(

@@ -120,19 +120,19 @@ pub(super) fn run(args: &RenderArgs) -> Result<(), Failure> {
     check_position(&map, s, r, "start")?;
     check_position(&map, g, r, "goal")?;
     let out = &args.out;
-    std::fs::create_dir_all(out)
-        .map_err(|e| bad(format!("--out {}: {e}", out.display())))?;
+    std::fs::create_dir_all(out).map_err(|e| bad(format!("--out {}: {e}", out.display())))?;
     let name = &resolved.scenario.name;
     let seed = args.seed;
 
     // The paper's method, as `plan` runs it.
     let mut prepared = prepare(&map, eps, r)?;
-    let planned = plan_routes(&mut prepared, Some((s, g)), DEFAULT_CORRIDORS).map_err(|e| match e {
-        PlanError::Route(e) => bad(format!(
-            "{e}; at ε = {eps} m the mDP polygons may cover it: try a smaller --epsilon"
-        )),
-        other => bad(other.to_string()),
-    })?;
+    let planned =
+        plan_routes(&mut prepared, Some((s, g)), DEFAULT_CORRIDORS).map_err(|e| match e {
+            PlanError::Route(e) => bad(format!(
+                "{e}; at ε = {eps} m the mDP polygons may cover it: try a smaller --epsilon"
+            )),
+            other => bad(other.to_string()),
+        })?;
     if planned.routes.is_empty() {
         return Err(Failure::Planning(
             "no path: the start and goal are in different components of the free space".into(),

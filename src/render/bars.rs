@@ -38,8 +38,11 @@ const BASELINES: [Baseline; 6] = [
     Baseline::Bitstar,
 ];
 
-/// A baseline's own colour, or the method's for any other name.
+/// A baseline's own colour, the reference's for "visibility-graph", else the method's.
 fn colour(planner: &str) -> Rgb {
+    if planner == "visibility-graph" {
+        return style::REFERENCE;
+    }
     BASELINES
         .iter()
         .find(|b| b.name() == planner)
@@ -56,7 +59,7 @@ pub(crate) fn log_range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     if !lo.is_finite() {
         return (1e-3, 1.0);
     }
-    let lo = 10f64.powf(lo.log10().floor());
+    let lo = 10f64.powf((lo.log10() - 0.3).floor());
     let hi = 10f64.powf((hi.log10() + 0.3).ceil());
     (lo, hi.max(lo * 10.0))
 }
@@ -70,7 +73,7 @@ impl Figure for BarsFigure<'_> {
     fn size(&self) -> FigureSize {
         FigureSize {
             width: px::CHART_W,
-            height: px::CHART_H - 100,
+            height: 900,
         }
     }
 
@@ -82,11 +85,10 @@ impl Figure for BarsFigure<'_> {
         let size = self.size();
         root.fill(&WHITE).ctx()?;
         draw_title(root, self.title, size.width)?;
-        let body = root.clone().shrink(
-            (0, px::TITLE as i32),
-            (size.width, size.height - px::TITLE),
-        );
-        let (left, right) = body.split_horizontally(size.width / 2);
+        let body = root
+            .clone()
+            .shrink((0, px::TITLE as i32), (size.width, size.height - px::TITLE));
+        let (left, right) = body.split_vertically((size.height - px::TITLE) / 2);
         let n = self.rows.len();
         let names: Vec<String> = self.rows.iter().map(|r| r.planner.clone()).collect();
         let name_of = |v: &SegmentValue<usize>| match v {
@@ -126,10 +128,10 @@ impl Figure for BarsFigure<'_> {
         };
         let mut chart = ChartBuilder::on(&left)
             .margin(14)
-            .caption("path length (m)", (FONT, 17.0))
+            .caption("path length", (FONT, 17.0))
             .x_label_area_size(44)
             .y_label_area_size(70)
-            .build_cartesian_2d((0..n).into_segmented(), y0..y1)
+            .build_cartesian_2d((0..n.saturating_sub(1)).into_segmented(), y0..y1)
             .ctx()?;
         chart
             .configure_mesh()
@@ -140,6 +142,7 @@ impl Figure for BarsFigure<'_> {
             .label_style(label.clone())
             .axis_desc_style(axis.clone())
             .light_line_style(RGBColor(235, 235, 235))
+            .y_label_formatter(&metres)
             .draw()
             .ctx()?;
         for (i, r) in self.rows.iter().enumerate() {
@@ -169,8 +172,7 @@ impl Figure for BarsFigure<'_> {
                 for y in [r.length_m - std, r.length_m + std] {
                     chart
                         .draw_series(std::iter::once(
-                            EmptyElement::at((c(), y))
-                                + PathElement::new(vec![(-7, 0), (7, 0)], s),
+                            EmptyElement::at((c(), y)) + PathElement::new(vec![(-7, 0), (7, 0)], s),
                         ))
                         .ctx()?;
                 }
@@ -187,10 +189,13 @@ impl Figure for BarsFigure<'_> {
         let (t0, t1) = log_range(self.rows.iter().map(|r| r.plan_ms));
         let mut chart = ChartBuilder::on(&right)
             .margin(14)
-            .caption("per-query planning time (ms, log)", (FONT, 17.0))
+            .caption("per-query planning time (log axis)", (FONT, 17.0))
             .x_label_area_size(44)
             .y_label_area_size(70)
-            .build_cartesian_2d((0..n).into_segmented(), (t0..t1).log_scale())
+            .build_cartesian_2d(
+                (0..n.saturating_sub(1)).into_segmented(),
+                (t0..t1).log_scale(),
+            )
             .ctx()?;
         chart
             .configure_mesh()
@@ -201,7 +206,7 @@ impl Figure for BarsFigure<'_> {
             .label_style(label)
             .axis_desc_style(axis)
             .light_line_style(RGBColor(235, 235, 235))
-            .y_label_formatter(&milliseconds)
+            .y_label_formatter(&tick_ms)
             .draw()
             .ctx()?;
         for (i, r) in self.rows.iter().enumerate() {
@@ -229,10 +234,19 @@ impl Figure for BarsFigure<'_> {
     }
 }
 
+/// A length tick: whole metres without decimals.
+fn metres(v: &f64) -> String {
+    if (v - v.round()).abs() < 1e-9 {
+        format!("{v:.0}")
+    } else {
+        format!("{v:.1}")
+    }
+}
+
 /// A time in ms with about three significant digits.
 fn milliseconds(v: &f64) -> String {
     let v = *v;
-    if v >= 100.0 {
+    if v >= 100.0 || (v >= 1.0 && (v - v.round()).abs() < 1e-9) {
         format!("{v:.0}")
     } else if v >= 1.0 {
         format!("{v:.1}")
@@ -241,6 +255,12 @@ fn milliseconds(v: &f64) -> String {
     } else {
         format!("{v:.1e}")
     }
+}
+
+/// A log-axis tick, ms: "0.1", "1", "10".
+fn tick_ms(v: &f64) -> String {
+    let s = format!("{v:.6}");
+    s.trim_end_matches('0').trim_end_matches('.').to_string()
 }
 
 /// Writes the bar chart of `rows` as `STEM.png` and `STEM.svg`; returns the files written.
@@ -270,7 +290,8 @@ mod tests {
 
     #[test]
     fn log_ranges_cover_whole_decades() {
-        assert_eq!(log_range([0.2, 35.0].into_iter()), (0.1, 100.0));
+        assert_eq!(log_range([0.3, 35.0].into_iter()), (0.1, 100.0));
+        assert_eq!(log_range([0.2, 35.0].into_iter()), (0.01, 100.0));
         assert_eq!(log_range([5.0].into_iter()), (1.0, 10.0));
         assert_eq!(log_range([0.0, f64::NAN].into_iter()), (1e-3, 1.0));
     }
@@ -284,5 +305,7 @@ mod tests {
         assert_eq!(colour("isoa"), style::METHOD);
         assert_eq!(milliseconds(&1234.5), "1234");
         assert_eq!(milliseconds(&0.0042), "4.2e-3");
+        assert_eq!(tick_ms(&0.1), "0.1");
+        assert_eq!(tick_ms(&100.0), "100");
     }
 }

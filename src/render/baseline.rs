@@ -71,10 +71,12 @@ pub fn baseline(
             Layer::lines(vec![path.clone()], style::BASELINE_PATH, 3)
                 .legend(format!("{name} path: {:.2} m", run.length)),
         ),
-        None => layers.push(Layer::lines(vec![], style::BASELINE_PATH, 3).legend(format!(
-            "{name}: no path ({})",
-            run.failure.as_deref().unwrap_or("not found")
-        ))),
+        None => layers.push(
+            Layer::lines(vec![], style::BASELINE_PATH, 3).legend(format!(
+                "{name}: no path ({})",
+                run.failure.as_deref().unwrap_or("not found")
+            )),
+        ),
     }
     layers.extend(query_layers(query.start, query.goal));
     let mut notes = vec![format!(

@@ -11,7 +11,7 @@ use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use super::frame::{PixelFrame, PixelRect, clip_polyline};
+use super::frame::{PixelFrame, PixelRect, clip_polyline, simplify};
 use super::raster::{Mask, Raster, encode_png};
 use super::style::{self, FONT, Rgb};
 use crate::geometry::{Point, Polygon};
@@ -57,6 +57,9 @@ pub(crate) struct Layer {
     /// Line width, px.
     pub width: u32,
     pub dashed: bool,
+    /// Areas and squares only: tint the free pixels and leave the obstacle pixels grey, as if
+    /// the layer lay under the map (mDP and configuration-space areas around the obstacles).
+    pub under_map: bool,
     pub legend: Option<String>,
 }
 
@@ -68,6 +71,7 @@ impl Layer {
             alpha: 1.0,
             width: 1,
             dashed: false,
+            under_map: false,
             legend: None,
         }
     }
@@ -99,6 +103,10 @@ impl Layer {
     }
     pub fn width(mut self, width: u32) -> Self {
         self.width = width;
+        self
+    }
+    pub fn under_map(mut self) -> Self {
+        self.under_map = true;
         self
     }
     pub fn dashed(mut self) -> Self {
@@ -191,7 +199,9 @@ impl RasterSink {
         };
         for e in list {
             let at = svg.find(&e.key).ok_or("raster placeholder missing")?;
-            let start = svg[..at].rfind("<rect").ok_or("raster placeholder malformed")?;
+            let start = svg[..at]
+                .rfind("<rect")
+                .ok_or("raster placeholder malformed")?;
             let end = at + svg[at..].find("/>").ok_or("raster placeholder malformed")? + 2;
             let image = format!(
                 "<image x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" preserveAspectRatio=\"none\" href=\"data:image/png;base64,{}\"/>",
@@ -284,7 +294,11 @@ pub(crate) fn draw_panel<DB: DrawingBackend>(
             }
             _ => {}
         }
-        raster.blend(&mask, l.rgb, l.alpha);
+        if l.under_map {
+            raster.blend_under_map(&mask, l.rgb, l.alpha);
+        } else {
+            raster.blend(&mask, l.rgb, l.alpha);
+        }
     }
     sink.put(root, p, raster)?;
     draw_axes(root, frame, panel)?;
@@ -364,7 +378,11 @@ fn draw_vector<DB: DrawingBackend>(
     };
     let strip = |pts: &[Point]| -> Result<(), String> {
         for run in clip_polyline(pts, frame.view) {
-            let mut px: Vec<(i32, i32)> = run.iter().map(|&p| frame.to_backend(p)).collect();
+            let run: Vec<Point> = run.iter().map(|&p| frame.to_continuous(p)).collect();
+            let mut px: Vec<(i32, i32)> = simplify(&run, 0.4)
+                .into_iter()
+                .map(|q| frame.continuous_to_backend(q))
+                .collect();
             px.dedup();
             if px.len() < 2 {
                 continue;
@@ -459,7 +477,11 @@ fn wrap<DB: DrawingBackend>(
 /// into two rows).
 pub(crate) fn legend_height(layers: &[Layer], notes: &[String]) -> u32 {
     let rows = |t: &str| 1 + (t.chars().count() / 34) as u32;
-    let entries: u32 = layers.iter().filter_map(|l| l.legend.as_deref()).map(rows).sum();
+    let entries: u32 = layers
+        .iter()
+        .filter_map(|l| l.legend.as_deref())
+        .map(rows)
+        .sum();
     let notes: u32 = notes.iter().map(|t| rows(t)).sum();
     entries * ROW + notes * (ROW - 3) + 3 * ROW
 }
@@ -482,8 +504,12 @@ pub(crate) fn draw_legend<DB: DrawingBackend>(
         let cy = y + ROW as i32 / 2;
         draw_swatch(root, (rect.x, cy), l)?;
         for (k, line) in wrap(root, text, &label, text_w).into_iter().enumerate() {
-            root.draw(&Text::new(line, (text_x, cy + k as i32 * ROW as i32), label.clone()))
-                .ctx()?;
+            root.draw(&Text::new(
+                line,
+                (text_x, cy + k as i32 * ROW as i32),
+                label.clone(),
+            ))
+            .ctx()?;
             y += ROW as i32;
         }
     }
@@ -535,8 +561,12 @@ fn draw_swatch<DB: DrawingBackend>(
             root.draw(&Circle::new(centre, (*radius).min(8), c.filled()))
                 .ctx()?;
             if *radius >= 4 {
-                root.draw(&Circle::new(centre, (*radius).min(8), BLACK.stroke_width(1)))
-                    .ctx()?;
+                root.draw(&Circle::new(
+                    centre,
+                    (*radius).min(8),
+                    BLACK.stroke_width(1),
+                ))
+                .ctx()?;
             }
             Ok(())
         }

@@ -55,10 +55,9 @@ impl Figure for ConvergenceFigure<'_> {
         let size = self.size();
         root.fill(&WHITE).ctx()?;
         draw_title(root, self.title, size.width)?;
-        let body = root.clone().shrink(
-            (0, px::TITLE as i32),
-            (size.width, size.height - px::TITLE),
-        );
+        let body = root
+            .clone()
+            .shrink((0, px::TITLE as i32), (size.width, size.height - px::TITLE));
         let (left, right) = body.split_horizontally(size.width / 2);
         let iterations = self
             .curves
@@ -93,6 +92,8 @@ impl Figure for ConvergenceFigure<'_> {
             .configure_mesh()
             .x_desc("iteration")
             .y_desc("length (m)")
+            .x_label_formatter(&whole)
+            .y_label_formatter(&metres)
             .label_style(label.clone())
             .axis_desc_style(axis.clone())
             .light_line_style(RGBColor(235, 235, 235))
@@ -157,6 +158,7 @@ impl Figure for ConvergenceFigure<'_> {
             .configure_mesh()
             .x_desc("iteration")
             .y_desc("gap (%)")
+            .x_label_formatter(&whole)
             .label_style(label)
             .axis_desc_style(axis)
             .light_line_style(RGBColor(235, 235, 235))
@@ -194,6 +196,20 @@ impl Figure for ConvergenceFigure<'_> {
             .position(SeriesLabelPosition::UpperRight)
             .draw()
             .ctx()
+    }
+}
+
+/// An iteration tick.
+fn whole(v: &f64) -> String {
+    format!("{v:.0}")
+}
+
+/// A length tick, m: no trailing ".0".
+fn metres(v: &f64) -> String {
+    if (v - v.round()).abs() < 1e-9 {
+        format!("{v:.0}")
+    } else {
+        format!("{v:.1}")
     }
 }
 

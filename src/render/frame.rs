@@ -83,7 +83,11 @@ impl PixelFrame {
 
     /// The backend pixel (absolute figure coordinates) that plotters would use for `p`.
     pub fn to_backend(&self, p: Point) -> (i32, i32) {
-        let q = self.to_continuous(p);
+        self.continuous_to_backend(self.to_continuous(p))
+    }
+
+    /// The backend pixel of continuous pixel coordinates `q` (see [`PixelFrame::to_backend`]).
+    pub fn continuous_to_backend(&self, q: Point) -> (i32, i32) {
         // The small shifts follow plotters' own `+ 1e-3` (values on a pixel boundary).
         let col = (q.x + 1e-6).floor();
         let row = (q.y - 1e-6).ceil() - 1.0;
@@ -227,6 +231,41 @@ pub fn clip_polyline(points: &[Point], r: Rect) -> Vec<Vec<Point>> {
     runs
 }
 
+/// Douglas–Peucker on an open polyline: the points that keep every dropped point within
+/// `tol` of the simplified line (used in pixel space with `tol` below a pixel, so the drawing
+/// does not change, but thick lines get no spikes at hundreds of tiny joints).
+pub fn simplify(points: &[Point], tol: f64) -> Vec<Point> {
+    let n = points.len();
+    if n <= 2 {
+        return points.to_vec();
+    }
+    let mut keep = vec![false; n];
+    keep[0] = true;
+    keep[n - 1] = true;
+    let mut stack = vec![(0, n - 1)];
+    while let Some((a, b)) = stack.pop() {
+        let (pa, pb) = (points[a], points[b]);
+        let mut worst = (0.0, a);
+        for (i, &p) in points.iter().enumerate().take(b).skip(a + 1) {
+            let d = crate::geometry::distance_point_segment(p, pa, pb);
+            if d > worst.0 {
+                worst = (d, i);
+            }
+        }
+        if worst.0 > tol {
+            keep[worst.1] = true;
+            stack.push((a, worst.1));
+            stack.push((worst.1, b));
+        }
+    }
+    points
+        .iter()
+        .zip(&keep)
+        .filter(|(_, k)| **k)
+        .map(|(p, _)| *p)
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -323,6 +362,26 @@ mod tests {
     }
 
     #[test]
+    fn simplify_drops_only_what_does_not_show() {
+        let arc: Vec<Point> = (0..=1000)
+            .map(|i| {
+                let t = i as f64 / 1000.0 * std::f64::consts::FRAC_PI_2;
+                Point::new(100.0 * t.cos(), 100.0 * t.sin())
+            })
+            .collect();
+        let s = simplify(&arc, 0.4);
+        assert!(s.len() < 40, "{}", s.len());
+        assert_eq!((s[0], s[s.len() - 1]), (arc[0], arc[1000]));
+        for p in &arc {
+            let d = s
+                .windows(2)
+                .map(|w| crate::geometry::distance_point_segment(*p, w[0], w[1]))
+                .fold(f64::INFINITY, f64::min);
+            assert!(d <= 0.4 + 1e-9);
+        }
+    }
+
+    #[test]
     fn clipping() {
         let r = Rect::new(Point::ZERO, Point::new(10.0, 10.0));
         let (a, b) = clip_segment(Point::new(-5.0, 5.0), Point::new(15.0, 5.0), r).unwrap();
@@ -342,7 +401,11 @@ mod tests {
         );
         assert_eq!(runs.len(), 2, "{runs:?}");
         assert_eq!(runs[1].len(), 3);
-        let inside = [Point::new(1.0, 1.0), Point::new(2.0, 3.0), Point::new(4.0, 1.0)];
+        let inside = [
+            Point::new(1.0, 1.0),
+            Point::new(2.0, 3.0),
+            Point::new(4.0, 1.0),
+        ];
         assert_eq!(clip_polyline(&inside, r), vec![inside.to_vec()]);
     }
 }

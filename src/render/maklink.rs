@@ -26,7 +26,9 @@ pub(crate) fn cell_colours(m: &Maklink, palette: usize) -> Vec<usize> {
             .filter(|&c| c != k && c < colour.len())
             .map(|c| colour[c])
             .collect();
-        colour[k] = (0..palette).find(|c| !used.contains(c)).unwrap_or(k % palette);
+        colour[k] = (0..palette)
+            .find(|c| !used.contains(c))
+            .unwrap_or(k % palette);
     }
     colour
 }
@@ -46,7 +48,7 @@ pub(crate) fn model_layers(plan: &PlanFigure) -> Vec<Layer> {
                 .filter(|(_, c)| **c == i)
                 .map(|(cell, _)| Polygon::new(cell.ring.clone(), vec![]))
                 .collect();
-            Layer::areas(cells, rgb, 1.0)
+            Layer::areas(cells, rgb, 0.6)
         })
         .collect();
     if let Some(first) = layers.first_mut() {
@@ -79,7 +81,9 @@ pub(crate) fn model_layers(plan: &PlanFigure) -> Vec<Layer> {
         Layer::lines(
             m.edges
                 .iter()
-                .filter_map(|&(i, j, _)| Some(vec![m.lines.get(i)?.midpoint(), m.lines.get(j)?.midpoint()]))
+                .filter_map(|&(i, j, _)| {
+                    Some(vec![m.lines.get(i)?.midpoint(), m.lines.get(j)?.midpoint()])
+                })
                 .collect(),
             style::GRAPH,
             1,
@@ -109,6 +113,7 @@ pub(crate) fn path_layers(plan: &PlanFigure, overlay: Option<&Trajectory>) -> Ve
         let n = others.len();
         layers.push(
             Layer::lines(others, style::ALTERNATIVE, 2)
+                .dashed()
                 .legend(format!("other corridors' routes: {n}")),
         );
     }
@@ -179,13 +184,7 @@ pub fn maklink(
 ) -> Result<Vec<PathBuf>, RenderError> {
     let mut layers = model_layers(plan);
     layers.extend(path_layers(plan, overlay));
-    let figure = MapFigure::new(
-        title.to_string(),
-        plan.map,
-        layers,
-        plan_notes(plan),
-        None,
-    );
+    let figure = MapFigure::new(title.to_string(), plan.map, layers, plan_notes(plan), None);
     write(&figure, target)
 }
 

@@ -14,8 +14,8 @@
 //! no Rerun. Map figures use world metres (origin bottom-left, x right, y up) at one scale on
 //! both axes, over the occupancy map drawn as grey pixels. Text uses the bundled DejaVu Sans.
 
-mod baseline;
 mod bars;
+mod baseline;
 mod canvas;
 mod convergence;
 pub mod frame;
@@ -32,8 +32,8 @@ use std::path::{Path, PathBuf};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-pub use baseline::baseline;
 pub use bars::{PlannerBar, planner_bars, planner_bars_to};
+pub use baseline::baseline;
 pub use convergence::{Convergence, convergence};
 pub use frame::FigureSize;
 pub use maklink::maklink;
@@ -183,8 +183,8 @@ pub(crate) fn write<F: Figure>(figure: &F, target: &Target) -> Result<Vec<PathBu
                 let mut svg = String::new();
                 let mut sink = canvas::RasterSink::Embed(Vec::new());
                 {
-                    let root = SVGBackend::with_string(&mut svg, (width, height))
-                        .into_drawing_area();
+                    let root =
+                        SVGBackend::with_string(&mut svg, (width, height)).into_drawing_area();
                     root.fill(&WHITE).map_err(|e| draw_err(e.to_string()))?;
                     figure.draw(&root, &mut sink).map_err(draw_err)?;
                     root.present().map_err(|e| draw_err(e.to_string()))?;
@@ -220,7 +220,10 @@ mod tests {
                 PathBuf::from("out/polygons_eps1.0.svg")
             ]
         );
-        assert_eq!(Target::file(Path::new("a/b.SVG")).unwrap().files[0].0, Format::Svg);
+        assert_eq!(
+            Target::file(Path::new("a/b.SVG")).unwrap().files[0].0,
+            Format::Svg
+        );
         assert!(matches!(
             Target::file(Path::new("fig.jpg")),
             Err(RenderError::BadExtension { .. })

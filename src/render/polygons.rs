@@ -30,12 +30,16 @@ pub fn polygons(
             prepared.obstacles.len(),
             map.occupied_count()
         )),
-        Layer::areas(approx.iter().map(|a| a.mdp.clone()).collect(), style::MDP, 0.35).legend(
-            format!(
-                "mDP polygons: {mdp_vertices} vertices, redundant area +{:.1} %",
-                ratio * 100.0
-            ),
-        ),
+        Layer::areas(
+            approx.iter().map(|a| a.mdp.clone()).collect(),
+            style::MDP,
+            0.45,
+        )
+        .under_map()
+        .legend(format!(
+            "mDP polygons: {mdp_vertices} vertices, redundant area +{:.1} %",
+            ratio * 100.0
+        )),
         Layer::rings(
             prepared
                 .obstacles
@@ -61,21 +65,32 @@ pub fn polygons(
         "ε = {} m, {} contour points → {} mDP vertices",
         prepared.epsilon, points, mdp_vertices
     )];
-    let inset = approx.first().and_then(|a| {
-        let b = a.mdp.bounding_box()?;
+    // The inset zooms on the largest obstacle small enough for a zoom to show more than the
+    // whole map does (at most a quarter of the map's shorter side), as Fig. 8 shows one.
+    let limit = 0.25 * map.width_m().min(map.height_m());
+    let boxed = || {
+        approx
+            .iter()
+            .enumerate()
+            .filter_map(|(k, a)| Some((k, a, a.mdp.bounding_box()?)))
+    };
+    let chosen = boxed()
+        .find(|(_, _, b)| b.width().max(b.height()) <= limit)
+        .or_else(|| boxed().next());
+    let inset = chosen.map(|(k, a, b)| {
         notes.push(format!(
-            "largest obstacle (inset): {} contour points; DP {} and mDP {} vertices; redundant area +{:.1} %",
+            "obstacle {k} (inset): {} contour points; DP {} and mDP {} vertices; redundant area +{:.1} %",
             a.contour_points,
             a.dp_vertices(),
             a.mdp_vertices(),
             a.redundant_area_ratio() * 100.0
         ));
-        Some(Inset {
+        Inset {
             focus: b,
             min_side: 4.0,
-            caption: "largest obstacle, zoomed".into(),
+            caption: format!("obstacle {k} (by area), zoomed"),
             layers: None,
-        })
+        }
     });
     let figure = MapFigure::new(title.to_string(), map, layers, notes, inset);
     write(&figure, target)

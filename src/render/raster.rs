@@ -21,6 +21,8 @@ pub struct Raster {
     pub width: u32,
     pub height: u32,
     pub rgb: Vec<u8>,
+    /// Free share of the map under each pixel (1 free, 0 obstacle).
+    pub free: Vec<f32>,
 }
 
 /// Map pixels `[start, end)` under one panel pixel spanning `[lo, hi)` map pixels along one
@@ -58,6 +60,7 @@ impl Raster {
             .collect();
         let occ = map.occupancy();
         let mut rgb = vec![0u8; (w * h * 3) as usize];
+        let mut free = vec![1.0f32; (w * h) as usize];
         for r in 0..h {
             // Row r spans y from the world at Y = r + 1 (lower) to Y = r (upper).
             let y_hi = frame.to_world(Point::new(0.0, r as f64)).y;
@@ -75,6 +78,7 @@ impl Raster {
                             .count();
                     }
                     let frac = n as f64 / ((r1 - r0) * (c1 - c0)) as f64;
+                    free[(r * w) as usize + c] = (1.0 - frac) as f32;
                     (255.0 - frac * (255.0 - OBSTACLE_GREY as f64)).round() as u8
                 };
                 let i = ((r * w + c as u32) * 3) as usize;
@@ -85,6 +89,7 @@ impl Raster {
             width: w,
             height: h,
             rgb,
+            free,
         }
     }
 
@@ -92,6 +97,18 @@ impl Raster {
     pub fn blend(&mut self, mask: &Mask, rgb: [u8; 3], alpha: f64) {
         let a = alpha.clamp(0.0, 1.0);
         for (i, _) in mask.bits.iter().enumerate().filter(|(_, b)| **b) {
+            for (ch, &c) in self.rgb[i * 3..i * 3 + 3].iter_mut().zip(&rgb) {
+                *ch = (*ch as f64 * (1.0 - a) + c as f64 * a).round() as u8;
+            }
+        }
+    }
+
+    /// Like [`Raster::blend`], with the opacity scaled by each pixel's free share: obstacle
+    /// pixels stay grey, as if the layer lay under the map.
+    pub fn blend_under_map(&mut self, mask: &Mask, rgb: [u8; 3], alpha: f64) {
+        let a = alpha.clamp(0.0, 1.0);
+        for (i, _) in mask.bits.iter().enumerate().filter(|(_, b)| **b) {
+            let a = a * self.free[i] as f64;
             for (ch, &c) in self.rgb[i * 3..i * 3 + 3].iter_mut().zip(&rgb) {
                 *ch = (*ch as f64 * (1.0 - a) + c as f64 * a).round() as u8;
             }
@@ -224,7 +241,11 @@ pub fn base64(bytes: &[u8]) -> String {
     const T: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
     let mut out = String::with_capacity(bytes.len().div_ceil(3) * 4);
     for chunk in bytes.chunks(3) {
-        let b = [chunk[0], *chunk.get(1).unwrap_or(&0), *chunk.get(2).unwrap_or(&0)];
+        let b = [
+            chunk[0],
+            *chunk.get(1).unwrap_or(&0),
+            *chunk.get(2).unwrap_or(&0),
+        ];
         let n = (b[0] as u32) << 16 | (b[1] as u32) << 8 | b[2] as u32;
         for i in 0..4 {
             if i <= chunk.len() {
@@ -282,14 +303,20 @@ mod tests {
                 if inside && !near_edge(p, margin) {
                     assert_eq!(g, OBSTACLE_GREY, "{max_w}: ({c},{row}) at {p}");
                 } else if !near {
-                    assert!(g >= 250 || g == OUTSIDE_GREY, "{max_w}: ({c},{row}) at {p}: {g}");
+                    assert!(
+                        g >= 250 || g == OUTSIDE_GREY,
+                        "{max_w}: ({c},{row}) at {p}: {g}"
+                    );
                 }
             }
         }
     }
 
     fn near_edge(p: Point, m: f64) -> bool {
-        (p.x - 2.0).abs() < m || (p.x - 3.0).abs() < m || (p.y - 1.0).abs() < m || (p.y - 2.0).abs() < m
+        (p.x - 2.0).abs() < m
+            || (p.x - 3.0).abs() < m
+            || (p.y - 1.0).abs() < m
+            || (p.y - 2.0).abs() < m
     }
 
     #[test]
@@ -368,13 +395,19 @@ mod tests {
         let mut r = Raster {
             width: 2,
             height: 1,
-            rgb: vec![255; 6],
+            rgb: vec![255, 255, 255, 100, 100, 100],
+            free: vec![1.0, 0.0],
         };
         let mut m = Mask::new(2, 1);
-        m.set_span(0, 1, 2);
+        m.set_span(0, 0, 2);
+        let mut under = r.clone();
         r.blend(&m, [0, 0, 255], 0.5);
-        assert_eq!(r.pixel(0, 0), [255, 255, 255]);
-        assert_eq!(r.pixel(1, 0), [128, 128, 255]);
+        assert_eq!(r.pixel(0, 0), [128, 128, 255]);
+        assert_eq!(r.pixel(1, 0), [50, 50, 178]);
+        // Under the map: the obstacle pixel keeps its grey.
+        under.blend_under_map(&m, [0, 0, 255], 0.5);
+        assert_eq!(under.pixel(0, 0), [128, 128, 255]);
+        assert_eq!(under.pixel(1, 0), [100, 100, 100]);
     }
 
     #[test]

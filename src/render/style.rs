@@ -17,9 +17,9 @@ static FONT_BYTES: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
 pub fn ensure_font() -> bool {
     static REGISTERED: OnceLock<bool> = OnceLock::new();
     *REGISTERED.get_or_init(|| {
-        [FONT, "sans-serif"].iter().all(|name| {
-            plotters::style::register_font(name, FontStyle::Normal, FONT_BYTES).is_ok()
-        })
+        [FONT, "sans-serif"]
+            .iter()
+            .all(|name| plotters::style::register_font(name, FontStyle::Normal, FONT_BYTES).is_ok())
     })
 }
 
@@ -40,7 +40,8 @@ pub const CSPACE: Rgb = [240, 140, 20];
 pub const LINES: Rgb = [40, 170, 60];
 pub const GRAPH: Rgb = [90, 120, 230];
 pub const ROUTE: Rgb = [20, 60, 220];
-pub const ALTERNATIVE: Rgb = [120, 200, 120];
+/// The other corridors' routes (the recording's light green would vanish among the lines).
+pub const ALTERNATIVE: Rgb = [130, 90, 160];
 pub const REFERENCE: Rgb = [230, 120, 0];
 pub const OPTIMIZED: Rgb = [200, 0, 40];
 pub const TRAJECTORY: Rgb = [0, 150, 60];

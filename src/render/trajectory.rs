@@ -21,14 +21,14 @@ pub fn trajectory(
     let t = &smoothed.trajectory;
     let c = &smoothed.certificate;
     let cs = &plan.prepared.cspace;
-    let curved: Vec<&crate::smooth::Piece> =
-        t.pieces.iter().filter(|p| p.arm.is_some()).collect();
+    let curved: Vec<&crate::smooth::Piece> = t.pieces.iter().filter(|p| p.arm.is_some()).collect();
     let mut layers = vec![
         Layer::areas(
             cs.obstacles.iter().map(|o| o.polygon.clone()).collect(),
             style::CSPACE,
-            0.3,
+            0.35,
         )
+        .under_map()
         .legend(format!(
             "configuration-space obstacles (R = {} m)",
             cs.robot_radius
@@ -115,16 +115,22 @@ pub fn trajectory(
             t.pieces.len() - curved.len()
         ),
     ];
-    let sharpest = curved
-        .iter()
-        .enumerate()
-        .max_by(|a, b| a.1.max_curvature.total_cmp(&b.1.max_curvature));
-    let inset = sharpest.and_then(|(_, p)| {
+    // The inset shows the piece that turns the most (where smoothing is visible at all).
+    let turn = |p: &crate::smooth::Piece| {
+        let (a, b) = (p.curve.velocity(0.0), p.curve.velocity(1.0));
+        a.perp_dot(b).atan2(a.dot(b)).abs()
+    };
+    let sharpest = curved.iter().max_by(|a, b| turn(a).total_cmp(&turn(b)));
+    let inset = sharpest.and_then(|p| {
         let focus = bounding_box(&p.curve.control)?;
         Some(Inset {
             focus,
-            min_side: 3.0,
-            caption: format!("sharpest piece, zoomed: κ max {:.2} /m", p.max_curvature),
+            min_side: 2.0,
+            caption: format!(
+                "largest turn ({:.0}°), zoomed: κ max {:.2} /m",
+                turn(p).to_degrees(),
+                p.max_curvature
+            ),
             layers: None,
         })
     });
