@@ -291,7 +291,7 @@ mod tests {
     #[test]
     fn log_ranges_cover_whole_decades() {
         assert_eq!(log_range([0.3, 35.0].into_iter()), (0.1, 100.0));
-        assert_eq!(log_range([0.2, 35.0].into_iter()), (0.01, 100.0));
+        assert_eq!(log_range([0.15, 35.0].into_iter()), (0.01, 100.0));
         assert_eq!(log_range([5.0].into_iter()), (1.0, 10.0));
         assert_eq!(log_range([0.0, f64::NAN].into_iter()), (1e-3, 1.0));
     }

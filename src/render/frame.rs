@@ -37,8 +37,8 @@ pub struct FigureSize {
 ///
 /// Continuous pixel coordinates (relative to `pixels`): `X = (x − x_min)·kx`,
 /// `Y = h − (y − y_min)·ky` with `k = (n − 1)/extent` pixels per metre. Raster pixel
-/// `(c, r)` has its centre at `(c + ½, r + ½)`; a line point goes to column `⌊X⌋` and row
-/// `⌈Y⌉ − 1`, which is plotters' pixel for the same value.
+/// `(c, r)` has its centre at `(c + ½, r + ½)`; a line point goes to plotters' pixel for the
+/// same value (column `⌊X⌋`, row `⌈Y⌉ − 1` up to plotters' rounding).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PixelFrame {
     pub view: Rect,
@@ -88,9 +88,10 @@ impl PixelFrame {
 
     /// The backend pixel of continuous pixel coordinates `q` (see [`PixelFrame::to_backend`]).
     pub fn continuous_to_backend(&self, q: Point) -> (i32, i32) {
-        // The small shifts follow plotters' own `+ 1e-3` (values on a pixel boundary).
-        let col = (q.x + 1e-6).floor();
-        let row = (q.y - 1e-6).ceil() - 1.0;
+        // plotters: column ⌊u + 10⁻³⌋ and row (h − 1) − ⌊v + 10⁻³⌋ for u = (n − 1)·t along x
+        // and v = (n − 1)·t along y (v = h − Y here).
+        let col = (q.x + 1e-3).floor();
+        let row = (self.pixels.h as f64 - 1.0) - (self.pixels.h as f64 - q.y + 1e-3).floor();
         let clamp = |v: f64| v.clamp(-1e6, 1e6) as i32;
         (self.pixels.x + clamp(col), self.pixels.y + clamp(row))
     }
