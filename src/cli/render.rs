@@ -8,6 +8,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use clap::Args;
+use rayon::prelude::*;
 
 use super::plan::{DEFAULT_CORRIDORS, DEFAULT_SEED, check_position, select_query};
 use super::{Failure, MapArgs, Resolved, bad};
@@ -161,47 +162,12 @@ pub(super) fn run(args: &RenderArgs) -> Result<(), Failure> {
     let computed_ms = t0.elapsed().as_secs_f64() * 1e3;
 
     let t1 = Instant::now();
-    let mut written: Vec<PathBuf> = Vec::new();
-    for &e in &eps_list {
-        let p = if e == eps {
-            prepared.clone()
-        } else {
-            prepare(&map, e, r)?
-        };
-        written.extend(
-            render::polygons(
-                &map,
-                &p,
-                &format!("{name}: DP and mDP polygons at ε = {e} m (Figs. 8–9)"),
-                &Target::both(&polygons_stem(out, e)),
-            )
-            .map_err(fig_err)?,
-        );
-    }
     let fig = PlanFigure {
         map: &map,
         prepared: &prepared,
         planned: &planned,
         optimized: Some(&optimized),
     };
-    written.extend(
-        render::maklink(
-            &fig,
-            None,
-            &main_title(name, isoa.name()),
-            &Target::both(&out.join("maklink")),
-        )
-        .map_err(fig_err)?,
-    );
-    written.extend(
-        render::trajectory(
-            &fig,
-            &smoothed,
-            &format!("{name}: smoothed cubic Bezier trajectory (Fig. 11(b))"),
-            &Target::both(&out.join("trajectory")),
-        )
-        .map_err(fig_err)?,
-    );
     let mut curves = vec![];
     if let Some(run) = optimized.runs.first() {
         curves.push(Convergence {
@@ -215,38 +181,84 @@ pub(super) fn run(args: &RenderArgs) -> Result<(), Failure> {
             run,
         });
     }
-    written.extend(
+    let query = Query { start: s, goal: g };
+    let rows = planner_rows(&prepared, &planned, &optimized, &smoothed, &baselines);
+    // Every figure is independent: draw them in parallel, list them in this order.
+    type Job<'a> = Box<dyn Fn() -> Result<Vec<PathBuf>, Failure> + Send + Sync + 'a>;
+    let mut jobs: Vec<Job> = Vec::new();
+    for &e in &eps_list {
+        let (map, prepared) = (&map, &prepared);
+        jobs.push(Box::new(move || {
+            let other;
+            let p = if e == eps {
+                prepared
+            } else {
+                other = prepare(map, e, r)?;
+                &other
+            };
+            render::polygons(
+                map,
+                p,
+                &format!("{name}: DP and mDP polygons at ε = {e} m (Figs. 8–9)"),
+                &Target::both(&polygons_stem(out, e)),
+            )
+            .map_err(fig_err)
+        }));
+    }
+    jobs.push(Box::new(|| {
+        render::maklink(
+            &fig,
+            None,
+            &main_title(name, isoa.name()),
+            &Target::both(&out.join("maklink")),
+        )
+        .map_err(fig_err)
+    }));
+    jobs.push(Box::new(|| {
+        render::trajectory(
+            &fig,
+            &smoothed,
+            &format!("{name}: smoothed cubic Bezier trajectory (Fig. 11(b))"),
+            &Target::both(&out.join("trajectory")),
+        )
+        .map_err(fig_err)
+    }));
+    jobs.push(Box::new(|| {
         render::convergence(
             &curves,
             &format!("{name}: iSOA and SOA on the Dijkstra corridor, seed {seed} (Fig. 12(c))"),
             &Target::both(&out.join("convergence")),
         )
-        .map_err(fig_err)?,
-    );
-    let query = Query { start: s, goal: g };
+        .map_err(fig_err)
+    }));
     for run in &baselines {
-        let b = run.baseline.name();
-        written.extend(
+        let (map, cspace) = (&map, &prepared.cspace);
+        jobs.push(Box::new(move || {
+            let b = run.baseline.name();
             render::baseline(
-                &map,
-                Some(&prepared.cspace),
+                map,
+                Some(cspace),
                 run,
                 query,
                 &format!("{name}: {b} path and search range (Fig. 11(c)–(h))"),
                 &Target::both(&out.join(format!("baseline_{b}"))),
             )
-            .map_err(fig_err)?,
-        );
+            .map_err(fig_err)
+        }));
     }
-    let rows = planner_rows(&prepared, &planned, &optimized, &smoothed, &baselines);
-    written.extend(
+    jobs.push(Box::new(|| {
         render::planner_bars(
             &rows,
             &format!("{name}: length and per-query planning time, one query (seed {seed})"),
             &out.join("planners"),
         )
-        .map_err(fig_err)?,
-    );
+        .map_err(fig_err)
+    }));
+    let results: Vec<Result<Vec<PathBuf>, Failure>> = jobs.par_iter().map(|job| job()).collect();
+    let mut written: Vec<PathBuf> = Vec::new();
+    for r in results {
+        written.extend(r?);
+    }
     let render_ms = t1.elapsed().as_secs_f64() * 1e3;
     for p in &written {
         println!("{}", p.display());
