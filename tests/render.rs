@@ -375,6 +375,10 @@ fn library_figures_on_a_generated_map() {
             .zip(astar)
             .all(|(&a, b)| (a as i32 - mix(b)).abs() <= 1)
     }));
+    // One planner (one bar per panel) still makes a chart.
+    let one = dir.path().join("one");
+    render::planner_bars(&rows[..1], "one bar", &one).unwrap();
+    check_pair(&one, "one bar", false);
     // An empty chart is refused, not drawn.
     assert!(render::planner_bars(&[], "x", &stem).is_err());
 }

@@ -6,7 +6,6 @@
 use std::path::{Path, PathBuf};
 
 use plotters::coord::Shift;
-use plotters::coord::ranged1d::SegmentValue;
 use plotters::prelude::*;
 
 use super::canvas::{Ctx, RasterSink, draw_title, text_style};
@@ -90,13 +89,17 @@ impl Figure for BarsFigure<'_> {
             .shrink((0, px::TITLE as i32), (size.width, size.height - px::TITLE));
         let (left, right) = body.split_vertically((size.height - px::TITLE) / 2);
         let n = self.rows.len();
-        let names: Vec<String> = self.rows.iter().map(|r| r.planner.clone()).collect();
-        let name_of = |v: &SegmentValue<usize>| match v {
-            SegmentValue::CenterOf(i) | SegmentValue::Exact(i) => {
-                names.get(*i).cloned().unwrap_or_default()
-            }
-            SegmentValue::Last => String::new(),
-        };
+        // Bars on a plain axis 0..n (bar i spans [i, i + 1]) with the names written under
+        // their centres: plotters' segmented axis misplaces a single segment.
+        let name_style = text_style(
+            style::size::TICKS,
+            style::TEXT,
+            plotters::style::text_anchor::HPos::Center,
+            plotters::style::text_anchor::VPos::Top,
+        );
+        let nf = n as f64;
+        let centre = |i: usize| i as f64 + 0.5;
+        let (b0, b1) = (|i: usize| i as f64 + 0.12, |i: usize| i as f64 + 0.88);
         let label = (FONT, style::size::TICKS as f64).into_font();
         let axis = (FONT, style::size::AXIS as f64).into_font();
         let value = text_style(
@@ -131,13 +134,12 @@ impl Figure for BarsFigure<'_> {
             .caption("path length", (FONT, 17.0))
             .x_label_area_size(44)
             .y_label_area_size(70)
-            .build_cartesian_2d((0..n.saturating_sub(1)).into_segmented(), y0..y1)
+            .build_cartesian_2d(0.0..nf, y0..y1)
             .ctx()?;
         chart
             .configure_mesh()
             .disable_x_mesh()
-            .x_labels(n + 1)
-            .x_label_formatter(&name_of)
+            .x_labels(0)
             .y_desc("length (m)")
             .label_style(label.clone())
             .axis_desc_style(axis.clone())
@@ -146,22 +148,24 @@ impl Figure for BarsFigure<'_> {
             .draw()
             .ctx()?;
         for (i, r) in self.rows.iter().enumerate() {
+            chart
+                .draw_series(std::iter::once(
+                    EmptyElement::at((centre(i), y0))
+                        + Text::new(r.planner.clone(), (0, 8), name_style.clone()),
+                ))
+                .ctx()?;
             if !finite(r.length_m) {
                 continue;
             }
             let [cr, cg, cb] = colour(&r.planner);
-            let mut bar = Rectangle::new(
-                [
-                    (SegmentValue::Exact(i), y0),
-                    (SegmentValue::Exact(i + 1), r.length_m),
-                ],
+            let bar = Rectangle::new(
+                [(b0(i), y0), (b1(i), r.length_m)],
                 RGBColor(cr, cg, cb).mix(0.85).filled(),
             );
-            bar.set_margin(0, 0, 12, 12);
             chart.draw_series(std::iter::once(bar)).ctx()?;
             let std = r.length_std_m.max(0.0);
             if std > 0.0 {
-                let c = || SegmentValue::CenterOf(i);
+                let c = || centre(i);
                 let s = BLACK.stroke_width(2);
                 chart
                     .draw_series(std::iter::once(PathElement::new(
@@ -179,7 +183,7 @@ impl Figure for BarsFigure<'_> {
             }
             chart
                 .draw_series(std::iter::once(
-                    EmptyElement::at((SegmentValue::CenterOf(i), r.length_m + std))
+                    EmptyElement::at((centre(i), r.length_m + std))
                         + Text::new(format!("{:.2}", r.length_m), (0, -4), value.clone()),
                 ))
                 .ctx()?;
@@ -192,16 +196,12 @@ impl Figure for BarsFigure<'_> {
             .caption("per-query planning time (log axis)", (FONT, 17.0))
             .x_label_area_size(44)
             .y_label_area_size(70)
-            .build_cartesian_2d(
-                (0..n.saturating_sub(1)).into_segmented(),
-                (t0..t1).log_scale(),
-            )
+            .build_cartesian_2d(0.0..nf, (t0..t1).log_scale())
             .ctx()?;
         chart
             .configure_mesh()
             .disable_x_mesh()
-            .x_labels(n + 1)
-            .x_label_formatter(&name_of)
+            .x_labels(0)
             .y_desc("time (ms)")
             .label_style(label)
             .axis_desc_style(axis)
@@ -210,22 +210,24 @@ impl Figure for BarsFigure<'_> {
             .draw()
             .ctx()?;
         for (i, r) in self.rows.iter().enumerate() {
+            chart
+                .draw_series(std::iter::once(
+                    EmptyElement::at((centre(i), t0))
+                        + Text::new(r.planner.clone(), (0, 8), name_style.clone()),
+                ))
+                .ctx()?;
             if !finite(r.plan_ms) {
                 continue;
             }
             let [cr, cg, cb] = colour(&r.planner);
-            let mut bar = Rectangle::new(
-                [
-                    (SegmentValue::Exact(i), t0),
-                    (SegmentValue::Exact(i + 1), r.plan_ms),
-                ],
+            let bar = Rectangle::new(
+                [(b0(i), t0), (b1(i), r.plan_ms)],
                 RGBColor(cr, cg, cb).mix(0.85).filled(),
             );
-            bar.set_margin(0, 0, 12, 12);
             chart.draw_series(std::iter::once(bar)).ctx()?;
             chart
                 .draw_series(std::iter::once(
-                    EmptyElement::at((SegmentValue::CenterOf(i), r.plan_ms))
+                    EmptyElement::at((centre(i), r.plan_ms))
                         + Text::new(milliseconds(&r.plan_ms), (0, -4), value.clone()),
                 ))
                 .ctx()?;
