@@ -8,6 +8,7 @@ mod compare;
 mod movingai;
 mod optimizer_args;
 mod plan;
+mod render;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -44,6 +45,9 @@ enum Command {
     Bench(bench::BenchArgs),
     /// Every planner on one query in one Rerun recording, side by side.
     Compare(compare::CompareArgs),
+    /// The paper's figures for one query (Figs. 8–12) as PNG and SVG: polygons per ε, the
+    /// Maklink model and paths, the trajectory, convergence, each baseline, planner bars.
+    Render(render::RenderArgs),
 }
 
 /// Map and robot options shared by the subcommands; each overrides the scenario's value.
@@ -190,6 +194,7 @@ pub fn main() -> ExitCode {
         Some(Command::Movingai(args)) => movingai::run(&args),
         Some(Command::Bench(args)) => bench::run(&args),
         Some(Command::Compare(args)) => compare::run(&args),
+        Some(Command::Render(args)) => render::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
