@@ -12,8 +12,8 @@ use super::{Failure, Resolved, bad};
 use crate::approx::sweep::{EpsilonRange, sweep};
 use crate::baselines::Limits;
 use crate::bench::{
-    BenchConfig, BenchResults, BenchScenario, DEFAULT_PLANNERS, PlannerSpec, Shard, job_count,
-    run_bench, tables,
+    BenchConfig, BenchResults, BenchScenario, DEFAULT_PLANNERS, Phase, PlannerSpec, Shard,
+    job_count, run_bench, tables,
 };
 use crate::map::{Scenario, trace_contours};
 use crate::report::write_atomic;
@@ -257,8 +257,9 @@ fn write_results(results: &BenchResults, out: &Path) -> Result<(), Failure> {
     write(&out.join("results.csv"), tables::csv(results).as_bytes())?;
     let json = serde_json::to_vec_pretty(results)?;
     write(&out.join("results.json"), &json)?;
+    let figures = write_bars(results, out)?;
     eprintln!(
-        "wrote {} (results.md, results.csv, results.json{})",
+        "wrote {} (results.md, results.csv, results.json{}, {figures} bar charts)",
         out.display(),
         if out.join("table1.md").exists() {
             ", table1/2.md/.csv"
@@ -267,6 +268,39 @@ fn write_results(results: &BenchResults, out: &Path) -> Result<(), Failure> {
         }
     );
     Ok(())
+}
+
+/// Per scenario, the bar chart of length (mean ± sd) and median per-query time of every
+/// planner that found a path on the first query before obstacles appear
+/// (`planners_{scenario}.png` and `.svg`); returns how many were written.
+fn write_bars(results: &BenchResults, out: &Path) -> Result<usize, Failure> {
+    let mut n = 0;
+    for s in &results.scenarios {
+        let rows: Vec<crate::render::PlannerBar> = results
+            .rows
+            .iter()
+            .filter(|r| r.scenario == s.name && r.phase == Phase::Plan && r.query == 0)
+            .filter_map(|r| {
+                Some(crate::render::PlannerBar {
+                    planner: r.planner.clone(),
+                    length_m: r.length_mean_m?,
+                    length_std_m: r.length_std_m.unwrap_or(0.0),
+                    plan_ms: r.plan_ms_median,
+                })
+            })
+            .collect();
+        if rows.is_empty() {
+            continue;
+        }
+        let title = format!(
+            "{}, query 0: mean length and median per-query time over {} runs",
+            s.name, results.config.runs
+        );
+        crate::render::planner_bars(&rows, &title, &out.join(format!("planners_{}", s.name)))
+            .map_err(|e| bad(e.to_string()))?;
+        n += 1;
+    }
+    Ok(n)
 }
 
 /// `--merge`: joins shards' results.json and writes the whole result.

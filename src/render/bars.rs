@@ -37,15 +37,26 @@ const BASELINES: [Baseline; 6] = [
     Baseline::Bitstar,
 ];
 
-/// A baseline's own colour, the reference's for "visibility-graph", else the method's.
+/// A baseline's own colour, the reference's for "visibility-graph", else the method's (SOA
+/// and the exact optimiser in their own shades); a variant (`astar@0.1`, `isoa@0.2`) in a
+/// darker shade of its planner's colour, as in `gullpath compare`.
 fn colour(planner: &str) -> Rgb {
     if planner == "visibility-graph" {
         return style::REFERENCE;
     }
-    BASELINES
-        .iter()
-        .find(|b| b.name() == planner)
-        .map_or(style::METHOD, |&b| crate::record::baseline_colour(b))
+    let (base, variant) = match planner.split_once('@') {
+        Some((b, _)) => (b, true),
+        None => (planner, false),
+    };
+    let rgb = match base {
+        "soa" => [150, 90, 20],
+        "exact" => [150, 40, 160],
+        _ => BASELINES
+            .iter()
+            .find(|b| b.name() == base)
+            .map_or(style::METHOD, |&b| crate::record::baseline_colour(b)),
+    };
+    if variant { rgb.map(|c| c / 2) } else { rgb }
 }
 
 /// The log axis range `[lo, hi]` around positive `values`, whole decades.
