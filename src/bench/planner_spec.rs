@@ -37,9 +37,9 @@ pub const DEFAULT_CELL: f64 = 1.0;
 /// The planners `gullpath bench` runs by default: the method with each optimiser (iSOA and
 /// the exact optimiser also at ε = 0.2 m, where the mDP polygons add far less area than at the
 /// paper's ε = robot diameter), the grid baselines on the paper's 1 m grid, A* also on 0.1 m
-/// cells, and the sampling planners.
-pub const DEFAULT_PLANNERS: &str =
-    "isoa,soa,exact,isoa@0.2,exact@0.2,astar,astar@0.1,bidir-astar,dstar-lite,bfs,rrt,bitstar";
+/// cells, D* Lite also on 0.1 m cells (on 1 m cells the start is often blocked, and then
+/// there is no repair to time), and the sampling planners.
+pub const DEFAULT_PLANNERS: &str = "isoa,soa,exact,isoa@0.2,exact@0.2,astar,astar@0.1,bidir-astar,dstar-lite,dstar-lite@0.1,bfs,rrt,bitstar";
 
 impl PlannerSpec {
     /// Whether this is the paper's method.
@@ -190,7 +190,7 @@ mod tests {
     #[test]
     fn names_round_trip() {
         let list = PlannerSpec::parse_list(DEFAULT_PLANNERS).unwrap();
-        assert_eq!(list.len(), 12);
+        assert_eq!(list.len(), 13);
         let text: Vec<String> = list.iter().map(|p| p.to_string()).collect();
         assert_eq!(text.join(","), DEFAULT_PLANNERS);
         assert_eq!(
