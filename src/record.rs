@@ -726,27 +726,13 @@ pub fn log_baseline(
     let name = run.baseline.name();
     let rgb = baseline_colour(run.baseline);
     rec.set_time_sequence(timeline::STAGE, 6);
-    match &run.visited {
-        crate::baselines::Visited::Cells { centres, cell } => {
-            let pts: Vec<[f32; 2]> = centres.iter().map(|&p| xy32(p)).collect();
-            rec.log(
-                format!("world/baselines/{name}/visited"),
-                &rerun::Points2D::new(pts)
-                    .with_colors([rerun::Color::from_unmultiplied_rgba(
-                        rgb[0], rgb[1], rgb[2], 60,
-                    )])
-                    .with_radii([rerun::Radius::new_scene_units(*cell as f32 / 2.0)]),
-            )?;
-        }
-        crate::baselines::Visited::Tree(edges) => {
-            let strips: Vec<Vec<[f32; 2]>> =
-                edges.iter().map(|&(a, b)| vec![xy32(a), xy32(b)]).collect();
-            rec.log(
-                format!("world/baselines/{name}/visited"),
-                &strips_rgba(strips, rgb, 0.4),
-            )?;
-        }
-    }
+    log_visited(
+        rec,
+        &format!("world/baselines/{name}/visited"),
+        &run.visited,
+        rgb,
+        0.4,
+    )?;
     if let Some(path) = &run.path {
         rec.log(
             format!("world/baselines/{name}/path"),
@@ -810,6 +796,35 @@ pub fn log_baseline_replan(
     )?;
     rec.reset_time();
     Ok(())
+}
+
+/// A planner's search range at `entity`: expanded cells as translucent squares, or tree
+/// edges (or corridor lines) as translucent strips `radius` UI points wide.
+fn log_visited(
+    rec: &RecordingStream,
+    entity: &str,
+    visited: &crate::baselines::Visited,
+    rgb: [u8; 3],
+    radius: f32,
+) -> rerun::RecordingStreamResult<()> {
+    match visited {
+        crate::baselines::Visited::Cells { centres, cell } => {
+            let pts: Vec<[f32; 2]> = centres.iter().map(|&p| xy32(p)).collect();
+            rec.log(
+                entity,
+                &rerun::Points2D::new(pts)
+                    .with_colors([rerun::Color::from_unmultiplied_rgba(
+                        rgb[0], rgb[1], rgb[2], 60,
+                    )])
+                    .with_radii([rerun::Radius::new_scene_units(*cell as f32 / 2.0)]),
+            )
+        }
+        crate::baselines::Visited::Tree(edges) => {
+            let strips: Vec<Vec<[f32; 2]>> =
+                edges.iter().map(|&(a, b)| vec![xy32(a), xy32(b)]).collect();
+            rec.log(entity, &strips_rgba(strips, rgb, radius))
+        }
+    }
 }
 
 /// Each baseline's own colour.
@@ -904,24 +919,7 @@ pub fn log_planner_run(
 ) -> rerun::RecordingStreamResult<()> {
     let base = planner_entity(run.name);
     let rgb = run.rgb;
-    match run.visited {
-        crate::baselines::Visited::Cells { centres, cell } => {
-            let pts: Vec<[f32; 2]> = centres.iter().map(|&p| xy32(p)).collect();
-            rec.log(
-                format!("{base}/visited"),
-                &rerun::Points2D::new(pts)
-                    .with_colors([rerun::Color::from_unmultiplied_rgba(
-                        rgb[0], rgb[1], rgb[2], 60,
-                    )])
-                    .with_radii([rerun::Radius::new_scene_units(*cell as f32 / 2.0)]),
-            )?;
-        }
-        crate::baselines::Visited::Tree(edges) => {
-            let strips: Vec<Vec<[f32; 2]>> =
-                edges.iter().map(|&(a, b)| vec![xy32(a), xy32(b)]).collect();
-            rec.log(format!("{base}/visited"), &strips_rgba(strips, rgb, 0.6))?;
-        }
-    }
+    log_visited(rec, &format!("{base}/visited"), run.visited, rgb, 0.6)?;
     if let Some(path) = run.path {
         rec.log(
             format!("{base}/path"),

@@ -28,6 +28,16 @@ pub enum Baseline {
 }
 
 impl Baseline {
+    /// Every baseline, in the paper's order (Table 3, Fig. 11(c)–(h)).
+    pub const ALL: [Baseline; 6] = [
+        Baseline::Astar,
+        Baseline::BidirAstar,
+        Baseline::DstarLite,
+        Baseline::Bfs,
+        Baseline::Rrt,
+        Baseline::Bitstar,
+    ];
+
     /// The name on the command line, in the JSON and in the recording's entity paths.
     pub fn name(self) -> &'static str {
         match self {

@@ -153,16 +153,9 @@ impl FromStr for PlannerSpec {
                 epsilon: cell,
             });
         }
-        let baseline = [
-            Baseline::Astar,
-            Baseline::BidirAstar,
-            Baseline::DstarLite,
-            Baseline::Bfs,
-            Baseline::Rrt,
-            Baseline::Bitstar,
-        ]
-        .into_iter()
-        .find(|b| b.name() == name)
+        let baseline = Baseline::ALL
+            .into_iter()
+            .find(|b| b.name() == name)
         .ok_or_else(|| {
             format!(
                 "unknown planner {name:?} (isoa, soa, exact, astar, bidir-astar, dstar-lite, bfs, rrt, bitstar; grid ones as NAME@CELL)"

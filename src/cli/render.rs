@@ -46,14 +46,7 @@ pub(super) struct RenderArgs {
 }
 
 /// The baselines drawn, in the paper's order (Fig. 11(c)–(h)).
-const BASELINES: [Baseline; 6] = [
-    Baseline::Astar,
-    Baseline::BidirAstar,
-    Baseline::DstarLite,
-    Baseline::Bfs,
-    Baseline::Rrt,
-    Baseline::Bitstar,
-];
+const BASELINES: [Baseline; 6] = Baseline::ALL;
 
 /// Most ε values one run draws.
 const MAX_EPS: usize = 12;

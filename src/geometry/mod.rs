@@ -12,7 +12,7 @@ mod ring;
 mod segment_grid;
 
 pub use predicates::{
-    SegmentIntersection, cross, distance_point_segment, distance_segment_polygon,
+    SegmentIntersection, clip_segment, cross, distance_point_segment, distance_segment_polygon,
     line_intersection, orient, segment_intersection, segments_cross,
 };
 pub use ring::{

@@ -44,6 +44,32 @@ pub fn distance_segment_polygon(a: Point, b: Point, poly: &super::Polygon) -> f6
     best
 }
 
+/// The part of segment `a → b` inside the closed rectangle `r` (Liang–Barsky), or `None`.
+pub fn clip_segment(a: Point, b: Point, r: super::Rect) -> Option<(Point, Point)> {
+    let d = b - a;
+    let (mut t0, mut t1) = (0.0_f64, 1.0_f64);
+    for (p, q) in [
+        (-d.x, a.x - r.min.x),
+        (d.x, r.max.x - a.x),
+        (-d.y, a.y - r.min.y),
+        (d.y, r.max.y - a.y),
+    ] {
+        if p == 0.0 {
+            if q < 0.0 {
+                return None;
+            }
+        } else {
+            let t = q / p;
+            if p < 0.0 {
+                t0 = t0.max(t);
+            } else {
+                t1 = t1.min(t);
+            }
+        }
+    }
+    (t0 <= t1).then(|| (a + d * t0, a + d * t1))
+}
+
 /// Intersection of the infinite lines `p + s·d` and `q + t·e`; `None` when they are parallel
 /// (|sin angle| below 1e-12).
 pub fn line_intersection(p: Point, d: Point, q: Point, e: Point) -> Option<Point> {

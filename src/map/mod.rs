@@ -233,9 +233,10 @@ impl OccupancyMap {
                     };
                     let overlaps = poly.containment(centre, 0.0) == Containment::Inside
                         || poly.exterior.iter().any(|&v| inside(v))
-                        || poly
-                            .edges()
-                            .any(|(a, b)| clipped_midpoint(a, b, &sq).is_some_and(inside));
+                        || poly.edges().any(|(a, b)| {
+                            crate::geometry::clip_segment(a, b, sq)
+                                .is_some_and(|(p, q)| inside((p + q) * 0.5))
+                        });
                     if overlaps {
                         out.occupied[row * self.width + col] = true;
                     }
@@ -452,33 +453,6 @@ fn segment_square_distance(a: Point, b: Point, lo: Point, hi: Point) -> f64 {
         best = best.min(crate::geometry::distance_point_segment(c, a, b));
     }
     best
-}
-
-/// The midpoint of the part of segment a → b inside the closed rectangle `r` (Liang–Barsky),
-/// if any: inside the open rectangle exactly when the segment passes through its interior.
-fn clipped_midpoint(a: Point, b: Point, r: &Rect) -> Option<Point> {
-    let d = b - a;
-    let (mut t0, mut t1) = (0.0f64, 1.0f64);
-    for (p, q) in [
-        (-d.x, a.x - r.min.x),
-        (d.x, r.max.x - a.x),
-        (-d.y, a.y - r.min.y),
-        (d.y, r.max.y - a.y),
-    ] {
-        if p == 0.0 {
-            if q < 0.0 {
-                return None;
-            }
-        } else {
-            let t = q / p;
-            if p < 0.0 {
-                t0 = t0.max(t);
-            } else {
-                t1 = t1.min(t);
-            }
-        }
-    }
-    (t0 <= t1).then(|| a + d * ((t0 + t1) * 0.5))
 }
 
 #[cfg(test)]

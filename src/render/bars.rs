@@ -28,14 +28,7 @@ pub struct PlannerBar {
 }
 
 /// Every baseline, for looking colours up by name.
-const BASELINES: [Baseline; 6] = [
-    Baseline::Astar,
-    Baseline::BidirAstar,
-    Baseline::DstarLite,
-    Baseline::Bfs,
-    Baseline::Rrt,
-    Baseline::Bitstar,
-];
+const BASELINES: [Baseline; 6] = Baseline::ALL;
 
 /// A baseline's own colour, the reference's for "visibility-graph", else the method's (SOA
 /// and the exact optimiser in their own shades); a variant (`astar@0.1`, `isoa@0.2`) in a

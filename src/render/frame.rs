@@ -184,30 +184,7 @@ pub fn zoom_view(focus: Rect, pad: f64, min: f64, aspect: f64, bounds: Rect) -> 
 }
 
 /// The part of segment `a → b` inside `r` (Liang–Barsky), or `None`.
-pub fn clip_segment(a: Point, b: Point, r: Rect) -> Option<(Point, Point)> {
-    let d = b - a;
-    let (mut t0, mut t1) = (0.0_f64, 1.0_f64);
-    for (p, q) in [
-        (-d.x, a.x - r.min.x),
-        (d.x, r.max.x - a.x),
-        (-d.y, a.y - r.min.y),
-        (d.y, r.max.y - a.y),
-    ] {
-        if p == 0.0 {
-            if q < 0.0 {
-                return None;
-            }
-        } else {
-            let t = q / p;
-            if p < 0.0 {
-                t0 = t0.max(t);
-            } else {
-                t1 = t1.min(t);
-            }
-        }
-    }
-    (t0 <= t1).then(|| (a + d * t0, a + d * t1))
-}
+pub use crate::geometry::clip_segment;
 
 /// The visible runs of polyline `points` inside `r`: each a connected piece.
 pub fn clip_polyline(points: &[Point], r: Rect) -> Vec<Vec<Point>> {
