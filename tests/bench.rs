@@ -112,7 +112,7 @@ fn bench_reports_every_phase_and_is_reproducible_across_reruns_and_shards() {
     // The method keeps clearance and is never below the optimum of its own configuration
     // space. Before the obstacles appear it is within 0.5 % of it; after, on the updated map,
     // within 2 %: the best class is not among the 4 whose midpoint routes are shortest (with
-    // --corridors 8 it is, 0.05 %).
+    // --corridors 8 it is, 0.07 %).
     for (phase, bound) in [("plan", 0.5), ("scratch", 2.0)] {
         for planner in ["isoa", "exact"] {
             let r = row(&v, planner, phase);
