@@ -259,13 +259,14 @@ fn write_results(results: &BenchResults, out: &Path) -> Result<(), Failure> {
     write(&out.join("results.json"), &json)?;
     let figures = write_bars(results, out)?;
     eprintln!(
-        "wrote {} (results.md, results.csv, results.json{}, {figures} bar charts)",
+        "wrote {} (results.md, results.csv, results.json{}, {figures} bar chart{})",
         out.display(),
         if out.join("table1.md").exists() {
             ", table1/2.md/.csv"
         } else {
             ""
-        }
+        },
+        if figures == 1 { "" } else { "s" }
     );
     Ok(())
 }
