@@ -30,63 +30,92 @@ pub struct Certificate {
 /// Searched radius beyond R before the minimum is known (then widened until it is exact).
 const FIRST_REACH: f64 = 1.0;
 
-/// Certifies `trajectory` for a disc of radius `robot_radius` on `map`.
-pub fn certify(trajectory: &Trajectory, map: &OccupancyMap, robot_radius: f64) -> Certificate {
-    let spacing = map.resolution() / 4.0;
-    let mut min = f64::INFINITY;
-    let mut worst = trajectory.waypoints.first().copied().unwrap_or_default();
-    let (mut samples, mut violations, mut max_gap) = (0, 0, 0.0f64);
-    let mut violating_pieces = Vec::new();
-    let mut cap = robot_radius + FIRST_REACH;
+/// The robot centre's samples along every piece, at most `spacing` apart, each with its
+/// piece; and the largest gap between consecutive samples.
+fn sample_pieces(trajectory: &Trajectory, spacing: f64) -> (Vec<(Point, usize)>, f64) {
+    let mut samples = Vec::new();
+    let mut max_gap = 0.0f64;
     for (k, piece) in trajectory.pieces.iter().enumerate() {
         let pts = piece.curve.sample(spacing);
         max_gap = pts
             .windows(2)
             .map(|w| w[0].distance(w[1]))
             .fold(max_gap, f64::max);
-        let mut bad = false;
-        for p in pts {
-            samples += 1;
-            // Below the running minimum only matters; a violation needs < R.
-            let d = map.clearance(p, cap.min(min).max(robot_radius));
-            if d < robot_radius {
-                violations += 1;
-                bad = true;
-            }
-            if d < min {
-                min = d;
-                worst = p;
-            }
+        samples.extend(pts.into_iter().map(|p| (p, k)));
+    }
+    (samples, max_gap)
+}
+
+/// The running verdict over the samples: the exact minimum and where, and the violations.
+struct Tally {
+    min: f64,
+    worst: usize,
+    violations: usize,
+    bad: Vec<bool>,
+}
+
+impl Tally {
+    fn new(pieces: usize) -> Tally {
+        Tally {
+            min: f64::INFINITY,
+            worst: 0,
+            violations: 0,
+            bad: vec![false; pieces],
         }
-        if bad {
-            violating_pieces.push(k);
+    }
+
+    /// Sample `i` of piece `k` is `d` from the obstacles (ties go to the earlier sample).
+    fn add(&mut self, i: usize, k: usize, d: f64, robot_radius: f64) {
+        if d < robot_radius {
+            self.violations += 1;
+            self.bad[k] = true;
         }
+        if d < self.min || (d == self.min && i < self.worst) {
+            self.min = d;
+            self.worst = i;
+        }
+    }
+
+    fn certificate(
+        self,
+        samples: &[(Point, usize)],
+        spacing_m: f64,
+        robot_radius: f64,
+    ) -> Certificate {
+        let worst = samples.get(self.worst).map_or(Point::ZERO, |s| s.0);
+        Certificate {
+            min_clearance_m: if samples.is_empty() { 0.0 } else { self.min },
+            worst_point: [worst.x, worst.y],
+            samples: samples.len(),
+            spacing_m,
+            violations: self.violations,
+            violating_pieces: (0..self.bad.len()).filter(|&k| self.bad[k]).collect(),
+            robot_radius,
+            certified: !samples.is_empty() && self.violations == 0,
+        }
+    }
+}
+
+/// Certifies `trajectory` for a disc of radius `robot_radius` on `map`.
+pub fn certify(trajectory: &Trajectory, map: &OccupancyMap, robot_radius: f64) -> Certificate {
+    let (samples, max_gap) = sample_pieces(trajectory, map.resolution() / 4.0);
+    let mut cap = robot_radius + FIRST_REACH;
+    let mut tally = Tally::new(trajectory.pieces.len());
+    for (i, &(p, k)) in samples.iter().enumerate() {
+        // Below the running minimum only matters; a violation needs < R.
+        let d = map.clearance(p, cap.min(tally.min).max(robot_radius));
+        tally.add(i, k, d, robot_radius);
     }
     // Nothing within the first reach: widen until the minimum is exact (or the whole map).
-    while min >= cap && cap < map.width_m() + map.height_m() {
+    while !samples.is_empty() && tally.min >= cap && cap < map.width_m() + map.height_m() {
         cap *= 2.0;
-        min = f64::INFINITY;
-        for p in trajectory.sample(spacing) {
-            let d = map.clearance(p, cap);
-            if d < min {
-                min = d;
-                worst = p;
-            }
+        let mut wider = Tally::new(trajectory.pieces.len());
+        for (i, &(p, k)) in samples.iter().enumerate() {
+            wider.add(i, k, map.clearance(p, cap), robot_radius);
         }
+        tally = wider;
     }
-    if samples == 0 {
-        min = 0.0;
-    }
-    Certificate {
-        min_clearance_m: min,
-        worst_point: [worst.x, worst.y],
-        samples,
-        spacing_m: max_gap,
-        violations,
-        violating_pieces,
-        robot_radius,
-        certified: samples > 0 && violations == 0,
-    }
+    tally.certificate(&samples, max_gap, robot_radius)
 }
 
 /// [`certify`] with a precomputed [`DistanceField`] of the map (build it once per map): the
@@ -98,57 +127,25 @@ pub fn certify_with_field(
     field: &DistanceField,
     robot_radius: f64,
 ) -> Certificate {
-    let spacing = map.resolution() / 4.0;
+    let (samples, max_gap) = sample_pieces(trajectory, map.resolution() / 4.0);
     let bounds = map.bounds();
-    let mut samples: Vec<(Point, usize)> = Vec::new();
-    let mut max_gap = 0.0f64;
-    for (k, piece) in trajectory.pieces.iter().enumerate() {
-        let pts = piece.curve.sample(spacing);
-        max_gap = pts
-            .windows(2)
-            .map(|w| w[0].distance(w[1]))
-            .fold(max_gap, f64::max);
-        samples.extend(pts.into_iter().map(|p| (p, k)));
-    }
-    if samples.is_empty() {
-        return certify(trajectory, map, robot_radius);
-    }
     let lower: Vec<f64> = samples
         .iter()
         .map(|&(p, _)| field.lower_bound(p).min(bounds.inner_distance(p).max(0.0)))
         .collect();
     let mut order: Vec<usize> = (0..samples.len()).collect();
     order.sort_by(|&a, &b| lower[a].total_cmp(&lower[b]).then(a.cmp(&b)));
-    let (mut min, mut worst_index) = (f64::INFINITY, 0usize);
-    let mut violations = 0;
-    let mut bad = vec![false; trajectory.pieces.len()];
+    let mut tally = Tally::new(trajectory.pieces.len());
     for &i in &order {
         // Nothing further along the order can be below the minimum or below R.
-        if lower[i] > min.max(robot_radius) {
+        if lower[i] > tally.min.max(robot_radius) {
             break;
         }
         let (p, k) = samples[i];
         let d = map.clearance(p, field.upper_bound(p).min(map.width_m() + map.height_m()));
-        if d < robot_radius {
-            violations += 1;
-            bad[k] = true;
-        }
-        if d < min || (d == min && i < worst_index) {
-            min = d;
-            worst_index = i;
-        }
+        tally.add(i, k, d, robot_radius);
     }
-    let worst = samples[worst_index].0;
-    Certificate {
-        min_clearance_m: min,
-        worst_point: [worst.x, worst.y],
-        samples: samples.len(),
-        spacing_m: max_gap,
-        violations,
-        violating_pieces: (0..bad.len()).filter(|&k| bad[k]).collect(),
-        robot_radius,
-        certified: violations == 0,
-    }
+    tally.certificate(&samples, max_gap, robot_radius)
 }
 
 #[cfg(test)]

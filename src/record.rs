@@ -827,6 +827,26 @@ fn log_visited(
     }
 }
 
+/// Each planner's own colour (`compare`, the bench's bar charts): a baseline's from
+/// [`baseline_colour`], the method's by optimiser; another cell side or ε than the default
+/// in a darker shade of the same colour.
+pub fn planner_colour(spec: &crate::bench::PlannerSpec) -> [u8; 3] {
+    use crate::bench::{MethodOptimizer, PlannerSpec, planner_spec::DEFAULT_CELL};
+    let (rgb, variant) = match *spec {
+        PlannerSpec::Method { optimizer, epsilon } => (
+            match optimizer {
+                MethodOptimizer::Isoa => OPTIMIZED,
+                MethodOptimizer::Soa => [150, 90, 20],
+                MethodOptimizer::Exact => [150, 40, 160],
+            },
+            epsilon.is_some(),
+        ),
+        PlannerSpec::Grid { baseline, cell } => (baseline_colour(baseline), cell != DEFAULT_CELL),
+        PlannerSpec::Sampling(baseline) => (baseline_colour(baseline), false),
+    };
+    if variant { rgb.map(|c| c / 2) } else { rgb }
+}
+
 /// Each baseline's own colour.
 pub fn baseline_colour(b: crate::baselines::Baseline) -> [u8; 3] {
     use crate::baselines::Baseline::*;

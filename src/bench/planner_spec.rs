@@ -31,6 +31,18 @@ pub enum MethodOptimizer {
     Exact,
 }
 
+impl MethodOptimizer {
+    /// The optimiser with its default parameters.
+    pub fn optimizer(self) -> crate::optimize::Optimizer {
+        use crate::optimize::{Optimizer, seagull::SeagullParams};
+        match self {
+            MethodOptimizer::Isoa => Optimizer::Isoa(SeagullParams::isoa()),
+            MethodOptimizer::Soa => Optimizer::Soa(SeagullParams::soa()),
+            MethodOptimizer::Exact => Optimizer::Exact,
+        }
+    }
+}
+
 /// The default cell side of the grid baselines, m (the paper's 1 m grid).
 pub const DEFAULT_CELL: f64 = 1.0;
 

@@ -15,8 +15,7 @@ use crate::baselines::{Baseline, Grid, Limits, VisibilityGraph, planner};
 use crate::geometry::{Point, Polygon, distance_segment_polygon};
 use crate::maklink::{Maklink, decompose};
 use crate::map::{DistanceField, OccupancyMap};
-use crate::optimize::seagull::SeagullParams;
-use crate::optimize::{Optimizer, optimize_corridors};
+use crate::optimize::optimize_corridors;
 use crate::pipeline::{
     Planned, Prepared, prepare, replan, smooth_certified, smooth_certified_with,
 };
@@ -427,14 +426,6 @@ fn run_query(
     }
 }
 
-fn optimizer(m: MethodOptimizer) -> Optimizer {
-    match m {
-        MethodOptimizer::Isoa => Optimizer::Isoa(SeagullParams::isoa()),
-        MethodOptimizer::Soa => Optimizer::Soa(SeagullParams::soa()),
-        MethodOptimizer::Exact => Optimizer::Exact,
-    }
-}
-
 /// The paper's method on a prepared map: K homotopy corridors, the optimiser on each, the
 /// shortest smoothed and certified (against `check_map`).
 fn run_method(
@@ -457,7 +448,7 @@ fn run_method(
             );
         }
     };
-    let optimized = optimize_corridors(&md.maklink, &routes, &optimizer(m), seed, false);
+    let optimized = optimize_corridors(&md.maklink, &routes, &m.optimizer(), seed, false);
     let work = optimized.runs.iter().map(|r| r.evaluations).sum();
     let Some(best) = optimized.best_run() else {
         return record(
@@ -515,7 +506,7 @@ fn run_method_replan(
     let optimized = optimize_corridors(
         &replanned.maklink,
         &replanned.routes,
-        &optimizer(m),
+        &m.optimizer(),
         seed,
         false,
     );

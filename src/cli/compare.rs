@@ -9,10 +9,9 @@ use clap::Args;
 
 use super::{Failure, MapArgs, Resolved, bad};
 use crate::baselines::{Limits, Visited, planner};
-use crate::bench::{DEFAULT_PLANNERS, MethodOptimizer, PlannerSpec};
+use crate::bench::{DEFAULT_PLANNERS, PlannerSpec};
 use crate::geometry::Point;
-use crate::optimize::seagull::SeagullParams;
-use crate::optimize::{Optimizer, optimize_corridors};
+use crate::optimize::optimize_corridors;
 use crate::pipeline::{PlanError, plan_routes, prepare, smooth_certified};
 use crate::record::{self, PlannerRun, Recording};
 use crate::smooth::{SmoothParams, Trajectory};
@@ -36,15 +35,6 @@ pub(super) struct CompareArgs {
     /// Homotopy corridors the method optimises.
     #[arg(long, default_value_t = super::plan::DEFAULT_CORRIDORS)]
     corridors: usize,
-}
-
-/// The method's colour per optimiser (the baselines keep theirs from the recording module).
-fn method_colour(m: MethodOptimizer) -> [u8; 3] {
-    match m {
-        MethodOptimizer::Isoa => [200, 0, 40],
-        MethodOptimizer::Soa => [150, 90, 20],
-        MethodOptimizer::Exact => [150, 40, 160],
-    }
 }
 
 /// One planner's answer.
@@ -98,18 +88,13 @@ pub(super) fn run(args: &CompareArgs) -> Result<(), Failure> {
     let smooth = SmoothParams::new(SmoothParams::DEFAULT_MAX_CURVATURE);
     let certify = |p: &[Point]| crate::certify::certify(&Trajectory::polyline(p), &map, r);
 
-    let baseline_answer = |name: String, baseline: crate::baselines::Baseline, cell: f64| {
+    let baseline_answer = |name: String, rgb, baseline: crate::baselines::Baseline, cell: f64| {
         let limits = Limits {
             cell,
             ..Limits::default()
         };
         let run = planner::run(baseline, &map, r, (start, goal), args.seed, &limits);
         let cert = run.path.as_deref().map(certify);
-        let mut rgb = record::baseline_colour(baseline);
-        if baseline.on_grid() && cell != crate::bench::planner_spec::DEFAULT_CELL {
-            // Finer grids in a darker shade of the same colour.
-            rgb = rgb.map(|c| c / 2);
-        }
         Answer {
             name,
             rgb,
@@ -126,6 +111,7 @@ pub(super) fn run(args: &CompareArgs) -> Result<(), Failure> {
     let mut answers = Vec::new();
     for spec in &planners {
         let name = spec.to_string();
+        let rgb = record::planner_colour(spec);
         let answer = match *spec {
             PlannerSpec::Method {
                 optimizer: m,
@@ -144,11 +130,7 @@ pub(super) fn run(args: &CompareArgs) -> Result<(), Failure> {
                     }
                     None => (&prepared, &planned, method_prep_ms),
                 };
-                let optimizer = match m {
-                    MethodOptimizer::Isoa => Optimizer::Isoa(SeagullParams::isoa()),
-                    MethodOptimizer::Soa => Optimizer::Soa(SeagullParams::soa()),
-                    MethodOptimizer::Exact => Optimizer::Exact,
-                };
+                let optimizer = m.optimizer();
                 let t = std::time::Instant::now();
                 let o = optimize_corridors(
                     &planned.maklink,
@@ -171,8 +153,7 @@ pub(super) fn run(args: &CompareArgs) -> Result<(), Failure> {
                     .collect();
                 Answer {
                     name,
-                    // Another ε than the scenario's: a darker shade.
-                    rgb: method_colour(m).map(|c| if epsilon.is_some() { c / 2 } else { c }),
+                    rgb,
                     length: smoothed.as_ref().map(|s| s.trajectory.length()),
                     clearance: smoothed.as_ref().map(|s| s.certificate.min_clearance_m),
                     certified: smoothed.as_ref().is_some_and(|s| s.certificate.certified),
@@ -183,10 +164,13 @@ pub(super) fn run(args: &CompareArgs) -> Result<(), Failure> {
                     failure: smoothed.is_none().then(|| "no corridor".to_string()),
                 }
             }
-            PlannerSpec::Grid { baseline, cell } => baseline_answer(name, baseline, cell),
-            PlannerSpec::Sampling(baseline) => {
-                baseline_answer(name, baseline, crate::bench::planner_spec::DEFAULT_CELL)
-            }
+            PlannerSpec::Grid { baseline, cell } => baseline_answer(name, rgb, baseline, cell),
+            PlannerSpec::Sampling(baseline) => baseline_answer(
+                name,
+                rgb,
+                baseline,
+                crate::bench::planner_spec::DEFAULT_CELL,
+            ),
         };
         answers.push(answer);
     }

@@ -12,7 +12,6 @@ use super::canvas::{Ctx, RasterSink, draw_title, text_style};
 use super::frame::{FigureSize, px};
 use super::style::{self, FONT, Rgb};
 use super::{Figure, RenderError, Target, write};
-use crate::baselines::Baseline;
 
 /// One planner's bar.
 #[derive(Debug, Clone, PartialEq)]
@@ -27,29 +26,15 @@ pub struct PlannerBar {
     pub plan_ms: f64,
 }
 
-/// Every baseline, for looking colours up by name.
-const BASELINES: [Baseline; 6] = Baseline::ALL;
-
-/// A baseline's own colour, the reference's for "visibility-graph", else the method's (SOA
-/// and the exact optimiser in their own shades); a variant (`astar@0.1`, `isoa@0.2`) in a
-/// darker shade of its planner's colour, as in `gullpath compare`.
+/// The reference's colour for "visibility-graph", a planner's own for a planner name
+/// ([`crate::record::planner_colour`]), else the method's (e.g. "isoa+bezier").
 fn colour(planner: &str) -> Rgb {
     if planner == "visibility-graph" {
         return style::REFERENCE;
     }
-    let (base, variant) = match planner.split_once('@') {
-        Some((b, _)) => (b, true),
-        None => (planner, false),
-    };
-    let rgb = match base {
-        "soa" => [150, 90, 20],
-        "exact" => [150, 40, 160],
-        _ => BASELINES
-            .iter()
-            .find(|b| b.name() == base)
-            .map_or(style::METHOD, |&b| crate::record::baseline_colour(b)),
-    };
-    if variant { rgb.map(|c| c / 2) } else { rgb }
+    planner
+        .parse::<crate::bench::PlannerSpec>()
+        .map_or(style::METHOD, |p| crate::record::planner_colour(&p))
 }
 
 /// The log axis range `[lo, hi]` around positive `values`, whole decades.
@@ -304,11 +289,12 @@ mod tests {
 
     #[test]
     fn colours_by_name() {
-        assert_eq!(
-            colour("astar"),
-            crate::record::baseline_colour(Baseline::Astar)
-        );
+        let astar = crate::record::baseline_colour(crate::baselines::Baseline::Astar);
+        assert_eq!(colour("astar"), astar);
+        assert_eq!(colour("astar@0.1"), astar.map(|c| c / 2));
         assert_eq!(colour("isoa"), style::METHOD);
+        assert_eq!(colour("isoa+bezier"), style::METHOD);
+        assert_ne!(colour("exact"), colour("isoa"));
         assert_eq!(milliseconds(&1234.5), "1234");
         assert_eq!(milliseconds(&0.0042), "4.2e-3");
         assert_eq!(tick_ms(&0.1), "0.1");
