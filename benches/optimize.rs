@@ -4,22 +4,37 @@
 //! one iSOA run on the Dijkstra corridor alone.
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use gullpath::maklink::Maklink;
 use gullpath::map::Scenario;
 use gullpath::optimize::seagull::SeagullParams;
 use gullpath::optimize::{Optimizer, optimize_corridors};
-use gullpath::pipeline::{Planned, plan_routes, prepare};
+use gullpath::pipeline::{MethodConfig, prepare};
+use gullpath::route::{Corridor, homotopy_routes};
 
-/// The default number of corridors of `gullpath plan`.
-const CORRIDORS: usize = 4;
+/// A query's Maklink model and its default number of corridors.
+struct Planned {
+    maklink: Maklink,
+    routes: Vec<Corridor>,
+}
 
 fn planned(scenario: &Scenario, query: usize) -> Planned {
     let map = scenario
         .load_map(&scenario.load_options())
         .expect("the scenario's map loads");
     let r = scenario.robot_radius;
-    let mut prepared = prepare(&map, scenario.epsilon.resolve(r), r).expect("prepares");
+    let prepared = prepare(&map, scenario.epsilon.resolve(r), r).expect("prepares");
     let q = &scenario.queries[query];
-    plan_routes(&mut prepared, Some((q.start, q.goal)), CORRIDORS).expect("routes")
+    let routes = homotopy_routes(
+        &prepared.maklink,
+        q.start,
+        q.goal,
+        MethodConfig::DEFAULT_CORRIDORS,
+    )
+    .expect("routes");
+    Planned {
+        maklink: prepared.maklink,
+        routes,
+    }
 }
 
 fn bench(c: &mut Criterion) {

@@ -6,39 +6,25 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use gullpath::map::Scenario;
-use gullpath::optimize::seagull::SeagullParams;
-use gullpath::optimize::{Optimizer, optimize_corridors};
-use gullpath::pipeline::{Timing, optimize, plan_routes, prepare, smooth_and_certify};
-use gullpath::smooth::SmoothParams;
-
-const CORRIDORS: usize = 4;
+use gullpath::pipeline::{MethodConfig, NoObserver, Timing, plan, prepare, smooth_certified};
 
 /// One whole plan, from decoding the (embedded) PNG on; returns the stage timings.
 fn plan_once(s: &Scenario) -> Timing {
     let t = std::time::Instant::now();
     let map = s.load_map(&s.load_options()).expect("the map decodes");
     let load = t.elapsed().as_secs_f64() * 1e3;
-    let r = s.robot_radius;
-    let mut prepared = prepare(&map, s.epsilon.resolve(r), r).expect("prepares");
-    prepared.timing.load = load;
-    prepared.timing.total += load;
-    let q = &s.queries[0];
-    let planned = plan_routes(&mut prepared, Some((q.start, q.goal)), CORRIDORS).expect("routes");
-    let o = optimize(
-        &mut prepared,
-        &planned,
-        &Optimizer::Isoa(SeagullParams::isoa()),
-        1,
-    );
-    let best = o.best_run().expect("a path");
-    let sm = smooth_and_certify(
-        &mut prepared,
-        &map,
-        &best.points,
-        &SmoothParams::new(SmoothParams::DEFAULT_MAX_CURVATURE),
-    );
-    assert!(sm.certificate.certified);
-    prepared.timing
+    let config = config(s);
+    let prepared = prepare(&map, config.epsilon_m(), config.robot_radius).expect("prepares");
+    let run = plan(&prepared, &map, s.queries[0], &config, &mut NoObserver).expect("a path");
+    assert!(run.smoothed.certificate.certified);
+    Timing::method(load, &prepared.timing, Some(&run.timing))
+}
+
+/// The default run's configuration for scenario `s`.
+fn config(s: &Scenario) -> MethodConfig {
+    let mut c = MethodConfig::new(s.robot_radius);
+    c.epsilon = s.epsilon;
+    c
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -66,29 +52,31 @@ fn bench(c: &mut Criterion) {
     c.bench_function("plan/whole", |b| b.iter(|| plan_once(&s)));
 
     let map = s.load_map(&s.load_options()).unwrap();
-    let r = s.robot_radius;
-    let mut prepared = prepare(&map, s.epsilon.resolve(r), r).unwrap();
-    let q = &s.queries[0];
-    let planned = plan_routes(&mut prepared, Some((q.start, q.goal)), CORRIDORS).unwrap();
-    let opt = Optimizer::Isoa(SeagullParams::isoa());
-    let o = optimize_corridors(&planned.maklink, &planned.routes, &opt, 1, false);
-    let best = o.best_run().unwrap().points.clone();
-    let params = SmoothParams::new(SmoothParams::DEFAULT_MAX_CURVATURE);
-    c.bench_function("plan/smooth_and_certify", |b| {
-        b.iter(|| smooth_and_certify(&mut prepared, &map, &best, &params))
-    });
+    let config = config(&s);
+    let r = config.robot_radius;
+    let prepared = prepare(&map, config.epsilon_m(), r).unwrap();
+    let run = plan(&prepared, &map, s.queries[0], &config, &mut NoObserver).unwrap();
+    let best = run.best().points.clone();
+    let params = config.smooth;
+    let smooth = || {
+        smooth_certified(&map, Some(&prepared.field), r, &best, &params, |a, b| {
+            prepared.free.segment_is_free(a, b)
+        })
+        .0
+    };
+    c.bench_function("plan/smooth_and_certify", |b| b.iter(smooth));
     // The certifier with the map's distance field (built once per map, as `gullpath bench`
     // does): the same certificate, fewer exact distance computations.
     c.bench_function("plan/distance_field", |b| {
         b.iter(|| gullpath::map::DistanceField::new(&map))
     });
-    let field = gullpath::map::DistanceField::new(&map);
-    let trajectory = smooth_and_certify(&mut prepared, &map, &best, &params).trajectory;
+    let field = &prepared.field;
+    let trajectory = smooth().trajectory;
     c.bench_function("plan/certify", |b| {
         b.iter(|| gullpath::certify::certify(&trajectory, &map, r))
     });
     c.bench_function("plan/certify_with_field", |b| {
-        b.iter(|| gullpath::certify::certify_with_field(&trajectory, &map, &field, r))
+        b.iter(|| gullpath::certify::certify_with_field(&trajectory, &map, field, r))
     });
 }
 

@@ -18,7 +18,7 @@ use gullpath::baselines::sampling::Robot;
 use gullpath::baselines::{Grid, GridSearch};
 use gullpath::geometry::Point;
 use gullpath::map::Scenario;
-use gullpath::pipeline::{plan_routes, prepare};
+use gullpath::pipeline::{cspace_optimum, prepare};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let seed: u64 = std::env::args()
@@ -37,16 +37,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             serde_json::from_slice(&std::fs::read(dir.join(format!("map_s{k}.json")))?)?;
         let map = s.load_map(&s.load_options())?;
         let r = s.robot_radius;
-        let mut prepared = prepare(&map, s.epsilon.resolve(r), r)?;
+        let prepared = prepare(&map, s.epsilon.resolve(r), r)?;
         let grids: Vec<(f64, Grid)> = [1.0, 0.1]
             .iter()
             .map(|&c| (c, Grid::from_map(&map, c, r)))
             .collect();
         let robot = Robot { map: &map, r };
         for (qi, q) in s.queries.iter().enumerate() {
-            let vis = plan_routes(&mut prepared, Some((q.start, q.goal)), 1)?
-                .reference
-                .map_or(f64::NAN, |p| p.length);
+            let vis = cspace_optimum(&prepared, *q).map_or(f64::NAN, |p| p.length);
             let lower = json["queries"][qi]["lower_bound_m"].as_f64().unwrap_or(0.0);
             let mut report = |name: String, path: Option<Vec<Point>>, ms: f64, work: usize| {
                 let Some(path) = path else {

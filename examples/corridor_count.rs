@@ -10,7 +10,7 @@ use std::time::Instant;
 
 use gullpath::map::Scenario;
 use gullpath::optimize::corridor_optimum;
-use gullpath::pipeline::{plan_routes, prepare};
+use gullpath::pipeline::{cspace_optimum, prepare};
 use gullpath::route::{homotopy_routes, k_best_routes};
 
 const K: usize = 10;
@@ -24,11 +24,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let s = Scenario::load(&dir.join(format!("map_s{k}.toml")))?;
         let map = s.load_map(&s.load_options())?;
         let r = s.robot_radius;
-        let mut prepared = prepare(&map, s.epsilon.resolve(r), r)?;
+        let prepared = prepare(&map, s.epsilon.resolve(r), r)?;
         for (qi, q) in s.queries.iter().enumerate() {
-            let planned = plan_routes(&mut prepared, Some((q.start, q.goal)), 1)?;
-            let m = &planned.maklink;
-            let vis = planned.reference.as_ref().map_or(f64::NAN, |p| p.length);
+            let m = &prepared.maklink;
+            let vis = cspace_optimum(&prepared, *q).map_or(f64::NAN, |p| p.length);
             for (g, name) in ["yen", "homotopy"].iter().enumerate() {
                 let t = Instant::now();
                 let routes = if g == 0 {

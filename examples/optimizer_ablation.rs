@@ -15,7 +15,15 @@ use gullpath::optimize::seagull::{
     Anchor, BoundHandling, ControlFactor, Mutation, SeagullParams, Spiral,
 };
 use gullpath::optimize::{Optimizer, optimize_corridors};
-use gullpath::pipeline::{plan_routes, prepare};
+use gullpath::pipeline::{cspace_optimum, prepare};
+use gullpath::route::homotopy_routes;
+
+/// One query's Maklink model, corridors and configuration-space optimum.
+struct Planned {
+    maklink: gullpath::maklink::Maklink,
+    routes: Vec<gullpath::route::Corridor>,
+    reference: Option<gullpath::baselines::ShortestPath>,
+}
 
 fn parse(spec: &str) -> Result<(String, SeagullParams), String> {
     let (name, kv) = spec.split_once(':').unwrap_or((spec, ""));
@@ -110,9 +118,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let s = Scenario::load(&dir.join(format!("map_s{m}.toml")))?;
         let map = s.load_map(&s.load_options())?;
         let r = s.robot_radius;
-        let mut prepared = prepare(&map, s.epsilon.resolve(r), r)?;
+        let prepared = prepare(&map, s.epsilon.resolve(r), r)?;
         for q in &s.queries {
-            queries.push(plan_routes(&mut prepared, Some((q.start, q.goal)), k)?);
+            let routes = homotopy_routes(&prepared.maklink, q.start, q.goal, k)?;
+            let reference = cspace_optimum(&prepared, *q);
+            queries.push(Planned {
+                maklink: prepared.maklink.clone(),
+                routes,
+                reference,
+            });
         }
     }
     let dims: Vec<usize> = queries.iter().map(|p| p.routes[0].lines.len()).collect();

@@ -9,7 +9,8 @@ use std::time::Instant;
 
 use gullpath::baselines::VisibilityGraph;
 use gullpath::map::Scenario;
-use gullpath::pipeline::{plan_routes, prepare};
+use gullpath::pipeline::prepare;
+use gullpath::route::homotopy_routes;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     println!("map query  exact_m  visibility_m  gap_%  dijkstra_m  gap_%  vis_ms");
@@ -20,7 +21,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             serde_json::from_slice(&std::fs::read(dir.join(format!("map_s{k}.json")))?)?;
         let map = s.load_map(&s.load_options())?;
         let r = s.robot_radius;
-        let mut prepared = prepare(&map, s.epsilon.resolve(r), r)?;
+        let prepared = prepare(&map, s.epsilon.resolve(r), r)?;
         let graph = VisibilityGraph::new(&prepared.cspace.free, &prepared.cspace.workspace);
         for (qi, q) in s.queries.iter().enumerate() {
             let exact = json["queries"][qi]["shortest_length_m"]
@@ -31,8 +32,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 .shortest_path(q.start, q.goal)
                 .map_or(f64::NAN, |p| p.length);
             let ms = t.elapsed().as_secs_f64() * 1e3;
-            let planned = plan_routes(&mut prepared, Some((q.start, q.goal)), 1)?;
-            let dij = planned.routes.first().map_or(f64::NAN, |c| c.length);
+            let routes = homotopy_routes(&prepared.maklink, q.start, q.goal, 1)?;
+            let dij = routes.first().map_or(f64::NAN, |c| c.length);
             println!(
                 "{k:>3} {qi:>5} {exact:>8.3} {vis:>13.3} {:>6.2} {dij:>11.3} {:>6.2} {ms:>7.2}",
                 (vis / exact - 1.0) * 100.0,

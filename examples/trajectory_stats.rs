@@ -10,7 +10,8 @@ use std::time::Instant;
 use gullpath::map::Scenario;
 use gullpath::optimize::seagull::SeagullParams;
 use gullpath::optimize::{Optimizer, optimize_corridors};
-use gullpath::pipeline::{plan_routes, prepare, smooth_and_certify};
+use gullpath::pipeline::{cspace_optimum, prepare, smooth_certified};
+use gullpath::route::homotopy_routes;
 use gullpath::smooth::SmoothParams;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -46,13 +47,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let s = Scenario::load(path)?;
         let map = s.load_map(&s.load_options())?;
         let r = s.robot_radius;
-        let mut prepared = prepare(&map, s.epsilon.resolve(r), r)?;
+        let prepared = prepare(&map, s.epsilon.resolve(r), r)?;
         for (qi, q) in s.queries.iter().enumerate() {
-            let planned = plan_routes(&mut prepared, Some((q.start, q.goal)), 4)?;
-            let vis = planned.reference.as_ref().map_or(f64::NAN, |p| p.length);
+            let routes = homotopy_routes(&prepared.maklink, q.start, q.goal, 4)?;
+            let vis = cspace_optimum(&prepared, *q).map_or(f64::NAN, |p| p.length);
             let o = optimize_corridors(
-                &planned.maklink,
-                &planned.routes,
+                &prepared.maklink,
+                &routes,
                 &Optimizer::Isoa(SeagullParams::isoa()),
                 1,
                 false,
@@ -60,8 +61,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let Some(best) = o.best_run() else { continue };
             for &k in &kappas {
                 let t = Instant::now();
-                let sm =
-                    smooth_and_certify(&mut prepared, &map, &best.points, &SmoothParams::new(k));
+                let (sm, _, _) = smooth_certified(
+                    &map,
+                    Some(&prepared.field),
+                    r,
+                    &best.points,
+                    &SmoothParams::new(k),
+                    |a, b| prepared.free.segment_is_free(a, b),
+                );
                 let ms = t.elapsed().as_secs_f64() * 1e3;
                 let ratio = sm.trajectory.length() / vis;
                 worst_ratio = worst_ratio.max(ratio);

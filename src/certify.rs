@@ -97,6 +97,21 @@ impl Tally {
 }
 
 /// Certifies `trajectory` for a disc of radius `robot_radius` on `map`.
+///
+/// ```
+/// use gullpath::certify::certify;
+/// use gullpath::geometry::Point;
+/// use gullpath::map::OccupancyMap;
+/// use gullpath::smooth::Trajectory;
+/// // A 10 m × 6 m room (0.1 m/px) with a block at x ∈ [4, 6] m, y ∈ [2, 4] m.
+/// let map = OccupancyMap::from_fn(100, 60, 0.1, |c, r| (40..60).contains(&c) && (20..40).contains(&r));
+/// let above = Trajectory::polyline(&[Point::new(1.0, 5.0), Point::new(9.0, 5.0)]);
+/// let c = certify(&above, &map, 0.5);
+/// assert!(c.certified && (c.min_clearance_m - 1.0).abs() < 1e-9);
+/// // 0.5 m over the block's top edge: too close for a 0.6 m robot.
+/// let grazing = Trajectory::polyline(&[Point::new(1.0, 4.5), Point::new(9.0, 4.5)]);
+/// assert!(!certify(&grazing, &map, 0.6).certified);
+/// ```
 pub fn certify(trajectory: &Trajectory, map: &OccupancyMap, robot_radius: f64) -> Certificate {
     let (samples, max_gap) = sample_pieces(trajectory, map.resolution() / 4.0);
     let mut cap = robot_radius + FIRST_REACH;

@@ -8,7 +8,9 @@ use serde::Serialize;
 
 use crate::geometry::{Point, Polygon};
 use crate::map::OccupancyMap;
-use crate::pipeline::{Planned, Prepared, Timing};
+use crate::map::Query;
+use crate::pipeline::{Evaluation, Prepared, Timing};
+use crate::route::Corridor;
 
 /// The JSON document; fields of stages not reached are omitted.
 #[derive(Debug, Serialize)]
@@ -254,6 +256,8 @@ pub struct MapReport {
     pub origin: [f64; 2],
     pub width_px: usize,
     pub height_px: usize,
+    /// Occupied pixels (the obstacle model's squares).
+    pub occupied_px: usize,
 }
 
 /// One traced obstacle (largest first).
@@ -311,8 +315,7 @@ pub struct TotalsReport {
     pub redundant_area_ratio: f64,
 }
 
-/// Largest spacing of `trajectory.points`, m (design.md §5).
-pub const TRAJECTORY_SPACING: f64 = 0.1;
+pub use crate::smooth::TRAJECTORY_SPACING;
 
 fn xy(p: &Point) -> [f64; 2] {
     [p.x, p.y]
@@ -331,13 +334,16 @@ fn polygon(p: &Polygon) -> PolygonReport {
 
 impl PlanReport {
     /// The report of a run that prepared `map` (stages 0–2).
+    ///
+    /// The Maklink model, routes, optimised path and trajectory are added by the `add_*`
+    /// methods as far as the run got.
     pub fn new(
         scenario: &str,
         map: &OccupancyMap,
         prepared: &Prepared,
         epsilon_auto: bool,
-        query: Option<(Point, Point)>,
-        planned: Option<&Planned>,
+        query: Option<Query>,
+        timing: Timing,
     ) -> Self {
         let cs = &prepared.cspace;
         let owner = |k: usize| {
@@ -393,26 +399,15 @@ impl PlanReport {
                 origin: xy(&map.origin()),
                 width_px: map.width(),
                 height_px: map.height(),
+                occupied_px: map.occupied_count(),
             },
             robot_radius: cs.robot_radius,
             epsilon: prepared.epsilon,
             epsilon_auto,
-            start: query.map(|q| xy(&q.0)),
-            goal: query.map(|q| xy(&q.1)),
-            status: match planned {
-                Some(p) if p.query.is_some() && p.routes.is_empty() => "no_path",
-                _ => "ok",
-            },
-            stages: {
-                let mut s = vec!["map", "contours", "approx", "inflate"];
-                if let Some(p) = planned {
-                    s.push("maklink");
-                    if p.query.is_some() {
-                        s.push("route");
-                    }
-                }
-                s
-            },
+            start: query.map(|q| xy(&q.start)),
+            goal: query.map(|q| xy(&q.goal)),
+            status: "ok",
+            stages: vec!["map", "contours", "approx", "inflate"],
             obstacles,
             cspace: CspaceReport {
                 workspace: [xy(&cs.workspace.min), xy(&cs.workspace.max)],
@@ -428,35 +423,62 @@ impl PlanReport {
                     .collect(),
             },
             totals,
-            maklink: planned.map(|p| MaklinkReport::new(&p.maklink, p.query.is_some())),
-            route: planned.and_then(|p| {
-                p.routes
-                    .first()
-                    .map(|c| RouteReport::new(c, p.optima.first()))
-            }),
-            alternatives: planned
-                .map(|p| {
-                    p.routes
-                        .iter()
-                        .zip(&p.optima)
-                        .skip(1)
-                        .map(|(c, o)| RouteReport::new(c, Some(o)))
-                        .collect()
-                })
-                .unwrap_or_default(),
+            maklink: None,
+            route: None,
+            alternatives: Vec::new(),
             optimized: None,
             planner: "maklink",
             baseline: None,
             trajectory: None,
-            reference: planned
-                .and_then(|p| p.reference.as_ref())
-                .map(|r| ReferenceReport {
-                    visibility_optimum_m: r.length,
-                    points: ring(&r.points),
-                }),
+            reference: None,
             replan: None,
-            timing_ms: prepared.timing,
+            timing_ms: timing,
         }
+    }
+
+    /// Adds stage 3's Maklink model.
+    pub fn add_maklink(&mut self, m: &crate::maklink::Maklink) {
+        self.stages.push("maklink");
+        self.maklink = Some(MaklinkReport::new(m, self.start.is_some()));
+    }
+
+    /// Adds stage 4's corridors (none: no path), each with its exact corridor optimum when
+    /// `evaluation` has them.
+    pub fn add_routes(&mut self, routes: &[Corridor], evaluation: Option<&Evaluation>) {
+        self.stages.push("route");
+        let optimum = |k: usize| evaluation.and_then(|e| e.corridor_optima.get(k));
+        self.route = routes.first().map(|c| RouteReport::new(c, optimum(0)));
+        self.alternatives = routes
+            .iter()
+            .enumerate()
+            .skip(1)
+            .map(|(k, c)| RouteReport::new(c, optimum(k)))
+            .collect();
+        if routes.is_empty() {
+            self.status = "no_path";
+        }
+    }
+
+    /// Adds the yardsticks of [`crate::pipeline::evaluate`].
+    pub fn add_reference(&mut self, reference: Option<&crate::baselines::ShortestPath>) {
+        self.reference = reference.map(|r| ReferenceReport {
+            visibility_optimum_m: r.length,
+            points: ring(&r.points),
+        });
+    }
+
+    /// Adds a whole method run: its corridors (with `evaluation`'s optima and reference), the
+    /// optimised path and the certified trajectory.
+    pub fn add_run(
+        &mut self,
+        run: &crate::pipeline::MethodRun,
+        evaluation: Option<&Evaluation>,
+        params: &crate::smooth::SmoothParams,
+    ) {
+        self.add_routes(&run.routes, evaluation);
+        self.add_reference(evaluation.and_then(|e| e.cspace_optimum.as_ref()));
+        self.add_optimized(&run.optimized);
+        self.add_trajectory(&run.smoothed, params);
     }
 
     /// Adds stage 5's result.
@@ -470,7 +492,10 @@ impl PlanReport {
             points: ring(&best.points),
             length_m: best.length,
             corridor_optimum_m: best.corridor_optimum,
-            gap_to_corridor_optimum_percent: (best.length / best.corridor_optimum - 1.0) * 100.0,
+            gap_to_corridor_optimum_percent: crate::pipeline::gap_percent(
+                best.length,
+                best.corridor_optimum,
+            ),
             best_per_iteration: best.best_per_iteration.clone(),
             corridor: best.corridor,
             gammas: best.gammas.clone(),
@@ -587,10 +612,7 @@ impl PlanReport {
                 goal_heading: None,
             });
         }
-        self.reference = reference.map(|r| ReferenceReport {
-            visibility_optimum_m: r.length,
-            points: ring(&r.points),
-        });
+        self.add_reference(reference);
     }
 
     /// Adds D* Lite's repair (`replan --planner dstar-lite`).

@@ -6,7 +6,7 @@ use std::path::Path;
 
 use gullpath::geometry::{Point, segments_cross};
 use gullpath::map::{OccupancyMap, Scenario};
-use gullpath::pipeline::{plan_routes, prepare};
+use gullpath::pipeline::prepare;
 
 fn scenario(k: usize) -> (Scenario, OccupancyMap) {
     let path = format!(
@@ -36,10 +36,12 @@ fn lines_cells_and_routes_on_the_generated_maps() {
     for k in 1..=3 {
         let (s, map) = scenario(k);
         let r = s.robot_radius;
-        let mut prepared = prepare(&map, s.epsilon.resolve(r), r).unwrap();
+        let prepared = prepare(&map, s.epsilon.resolve(r), r).unwrap();
         for (qi, q) in s.queries.iter().enumerate() {
-            let planned = plan_routes(&mut prepared, Some((q.start, q.goal)), 1).unwrap();
-            let m = &planned.maklink;
+            let routes =
+                gullpath::route::homotopy_routes(&prepared.maklink, q.start, q.goal, 1).unwrap();
+
+            let m = &prepared.maklink;
             if qi == 0 {
                 m.check(1e-9, 1e-6)
                     .unwrap_or_else(|e| panic!("map {k}: {e}"));
@@ -66,8 +68,7 @@ fn lines_cells_and_routes_on_the_generated_maps() {
                     }
                 }
             }
-            let route = planned
-                .routes
+            let route = routes
                 .first()
                 .unwrap_or_else(|| panic!("map {k} query {qi}: no route"));
             for w in route.waypoints.windows(2) {
@@ -93,23 +94,32 @@ fn references_are_consistent_with_the_exact_optima() {
         let exact: serde_json::Value =
             serde_json::from_slice(&std::fs::read(path).unwrap()).unwrap();
         let r = s.robot_radius;
-        let mut prepared = prepare(&map, s.epsilon.resolve(r), r).unwrap();
+        let prepared = prepare(&map, s.epsilon.resolve(r), r).unwrap();
         for (qi, q) in s.queries.iter().enumerate() {
-            let planned = plan_routes(&mut prepared, Some((q.start, q.goal)), 3).unwrap();
-            let reference = planned.reference.as_ref().expect("connected").length;
+            let routes =
+                gullpath::route::homotopy_routes(&prepared.maklink, q.start, q.goal, 3).unwrap();
+            let planned = gullpath::pipeline::evaluate(
+                &prepared,
+                gullpath::map::Query {
+                    start: q.start,
+                    goal: q.goal,
+                },
+                &routes,
+            );
+            let reference = planned.cspace_optimum.as_ref().expect("connected").length;
             let lower = exact["queries"][qi]["lower_bound_m"].as_f64().unwrap();
             assert!(
                 reference >= lower,
                 "map {k} query {qi}: reference {reference} < {lower}"
             );
-            for (c, o) in planned.routes.iter().zip(&planned.optima) {
+            for (c, o) in routes.iter().zip(&planned.corridor_optima) {
                 assert!(
                     o.length >= reference - 1e-9,
                     "map {k} query {qi}: corridor below reference"
                 );
                 assert!(o.length <= c.length + 1e-12);
             }
-            for w in planned.reference.as_ref().unwrap().points.windows(2) {
+            for w in planned.cspace_optimum.as_ref().unwrap().points.windows(2) {
                 keeps_clearance(&map, w[0], w[1], r)
                     .unwrap_or_else(|e| panic!("map {k} query {qi} reference: {e}"));
             }

@@ -8,10 +8,12 @@
 use std::path::Path;
 
 use gullpath::geometry::Point;
+use gullpath::map::Query;
 use gullpath::map::{OccupancyMap, Scenario};
 use gullpath::optimize::seagull::SeagullParams;
 use gullpath::optimize::{Optimizer, optimize_corridors};
-use gullpath::pipeline::{plan_routes, prepare};
+use gullpath::pipeline::{evaluate, prepare};
+use gullpath::route::homotopy_routes;
 
 /// `gullpath plan`'s default number of corridors.
 const CORRIDORS: usize = 4;
@@ -50,14 +52,22 @@ fn isoa_meets_the_exact_optima_on_the_generated_maps() {
     for k in 1..=3 {
         let (s, map) = scenario(k);
         let r = s.robot_radius;
-        let mut prepared = prepare(&map, s.epsilon.resolve(r), r).unwrap();
+        let prepared = prepare(&map, s.epsilon.resolve(r), r).unwrap();
         for (qi, q) in s.queries.iter().enumerate() {
             queries += 1;
-            let p = plan_routes(&mut prepared, Some((q.start, q.goal)), CORRIDORS).unwrap();
-            let vis = p.reference.as_ref().expect("a reference path").length;
+            let routes = homotopy_routes(&prepared.maklink, q.start, q.goal, CORRIDORS).unwrap();
+            let p = evaluate(
+                &prepared,
+                Query {
+                    start: q.start,
+                    goal: q.goal,
+                },
+                &routes,
+            );
+            let vis = p.cspace_optimum.as_ref().expect("a reference path").length;
             let mut within = 0;
             for seed in 0..SEEDS {
-                let o = optimize_corridors(&p.maklink, &p.routes, &isoa, seed, false);
+                let o = optimize_corridors(&prepared.maklink, &routes, &isoa, seed, false);
                 let dijkstra = &o.runs[0];
                 let gap = dijkstra.length / dijkstra.corridor_optimum - 1.0;
                 assert!(gap >= -1e-12, "map {k} query {qi}: below the exact optimum");
@@ -86,7 +96,7 @@ fn isoa_meets_the_exact_optima_on_the_generated_maps() {
                 "map {k} query {qi}: only {within} of {SEEDS} runs within 0.5 %"
             );
             for seed in 0..3 {
-                let o = optimize_corridors(&p.maklink, &p.routes[..1], &soa, seed, false);
+                let o = optimize_corridors(&prepared.maklink, &routes[..1], &soa, seed, false);
                 soa_gaps.push(o.runs[0].length / o.runs[0].corridor_optimum - 1.0);
             }
         }
@@ -105,22 +115,34 @@ fn isoa_meets_the_exact_optima_on_the_generated_maps() {
 fn the_exact_optimizer_is_the_best_corridor_optimum_and_seeds_repeat() {
     let (s, map) = scenario(2);
     let r = s.robot_radius;
-    let mut prepared = prepare(&map, s.epsilon.resolve(r), r).unwrap();
+    let prepared = prepare(&map, s.epsilon.resolve(r), r).unwrap();
     let q = &s.queries[4];
-    let p = plan_routes(&mut prepared, Some((q.start, q.goal)), CORRIDORS).unwrap();
-    let exact = optimize_corridors(&p.maklink, &p.routes, &Optimizer::Exact, 1, false);
+    let routes = homotopy_routes(&prepared.maklink, q.start, q.goal, CORRIDORS).unwrap();
+    let p = evaluate(
+        &prepared,
+        Query {
+            start: q.start,
+            goal: q.goal,
+        },
+        &routes,
+    );
+    let exact = optimize_corridors(&prepared.maklink, &routes, &Optimizer::Exact, 1, false);
     let best = exact.best_run().unwrap();
-    let min = p.optima.iter().map(|o| o.length).fold(f64::MAX, f64::min);
+    let min = p
+        .corridor_optima
+        .iter()
+        .map(|o| o.length)
+        .fold(f64::MAX, f64::min);
     assert_eq!(best.length, min);
     // This query's shortest class is not the Dijkstra route's.
     assert_ne!(best.corridor, 0);
-    let vis = p.reference.as_ref().unwrap().length;
+    let vis = p.cspace_optimum.as_ref().unwrap().length;
     assert!(best.length <= vis * 1.001, "{} vs {vis}", best.length);
     let isoa = Optimizer::Isoa(SeagullParams::isoa());
-    let a = optimize_corridors(&p.maklink, &p.routes, &isoa, 7, false);
-    let b = optimize_corridors(&p.maklink, &p.routes, &isoa, 7, false);
+    let a = optimize_corridors(&prepared.maklink, &routes, &isoa, 7, false);
+    let b = optimize_corridors(&prepared.maklink, &routes, &isoa, 7, false);
     assert_eq!(a, b, "same seed, same result");
-    let c = optimize_corridors(&p.maklink, &p.routes, &isoa, 8, false);
+    let c = optimize_corridors(&prepared.maklink, &routes, &isoa, 8, false);
     assert_ne!(
         a.runs[0].gammas, c.runs[0].gammas,
         "another seed, another run"

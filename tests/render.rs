@@ -9,7 +9,7 @@ use std::process::Command;
 
 use gullpath::geometry::Point;
 use gullpath::map::{OccupancyMap, Scenario};
-use gullpath::pipeline::{optimize, plan_routes, prepare, smooth_and_certify};
+use gullpath::pipeline::{MethodConfig, NoObserver, evaluate, plan, prepare};
 use gullpath::render::{self, PlanFigure, PlannerBar, Target};
 
 fn root() -> PathBuf {
@@ -305,23 +305,21 @@ fn library_figures_on_a_generated_map() {
     let map = scenario.load_map(&scenario.load_options()).unwrap();
     let r = scenario.robot_radius;
     let q = scenario.queries[0];
-    let mut prepared = prepare(&map, scenario.epsilon.resolve(r), r).unwrap();
-    let planned = plan_routes(&mut prepared, Some((q.start, q.goal)), 2).unwrap();
-    let optimizer =
-        gullpath::optimize::Optimizer::Isoa(gullpath::optimize::seagull::SeagullParams::isoa());
-    let optimized = optimize(&mut prepared, &planned, &optimizer, 3);
-    let best = optimized.best_run().unwrap().points.clone();
-    let smoothed = smooth_and_certify(
-        &mut prepared,
-        &map,
-        &best,
-        &gullpath::smooth::SmoothParams::new(2.5),
-    );
+    let mut config = MethodConfig::new(r);
+    config.epsilon = scenario.epsilon;
+    config.corridors = 2;
+    config.seed = 3;
+    let prepared = prepare(&map, config.epsilon_m(), r).unwrap();
+    let run = plan(&prepared, &map, q, &config, &mut NoObserver).unwrap();
+    let evaluation = evaluate(&prepared, q, &run.routes);
+    let smoothed = run.smoothed.clone();
     let fig = PlanFigure {
         map: &map,
         prepared: &prepared,
-        planned: &planned,
-        optimized: Some(&optimized),
+        query: q,
+        routes: &run.routes,
+        evaluation: Some(&evaluation),
+        optimized: Some(&run.optimized),
     };
     let dir = tempfile::tempdir().unwrap();
     let t = std::time::Instant::now();
@@ -367,7 +365,7 @@ fn library_figures_on_a_generated_map() {
     let files = render::planner_bars(&rows, "bench bars", &stem).unwrap();
     assert_eq!(files, vec![ext(&stem, "png"), ext(&stem, "svg")]);
     let img = check_pair(&stem, "bench bars", false);
-    let astar = gullpath::record::baseline_colour(gullpath::baselines::Baseline::Astar);
+    let astar = gullpath::palette::baseline_colour(gullpath::baselines::Baseline::Astar);
     assert!(img.pixels().any(|p| {
         // Bars are drawn at 85 % opacity over white.
         let mix = |c: u8| (c as f64 * 0.85 + 255.0 * 0.15).round() as i32;

@@ -8,31 +8,22 @@ use std::path::Path;
 
 use gullpath::geometry::cross;
 use gullpath::map::Scenario;
-use gullpath::optimize::seagull::SeagullParams;
-use gullpath::optimize::{Optimizer, optimize_corridors};
-use gullpath::pipeline::{plan_routes, prepare, smooth_and_certify};
-use gullpath::smooth::SmoothParams;
+use gullpath::pipeline::{MethodConfig, NoObserver, cspace_optimum, plan, prepare};
 
 fn check(scenario: &str) -> usize {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(scenario);
     let s = Scenario::load(&path).unwrap();
     let map = s.load_map(&s.load_options()).unwrap();
     let r = s.robot_radius;
-    let mut prepared = prepare(&map, s.epsilon.resolve(r), r).unwrap();
-    let params = SmoothParams::new(SmoothParams::DEFAULT_MAX_CURVATURE);
+    let mut config = MethodConfig::new(r);
+    config.epsilon = s.epsilon;
+    let prepared = prepare(&map, config.epsilon_m(), r).unwrap();
+    let params = config.smooth;
     let mut checked = 0;
     for (qi, q) in s.queries.iter().enumerate() {
-        let p = plan_routes(&mut prepared, Some((q.start, q.goal)), 4).unwrap();
-        let vis = p.reference.as_ref().unwrap().length;
-        let o = optimize_corridors(
-            &p.maklink,
-            &p.routes,
-            &Optimizer::Isoa(SeagullParams::isoa()),
-            1,
-            false,
-        );
-        let best = o.best_run().unwrap();
-        let sm = smooth_and_certify(&mut prepared, &map, &best.points, &params);
+        let vis = cspace_optimum(&prepared, *q).unwrap().length;
+        let run = plan(&prepared, &map, *q, &config, &mut NoObserver).unwrap();
+        let sm = &run.smoothed;
         let (t, c) = (&sm.trajectory, &sm.certificate);
         let at = format!("{scenario} query {qi}");
         assert!(c.certified, "{at}: {c:?}");

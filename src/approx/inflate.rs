@@ -30,7 +30,7 @@ impl InflateParams {
         Self {
             robot_radius,
             max_join_angle: std::f64::consts::FRAC_PI_4,
-            margin: 1e-6,
+            margin: crate::geometry::tol::UNION_MARGIN,
         }
     }
 }

@@ -41,7 +41,7 @@ pub const MITRE_LIMIT: f64 = 4.0;
 pub const SAFETY: f64 = 1e-6;
 /// Growth of the contour before the fallback union, m: larger than the ~1e-7 m snapping of the
 /// boolean operations on maps up to a few kilometres.
-pub const UNION_GROWTH: f64 = 1e-6;
+pub const UNION_GROWTH: f64 = crate::geometry::tol::UNION_MARGIN;
 /// Rounds of pushing edges out before falling back to the union.
 const REPAIR_ROUNDS: usize = 8;
 

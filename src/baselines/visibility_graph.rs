@@ -6,11 +6,9 @@
 //! space (Lozano-Pérez & Wesley 1979), so those corners, S and T are the nodes. Two nodes see
 //! each other when the segment between them leaves each corner into free space, crosses no
 //! boundary edge, and passes any corner it touches on the free side; edges come from a
-//! [`SegmentGrid`] walked along the segment.
+//! [`crate::geometry::SegmentGrid`] walked along the segment.
 
-use crate::geometry::{
-    Point, Polygon, Rect, SegmentGrid, cross, distance_point_segment, segments_cross,
-};
+use crate::geometry::{FreeSpaceIndex, Point, Polygon, Rect};
 
 /// The shortest path and its length.
 #[derive(Debug, Clone, PartialEq)]
@@ -19,116 +17,23 @@ pub struct ShortestPath {
     pub length: f64,
 }
 
-/// A boundary vertex with its ring neighbours (free space on the left of prev → v → next).
-#[derive(Debug, Clone, Copy)]
-struct Corner {
-    p: Point,
-    prev: Point,
-    next: Point,
-}
-
-impl Corner {
-    /// Whether direction `d` from the corner points into the free side (closed wedge from the
-    /// outgoing edge counter-clockwise to the incoming one).
-    fn admits(&self, d: Point) -> bool {
-        let angle = |from: Point, to: Point| {
-            let a = cross(from, to).atan2(from.dot(to));
-            if a < 0.0 {
-                a + std::f64::consts::TAU
-            } else {
-                a
-            }
-        };
-        let out = self.next - self.p;
-        let back = self.prev - self.p;
-        angle(out, d) <= angle(out, back) + 1e-12
-    }
-}
-
-/// The visibility structure of a free space.
+/// The visibility graph of a free space: its [`FreeSpaceIndex`] with the reflex corners as
+/// nodes.
 pub struct VisibilityGraph {
-    corners: Vec<Corner>,
-    /// Per boundary edge: the corners at its two ends.
-    edge_corners: Vec<(usize, usize)>,
-    grid: SegmentGrid,
-    /// Indices of the corners reflex for the free space (the graph's fixed nodes).
-    reflex: Vec<usize>,
+    index: FreeSpaceIndex,
 }
-
-const TOL: f64 = 1e-9;
 
 impl VisibilityGraph {
     /// Indexes the free space (polygons with holes, the free region on the left of each ring).
     pub fn new(free: &[Polygon], area: &Rect) -> Self {
-        let mut corners = Vec::new();
-        let mut edges = Vec::new();
-        let mut edge_corners = Vec::new();
-        for ring in free
-            .iter()
-            .flat_map(|p| std::iter::once(&p.exterior).chain(&p.holes))
-        {
-            let n = ring.len();
-            let base = corners.len();
-            for k in 0..n {
-                corners.push(Corner {
-                    p: ring[k],
-                    prev: ring[(k + n - 1) % n],
-                    next: ring[(k + 1) % n],
-                });
-                edges.push((ring[k], ring[(k + 1) % n]));
-                edge_corners.push((base + k, base + (k + 1) % n));
-            }
-        }
-        let reflex = (0..corners.len())
-            .filter(|&k| {
-                let c = corners[k];
-                cross(c.p - c.prev, c.next - c.p) < 0.0
-            })
-            .collect();
         Self {
-            corners,
-            edge_corners,
-            grid: SegmentGrid::new(edges, area),
-            reflex,
+            index: FreeSpaceIndex::new(free, area),
         }
     }
 
-    /// Whether the segment between two points (each a corner index or a free point) stays in
-    /// the closed free space.
-    fn visible(&self, (p, pc): (Point, Option<usize>), (q, qc): (Point, Option<usize>)) -> bool {
-        if p.distance(q) <= TOL {
-            return true;
-        }
-        if pc.is_some_and(|c| !self.corners[c].admits(q - p))
-            || qc.is_some_and(|c| !self.corners[c].admits(p - q))
-        {
-            return false;
-        }
-        let d = q - p;
-        let len = d.length();
-        let blocked = self.grid.any_near(p, q, |k| {
-            let (a, b) = self.grid.segments[k];
-            if segments_cross(p, q, a, b, TOL) {
-                return true;
-            }
-            // A corner touched in the segment's interior must be passed on the free side.
-            let (ca, cb) = self.edge_corners[k];
-            [ca, cb].into_iter().any(|c| {
-                let v = self.corners[c].p;
-                let t = (v - p).dot(d) / (len * len);
-                t > TOL / len
-                    && t < 1.0 - TOL / len
-                    && distance_point_segment(v, p, q) <= TOL
-                    && !(self.corners[c].admits(d) && self.corners[c].admits(-d))
-            })
-        });
-        !blocked
-    }
-
-    /// Whether the segment a → b stays in the closed free space (it may touch the boundary,
-    /// never cross it or pass a corner on the obstacle side).
+    /// Whether the segment a → b stays in the closed free space.
     pub fn segment_is_free(&self, a: Point, b: Point) -> bool {
-        self.visible((a, None), (b, None))
+        self.index.segment_is_free(a, b)
     }
 
     /// The shortest path from `start` to `goal` (both in the free space), or `None` when they
@@ -143,20 +48,21 @@ impl VisibilityGraph {
         let pos = |n: Node| match n {
             Node::Start => (start, None),
             Node::Goal => (goal, None),
-            Node::Corner(c) => (self.corners[c].p, Some(c)),
+            Node::Corner(c) => (self.index.corner(c).p, Some(c)),
         };
         let nm = |d: f64| (d * 1e9).round() as u64;
         let successors = |n: &Node| -> Vec<(Node, u64)> {
             let from = pos(*n);
             let mut out: Vec<(Node, u64)> = self
-                .reflex
+                .index
+                .reflex()
                 .iter()
                 .map(|&c| Node::Corner(c))
                 .filter(|m| m != n)
-                .filter(|&m| self.visible(from, pos(m)))
+                .filter(|&m| self.index.visible(from, pos(m)))
                 .map(|m| (m, nm(from.0.distance(pos(m).0))))
                 .collect();
-            if *n != Node::Goal && self.visible(from, pos(Node::Goal)) {
+            if *n != Node::Goal && self.index.visible(from, pos(Node::Goal)) {
                 out.push((Node::Goal, nm(from.0.distance(goal))));
             }
             out

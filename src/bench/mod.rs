@@ -9,14 +9,13 @@
 //! results joined again ([`BenchResults::merge`]) with the same numbers as one run.
 
 mod jobs;
-pub mod planner_spec;
 mod runner;
 pub mod summary;
 pub mod tables;
 
 use serde::{Deserialize, Serialize};
 
-pub use planner_spec::{DEFAULT_PLANNERS, MethodOptimizer, PlannerSpec, Preparation};
+pub use crate::planner::{DEFAULT_PLANNERS, MethodOptimizer, PlannerSpec, Preparation};
 pub use summary::{SummaryRow, summarize};
 
 use crate::baselines::Limits;

@@ -7,34 +7,20 @@ use rayon::prelude::*;
 
 use super::jobs::{self, Job};
 use super::{
-    BenchConfig, BenchError, BenchResults, BenchScenario, ConfigRecord, MapVariant,
-    MethodOptimizer, Phase, PlannerSpec, PrepRecord, Preparation, ReferenceRecord, RunRecord,
-    ScenarioRecord, summarize,
+    BenchConfig, BenchError, BenchResults, BenchScenario, ConfigRecord, MapVariant, Phase,
+    PlannerSpec, PrepRecord, Preparation, ReferenceRecord, RunRecord, ScenarioRecord, summarize,
 };
-use crate::baselines::{Baseline, Grid, Limits, VisibilityGraph, planner};
-use crate::geometry::{Point, Polygon, distance_segment_polygon};
-use crate::maklink::{Maklink, decompose};
-use crate::map::{DistanceField, OccupancyMap};
-use crate::optimize::optimize_corridors;
-use crate::pipeline::{
-    Planned, Prepared, prepare, replan, smooth_certified, smooth_certified_with,
-};
-use crate::route::homotopy_routes;
-use crate::smooth::Trajectory;
-
-/// The method's model of a map at one ε.
-struct MethodModel {
-    prepared: Prepared,
-    maklink: Maklink,
-}
+use crate::baselines::{Baseline, Grid, Limits, planner};
+use crate::geometry::{Point, Polygon};
+use crate::map::{DistanceField, Epsilon, OccupancyMap, Query};
+use crate::pipeline::{MethodConfig, Prepared, ReplanRequest, UpdatedMap, prepare, replan};
+use crate::planner::{CertifyOn, ModelRef, PlanOptions};
 
 /// One map prepared for every planner: the method's model at each ε (`None` = the
 /// scenario's, always built: the references use it) and each grid.
 struct MapData {
     map: OccupancyMap,
-    models: Vec<(Option<f64>, MethodModel)>,
-    /// For the certifier (part of the method's preparation).
-    field: DistanceField,
+    models: Vec<(Option<f64>, Prepared)>,
     grids: Vec<(f64, Grid)>,
 }
 
@@ -58,8 +44,7 @@ impl MapData {
         for eps in epsilons {
             let prepared =
                 prepare(&map, eps.unwrap_or(s.epsilon), s.robot_radius).map_err(|e| err(&e))?;
-            let maklink = decompose(&prepared.cspace).map_err(|e| err(&e))?;
-            models.push((eps, MethodModel { prepared, maklink }));
+            models.push((eps, prepared));
         }
         let grids = preps
             .iter()
@@ -70,16 +55,24 @@ impl MapData {
                 _ => None,
             })
             .collect();
-        Ok(MapData {
-            field: DistanceField::new(&map),
-            map,
-            models,
-            grids,
-        })
+        Ok(MapData { map, models, grids })
+    }
+
+    /// The certifier's distance field of this map (part of every method preparation).
+    fn field(&self) -> &DistanceField {
+        &self.model(None).field
+    }
+
+    /// The map and its field, to certify a path on.
+    fn certify_on(&self) -> CertifyOn<'_> {
+        CertifyOn {
+            map: &self.map,
+            field: self.field(),
+        }
     }
 
     /// The method's model at `epsilon` (built for every ε a planner asks for).
-    fn model(&self, epsilon: Option<f64>) -> &MethodModel {
+    fn model(&self, epsilon: Option<f64>) -> &Prepared {
         self.models
             .iter()
             .find(|(e, _)| *e == epsilon)
@@ -219,9 +212,7 @@ pub(super) fn run(
                 variants.push(MapVariant::Updated);
             }
             variants.into_iter().flat_map(move |v| {
-                let md = d.map(v);
-                let cspace = &md.model(None).prepared.cspace;
-                let vis = VisibilityGraph::new(&cspace.free, &cspace.workspace);
+                let prepared = d.map(v).model(None);
                 s.queries
                     .iter()
                     .enumerate()
@@ -231,7 +222,11 @@ pub(super) fn run(
                         query: q,
                         start: [a.x, a.y],
                         goal: [b.x, b.y],
-                        visibility_optimum_m: vis.shortest_path(a, b).map(|p| p.length),
+                        visibility_optimum_m: crate::pipeline::cspace_optimum(
+                            prepared,
+                            Query { start: a, goal: b },
+                        )
+                        .map(|p| p.length),
                     })
                     .collect::<Vec<_>>()
             })
@@ -296,13 +291,10 @@ fn time_preparation(
                 let t = Instant::now();
                 match preparation {
                     Preparation::Maklink { epsilon } => {
-                        // Contours, mDP, inflation, the decomposition and the certifier's
-                        // distance field; the map as loaded.
+                        // Contours, mDP, inflation, the decomposition, the free-space index
+                        // and the certifier's distance field; the map as loaded.
                         let eps = epsilon.unwrap_or(s.epsilon);
-                        if let Ok(p) = prepare(&d.map, eps, s.robot_radius) {
-                            std::hint::black_box(decompose(&p.cspace).is_ok());
-                        }
-                        std::hint::black_box(DistanceField::new(&d.map));
+                        std::hint::black_box(prepare(&d.map, eps, s.robot_radius).is_ok());
                     }
                     Preparation::Grid { cell } => {
                         std::hint::black_box(Grid::from_map(&d.map, cell, s.robot_radius));
@@ -352,6 +344,18 @@ fn record(
     }
 }
 
+/// The method's configuration for scenario `s` (the spec sets the optimiser and ε).
+fn options(s: &BenchScenario, config: &BenchConfig) -> PlanOptions {
+    let mut method = MethodConfig::new(s.robot_radius);
+    method.epsilon = Epsilon::Metres(s.epsilon);
+    method.corridors = config.corridors;
+    method.smooth = config.smooth;
+    PlanOptions {
+        method,
+        limits: config.limits,
+    }
+}
+
 fn run_query(
     s: &BenchScenario,
     d: &ScenarioData,
@@ -365,21 +369,12 @@ fn run_query(
     let r = s.robot_radius;
     let md = d.map(phase.map());
     let check = d.map(phase.certified_on());
-    let certify_path = |p: &[Point]| {
-        let length = p.windows(2).map(|w| w[0].distance(w[1])).sum();
-        let t = Trajectory::polyline(p);
-        (
-            length,
-            crate::certify::certify_with_field(&t, &check.map, &check.field, r),
-        )
-    };
+    let options = options(s, config);
     match (*planner, phase) {
-        (PlannerSpec::Method { optimizer, epsilon }, Phase::Replan) => {
-            run_method_replan(s, d, (start, goal), (optimizer, epsilon), seed, config)
-        }
-        (PlannerSpec::Method { optimizer, epsilon }, _) => {
-            let model = md.model(epsilon);
-            run_method(model, check, (start, goal), optimizer, seed, config)
+        (PlannerSpec::Method { epsilon, .. }, Phase::Replan) => {
+            let mut method = planner.method_config(&options);
+            method.seed = seed;
+            run_method_replan(s, d, Query { start, goal }, epsilon, &method)
         }
         (PlannerSpec::Grid { baseline, cell }, Phase::Replan) => {
             let limits = Limits {
@@ -388,7 +383,10 @@ fn run_query(
             };
             match planner::dstar_replan(&d.original.map, r, (start, goal), &d.added, &limits) {
                 Some(rep) => {
-                    let path = rep.replanned.path.as_deref().map(certify_path);
+                    let path = rep.replanned.path.as_deref().map(|p| {
+                        let c = crate::pipeline::certify_polyline(p, &check.map, check.field(), r);
+                        (crate::geometry::polyline_length(p), c)
+                    });
                     debug_assert_eq!(baseline, Baseline::DstarLite);
                     record(
                         path,
@@ -405,138 +403,78 @@ fn run_query(
                 ),
             }
         }
-        (PlannerSpec::Grid { baseline, cell }, _) => match md.grid(cell) {
-            Some(grid) => {
-                let out = planner::run_on_grid(baseline, grid, start, goal);
-                let path = out.path.as_deref().map(certify_path);
-                record(path, out.plan_ms, out.work, out.failure)
-            }
-            None => record(
-                None,
-                0.0,
-                0,
-                Some(format!("no grid of {cell} m was prepared")),
-            ),
-        },
-        (PlannerSpec::Sampling(b), _) => {
-            let out = planner::run(b, &md.map, r, (start, goal), seed, &config.limits);
-            let path = out.path.as_deref().map(certify_path);
-            record(path, out.plan_ms, out.work, out.failure)
+        (spec, _) => {
+            let model = match spec {
+                PlannerSpec::Method { epsilon, .. } => ModelRef::Method(md.model(epsilon)),
+                PlannerSpec::Grid { cell, .. } => match md.grid(cell) {
+                    Some(g) => ModelRef::Grid(g),
+                    None => {
+                        return record(
+                            None,
+                            0.0,
+                            0,
+                            Some(format!("no grid of {cell} m was prepared")),
+                        );
+                    }
+                },
+                PlannerSpec::Sampling(_) => ModelRef::Continuous,
+            };
+            let a = spec.answer(
+                model,
+                &md.map,
+                check.certify_on(),
+                Query { start, goal },
+                seed,
+                &options,
+            );
+            record(a.length.zip(a.certificate), a.plan_ms, a.work, a.failure)
         }
     }
-}
-
-/// The paper's method on a prepared map: K homotopy corridors, the optimiser on each, the
-/// shortest smoothed and certified (against `check_map`).
-fn run_method(
-    md: &MethodModel,
-    check: &MapData,
-    (start, goal): (Point, Point),
-    m: MethodOptimizer,
-    seed: u64,
-    config: &BenchConfig,
-) -> RunRecord {
-    let t = Instant::now();
-    let routes = match homotopy_routes(&md.maklink, start, goal, config.corridors) {
-        Ok(r) => r,
-        Err(e) => {
-            return record(
-                None,
-                t.elapsed().as_secs_f64() * 1e3,
-                0,
-                Some(e.to_string()),
-            );
-        }
-    };
-    let optimized = optimize_corridors(&md.maklink, &routes, &m.optimizer(), seed, false);
-    let work = optimized.runs.iter().map(|r| r.evaluations).sum();
-    let Some(best) = optimized.best_run() else {
-        return record(
-            None,
-            t.elapsed().as_secs_f64() * 1e3,
-            work,
-            Some("no corridor".into()),
-        );
-    };
-    let (smoothed, _) = smooth_certified(
-        &md.prepared.cspace,
-        &check.map,
-        Some(&check.field),
-        &best.points,
-        &config.smooth,
-    );
-    let plan_ms = t.elapsed().as_secs_f64() * 1e3;
-    let length = smoothed.trajectory.length();
-    record(Some((length, smoothed.certificate)), plan_ms, work, None)
 }
 
 /// The method after the obstacles appear (paper §6.2, Scenario 3): the Maklink local update,
 /// the routes again, the optimiser, and the smoother checked against the configuration space
 /// minus the added obstacles grown by R; certified on the updated map. The full rebuild that
-/// [`replan`] also times for comparison is not counted.
+/// `replan` can time for comparison is not run.
 fn run_method_replan(
     s: &BenchScenario,
     d: &ScenarioData,
-    (start, goal): (Point, Point),
-    (m, epsilon): (MethodOptimizer, Option<f64>),
-    seed: u64,
-    config: &BenchConfig,
+    query: Query,
+    epsilon: Option<f64>,
+    method: &MethodConfig,
 ) -> RunRecord {
-    let r = s.robot_radius;
-    let model = d.original.model(epsilon);
-    let planned = Planned {
-        maklink: model.maklink.clone(),
-        query: Some((start, goal)),
-        routes: Vec::new(),
-        optima: Vec::new(),
-        reference: None,
-    };
     let check = d.map(MapVariant::Updated);
-    let replanned = match replan(
-        &model.prepared,
-        &planned,
-        s.map.bounds(),
-        &s.added,
-        config.corridors,
-    ) {
+    let request = ReplanRequest {
+        query: Some(query),
+        added: &s.added,
+        time_full_rebuild: false,
+        updated: Some(UpdatedMap {
+            map: &check.map,
+            field: check.field(),
+        }),
+    };
+    let replanned = match replan(d.original.model(epsilon), s.map.bounds(), &request, method) {
         Ok(x) => x,
         Err(e) => return record(None, 0.0, 0, Some(e.to_string())),
     };
-    let t = Instant::now();
-    let optimized = optimize_corridors(
-        &replanned.maklink,
-        &replanned.routes,
-        &m.optimizer(),
-        seed,
-        false,
-    );
-    let work = optimized.runs.iter().map(|x| x.evaluations).sum();
-    let update_ms = replanned.timing.local_update + replanned.timing.route;
-    let Some(best) = optimized.best_run() else {
-        let ms = update_ms + t.elapsed().as_secs_f64() * 1e3;
-        return record(
+    let t = replanned.timing;
+    let plan_ms = t.local_update + t.route + t.optimize + t.smooth + t.certify;
+    let work = replanned
+        .optimized
+        .as_ref()
+        .map_or(0, |o| o.runs.iter().map(|x| x.evaluations).sum());
+    match replanned.smoothed {
+        Some(sm) => record(
+            Some((sm.trajectory.length(), sm.certificate)),
+            plan_ms,
+            work,
             None,
-            ms,
+        ),
+        None => record(
+            None,
+            plan_ms,
             work,
             Some("no corridor after the obstacles appeared".into()),
-        );
-    };
-    let cspace = &model.prepared.cspace;
-    let free = VisibilityGraph::new(&cspace.free, &cspace.workspace);
-    let (smoothed, _) = smooth_certified_with(
-        &check.map,
-        Some(&check.field),
-        r,
-        &best.points,
-        &config.smooth,
-        |a, b| {
-            free.segment_is_free(a, b)
-                && d.added
-                    .iter()
-                    .all(|p| distance_segment_polygon(a, b, p) >= r)
-        },
-    );
-    let plan_ms = update_ms + t.elapsed().as_secs_f64() * 1e3;
-    let length = smoothed.trajectory.length();
-    record(Some((length, smoothed.certificate)), plan_ms, work, None)
+        ),
+    }
 }

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use clap::Args;
 
-use super::{Failure, MapArgs, Resolved, bad};
+use super::{Failure, MapArgs, Resolved, bad, output_failed};
 use crate::approx::sweep::{EpsilonRange, Sweep, SweepRow, sweep};
 use crate::map::trace_contours;
 use crate::record::{self, Recording};
@@ -134,13 +134,11 @@ pub(super) fn run(args: &ApproxArgs) -> Result<(), Failure> {
         );
     }
     if let Some(path) = &args.json {
-        let text = serde_json::to_vec_pretty(&report)?;
-        write_atomic(path, &text)
-            .map_err(|e| bad(format!("cannot write {}: {e}", path.display())))?;
+        let text = serde_json::to_vec_pretty(&report).map_err(|e| output_failed(path, e))?;
+        write_atomic(path, &text).map_err(|e| output_failed(path, e))?;
     }
     if let Some(path) = &args.csv {
-        write_atomic(path, csv(&result).as_bytes())
-            .map_err(|e| bad(format!("cannot write {}: {e}", path.display())))?;
+        write_atomic(path, csv(&result).as_bytes()).map_err(|e| output_failed(path, e))?;
     }
     Ok(())
 }

@@ -7,11 +7,12 @@ use std::time::Instant;
 
 use clap::ValueEnum;
 
-use super::{Failure, Resolved, bad};
-use crate::baselines::{Baseline, BaselineRun, Limits, VisibilityGraph, planner};
+use super::{Failure, Resolved, bad, output_failed};
+use crate::baselines::{Baseline, BaselineRun, Limits, planner};
 use crate::geometry::Point;
-use crate::map::OccupancyMap;
-use crate::pipeline::{Prepared, Smoothed, Timing, prepare};
+use crate::map::{OccupancyMap, Query};
+use crate::pipeline::{Smoothed, Timing, prepare};
+use crate::planner::{CertifyOn, PlanOptions, PlannerSpec};
 use crate::record::{self, Recording};
 use crate::report::{PlanReport, write_atomic};
 use crate::smooth::Trajectory;
@@ -43,13 +44,41 @@ impl PlannerArg {
     }
 }
 
+/// The baselines' limits from `--cell` and `--max-samples`.
+pub(super) fn sampling_limits(cell: f64, max_samples: usize) -> Result<Limits, Failure> {
+    if !(1..=MAX_SAMPLES).contains(&max_samples) {
+        return Err(bad(format!(
+            "--max-samples must be between 1 and {MAX_SAMPLES}, got {max_samples}"
+        )));
+    }
+    let mut l = Limits {
+        cell,
+        ..Limits::default()
+    };
+    l.rrt.max_iterations = max_samples;
+    l.bitstar.max_samples = max_samples;
+    Ok(l)
+}
+
+/// Most samples (BIT*) or iterations (RRT) one run may ask for, in `plan` and `bench` alike.
+pub(super) const MAX_SAMPLES: usize = 1_000_000;
+
+/// The planner interface's spec of `baseline` on `cell`-metre cells.
+pub(super) fn spec(baseline: Baseline, cell: f64) -> PlannerSpec {
+    if baseline.on_grid() {
+        PlannerSpec::Grid { baseline, cell }
+    } else {
+        PlannerSpec::Sampling(baseline)
+    }
+}
+
 /// Runs `baseline` for `query` and writes the outputs like `plan` does.
 #[allow(clippy::too_many_arguments)]
 pub(super) fn execute(
     resolved: &Resolved,
     map: &OccupancyMap,
     load_ms: f64,
-    query: (Point, Point),
+    query: Query,
     baseline: Baseline,
     (seed, limits): (u64, &Limits),
     added: Option<&[Vec<Point>]>,
@@ -57,32 +86,51 @@ pub(super) fn execute(
     json: Option<&Path>,
 ) -> Result<(), Failure> {
     let r = resolved.robot_radius;
-    // The configuration space is built for the reference (the exact optimum) only.
-    let mut prepared = prepare(map, resolved.epsilon.resolve(r), r)?;
+    // The configuration space is built for the reference (the c-space optimum) only.
+    let prepared = prepare(map, resolved.epsilon.resolve(r), r)?;
     let t = Instant::now();
-    let reference = VisibilityGraph::new(&prepared.cspace.free, &prepared.cspace.workspace)
-        .shortest_path(query.0, query.1);
+    let reference = crate::pipeline::cspace_optimum(&prepared, query);
     let reference_ms = t.elapsed().as_secs_f64() * 1e3;
-    let run = planner::run(baseline, map, r, query, seed, limits);
+    let spec = spec(baseline, limits.cell);
+    let options = PlanOptions {
+        method: resolved.method_config(),
+        limits: *limits,
+    };
     let t = Instant::now();
-    let checked = run.path.as_ref().map(|p| {
-        let trajectory = Trajectory::polyline(p);
-        let certificate = crate::certify::certify(&trajectory, map, r);
-        Smoothed {
-            trajectory,
+    let model = spec.prepare(map, &options)?;
+    let prepare_ms = t.elapsed().as_secs_f64() * 1e3;
+    let certify_on = CertifyOn {
+        map,
+        field: &prepared.field,
+    };
+    let answer = spec.answer(model.as_ref(), map, certify_on, query, seed, &options);
+    let Some(mut run) = answer.baseline else {
+        return Err(Failure::Planning(format!(
+            "{} did not run",
+            baseline.name()
+        )));
+    };
+    run.prepare_ms = prepare_ms;
+    let checked = run
+        .path
+        .as_ref()
+        .zip(answer.certificate)
+        .map(|(p, certificate)| Smoothed {
+            trajectory: Trajectory::polyline(p),
             certificate,
-        }
-    });
-    let certify_ms = t.elapsed().as_secs_f64() * 1e3;
-    let c = prepared.timing;
-    prepared.timing = Timing {
+        });
+    let p = prepared.timing;
+    let timing = Timing {
         load: load_ms,
+        contours: p.contours,
+        approx: p.approx,
+        inflate: p.inflate,
         prepare: Some(run.prepare_ms),
         plan: Some(run.plan_ms),
-        certify: Some(certify_ms),
-        reference: Some(c.contours + c.approx + c.inflate + reference_ms),
+        certify: Some(answer.certify_ms),
+        reference: Some(p.contours + p.approx + p.inflate + reference_ms),
         total: load_ms + run.prepare_ms + run.plan_ms,
-        ..c
+        ..Timing::default()
     };
     let mut report = PlanReport::new(
         &resolved.scenario.name,
@@ -90,7 +138,7 @@ pub(super) fn execute(
         &prepared,
         resolved.epsilon.is_auto(),
         Some(query),
-        None,
+        timing,
     );
     report.seed = seed;
     report.add_baseline(&run, checked.as_ref(), reference.as_ref());
@@ -102,36 +150,33 @@ pub(super) fn execute(
                 .iter()
                 .map(|ring| crate::geometry::Polygon::new(ring.clone(), vec![]))
                 .collect();
-            let d = planner::dstar_replan(map, r, query, &polys, limits)
+            let d = planner::dstar_replan(map, r, (query.start, query.goal), &polys, limits)
                 .ok_or_else(|| bad("the start or goal cell is blocked on the grid"))?;
-            let certified = d.replanned.path.as_ref().map(|p| {
-                let t = Trajectory::polyline(p);
-                crate::certify::certify(&t, map, r)
-            });
+            let certified = d
+                .replanned
+                .path
+                .as_ref()
+                .map(|p| crate::pipeline::certify_polyline(p, map, &prepared.field, r));
             report.add_dstar_replan(&d, polys.len(), certified.as_ref());
             Some((d, certified, polys))
         }
         _ => None,
     };
     if let Some(path) = json {
-        let text = serde_json::to_vec_pretty(&report)?;
-        write_atomic(path, &text)
-            .map_err(|e| bad(format!("cannot write {}: {e}", path.display())))?;
+        let text = serde_json::to_vec_pretty(&report).map_err(|e| output_failed(path, e))?;
+        write_atomic(path, &text).map_err(|e| output_failed(path, e))?;
     }
     if let Some(path) = rrd {
         let rec = Recording::create(path)?;
         let write = |rec: &rerun::RecordingStream| -> rerun::RecordingStreamResult<()> {
-            record::start_plan(rec)?;
-            record::log_prepared(rec, map, &prepared)?;
-            record::log_query(rec, query.0, query.1)?;
+            record::PlanRecorder::new(rec).start(map, &prepared, load_ms, Some(query))?;
             record::log_baseline(rec, &run)?;
             if let Some((d, _, polys)) = &replanned {
                 record::log_baseline_replan(rec, d, polys)?;
             }
             Ok(())
         };
-        write(rec.stream())
-            .map_err(|e| bad(format!("cannot record to {}: {e}", path.display())))?;
+        write(rec.stream()).map_err(|e| output_failed(path, e))?;
         rec.finish()?;
     }
     if let Some((d, _, _)) = &replanned
@@ -156,7 +201,7 @@ pub(super) fn execute(
     if json.is_none_or(|p| p.as_os_str() != "-") {
         print_summary(
             &resolved.scenario.name,
-            &prepared,
+            &timing,
             &run,
             checked.as_ref(),
             reference.as_ref().map(|r| r.length),
@@ -191,13 +236,12 @@ pub(super) fn execute(
 
 fn print_summary(
     name: &str,
-    p: &Prepared,
+    t: &Timing,
     run: &BaselineRun,
     checked: Option<&Smoothed>,
     reference: Option<f64>,
     rrd: Option<&Path>,
 ) {
-    let t = &p.timing;
     println!(
         "gullpath {} — scenario '{name}', planner {}",
         env!("CARGO_PKG_VERSION"),
@@ -227,7 +271,7 @@ fn print_summary(
             let gap = reference.map_or(String::new(), |r| {
                 format!(
                     " ({:+.2} % vs the visibility optimum {r:.3} m)",
-                    (run.length / r - 1.0) * 100.0
+                    crate::pipeline::gap_percent(run.length, r)
                 )
             });
             println!("path: {:.3} m{gap}", run.length);

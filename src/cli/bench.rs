@@ -8,9 +8,8 @@ use std::path::{Path, PathBuf};
 
 use clap::Args;
 
-use super::{Failure, Resolved, bad};
+use super::{Failure, Resolved, bad, output_failed};
 use crate::approx::sweep::{EpsilonRange, sweep};
-use crate::baselines::Limits;
 use crate::bench::{
     BenchConfig, BenchResults, BenchScenario, DEFAULT_PLANNERS, Phase, PlannerSpec, Shard,
     job_count, run_bench, tables,
@@ -36,10 +35,10 @@ pub(super) struct BenchArgs {
     #[arg(long, default_value = "results")]
     out: PathBuf,
     /// Seed of run 0.
-    #[arg(long, default_value_t = super::plan::DEFAULT_SEED)]
+    #[arg(long, default_value_t = crate::pipeline::MethodConfig::DEFAULT_SEED)]
     seed: u64,
     /// Homotopy corridors the method optimises.
-    #[arg(long, default_value_t = super::plan::DEFAULT_CORRIDORS)]
+    #[arg(long, default_value_t = crate::pipeline::MethodConfig::DEFAULT_CORRIDORS)]
     corridors: usize,
     /// How often each per-map preparation is timed (its median is reported).
     #[arg(long, default_value_t = 5)]
@@ -85,25 +84,12 @@ pub(super) fn run(args: &BenchArgs) -> Result<(), Failure> {
             args.prep_repeats
         )));
     }
-    if !(1..=super::plan::MAX_CORRIDORS).contains(&args.corridors) {
-        return Err(bad(format!(
-            "--corridors must be between 1 and {}, got {}",
-            super::plan::MAX_CORRIDORS,
-            args.corridors
-        )));
-    }
-    if !(args.max_curvature.is_finite() && args.max_curvature > 0.0 && args.max_curvature <= 1e6) {
-        return Err(bad(format!(
-            "--max-curvature must be a number in (0, 1e6] (1/m), got {}",
-            args.max_curvature
-        )));
-    }
-    if !(1..=10_000_000).contains(&args.max_samples) {
-        return Err(bad(format!(
-            "--max-samples must be in 1..=10000000, got {}",
-            args.max_samples
-        )));
-    }
+    let mut method = crate::pipeline::MethodConfig::new(0.0);
+    method.epsilon = crate::map::Epsilon::Metres(1.0);
+    method.corridors = args.corridors;
+    method.smooth = SmoothParams::new(args.max_curvature);
+    super::method_args::check(&method)?;
+    let limits = super::baseline::sampling_limits(1.0, args.max_samples)?;
     let planners =
         PlannerSpec::parse_list(&args.planners).map_err(|e| bad(format!("--planners: {e}")))?;
     let shard = match &args.shard {
@@ -131,9 +117,6 @@ pub(super) fn run(args: &BenchArgs) -> Result<(), Failure> {
             return Err(bad(format!("scenario name {:?} is given twice", s.name)));
         }
     }
-    let mut limits = Limits::default();
-    limits.rrt.max_iterations = args.max_samples;
-    limits.bitstar.max_samples = args.max_samples;
     let config = BenchConfig {
         planners,
         runs: args.runs,
@@ -178,13 +161,13 @@ fn load_scenario(path: &Path) -> Result<BenchScenario, Failure> {
         )));
     }
     for (i, q) in s.queries.iter().enumerate() {
-        super::plan::check_position(
+        super::query::check_position(
             &map,
             q.start,
             r,
             &format!("{}: query {i}'s start", path.display()),
         )?;
-        super::plan::check_position(
+        super::query::check_position(
             &map,
             q.goal,
             r,
@@ -216,11 +199,11 @@ fn progress_bar(n: u64) -> indicatif::ProgressBar {
 
 fn create_dir(dir: &Path) -> Result<(), Failure> {
     std::fs::create_dir_all(dir)
-        .map_err(|e| bad(format!("cannot create --out {}: {e}", dir.display())))
+        .map_err(|e| Failure::Output(format!("cannot create --out {}: {e}", dir.display())))
 }
 
 fn write(path: &Path, bytes: &[u8]) -> Result<(), Failure> {
-    write_atomic(path, bytes).map_err(|e| bad(format!("cannot write {}: {e}", path.display())))
+    write_atomic(path, bytes).map_err(|e| output_failed(path, e))
 }
 
 /// Tables 1–2 of the paper on `scenario`'s map: the ε sweep on its largest obstacle
@@ -255,7 +238,7 @@ fn write_results(results: &BenchResults, out: &Path) -> Result<(), Failure> {
     print!("{md}");
     write(&out.join("results.md"), md.as_bytes())?;
     write(&out.join("results.csv"), tables::csv(results).as_bytes())?;
-    let json = serde_json::to_vec_pretty(results)?;
+    let json = serde_json::to_vec_pretty(results).map_err(|e| output_failed(out, e))?;
     write(&out.join("results.json"), &json)?;
     let figures = write_bars(results, out)?;
     eprintln!(

@@ -7,14 +7,13 @@ use std::path::PathBuf;
 
 use clap::Args;
 
-use super::{Failure, MapArgs, Resolved, bad};
-use crate::baselines::{Limits, Visited, planner};
-use crate::bench::{DEFAULT_PLANNERS, PlannerSpec};
+use super::query::{check_query, scenario_query};
+use super::{Failure, MapArgs, Resolved, bad, output_failed};
+use crate::baselines::{Limits, Visited};
 use crate::geometry::Point;
-use crate::optimize::optimize_corridors;
-use crate::pipeline::{PlanError, plan_routes, prepare, smooth_certified};
+use crate::pipeline::{MethodConfig, prepare};
+use crate::planner::{CertifyOn, DEFAULT_PLANNERS, Model, ModelRef, PlanOptions, PlannerSpec};
 use crate::record::{self, PlannerRun, Recording};
-use crate::smooth::{SmoothParams, Trajectory};
 
 #[derive(Debug, Args)]
 pub(super) struct CompareArgs {
@@ -30,10 +29,10 @@ pub(super) struct CompareArgs {
     #[arg(long)]
     rrd: PathBuf,
     /// Seed of the randomised planners (iSOA, SOA, RRT, BIT*).
-    #[arg(long, default_value_t = super::plan::DEFAULT_SEED)]
+    #[arg(long, default_value_t = MethodConfig::DEFAULT_SEED)]
     seed: u64,
     /// Homotopy corridors the method optimises.
-    #[arg(long, default_value_t = super::plan::DEFAULT_CORRIDORS)]
+    #[arg(long, default_value_t = MethodConfig::DEFAULT_CORRIDORS)]
     corridors: usize,
 }
 
@@ -54,130 +53,72 @@ struct Answer {
 pub(super) fn run(args: &CompareArgs) -> Result<(), Failure> {
     let planners =
         PlannerSpec::parse_list(&args.planners).map_err(|e| bad(format!("--planners: {e}")))?;
-    if !(1..=super::plan::MAX_CORRIDORS).contains(&args.corridors) {
-        return Err(bad(format!(
-            "--corridors must be between 1 and {}, got {}",
-            super::plan::MAX_CORRIDORS,
-            args.corridors
-        )));
-    }
     let resolved = Resolved::from_args(&args.map)?;
-    let n = resolved.scenario.queries.len();
-    let q = resolved.scenario.queries.get(args.query).ok_or_else(|| {
-        bad(format!(
-            "--query {}: the scenario has {n} queries (0..{n})",
-            args.query
-        ))
-    })?;
-    let (start, goal) = (q.start, q.goal);
+    let mut method = resolved.method_config();
+    method.corridors = args.corridors;
+    super::method_args::check(&method)?;
+    let query = scenario_query(&resolved, args.query)?;
+    let (start, goal) = (query.start, query.goal);
     let (map, _) = resolved.load_map()?;
     let r = resolved.robot_radius;
-    super::plan::check_position(&map, start, r, "start")?;
-    super::plan::check_position(&map, goal, r, "goal")?;
-    let eps = resolved.epsilon.resolve(r);
-    let mut prepared = prepare(&map, eps, r)?;
-    let prep_ms = prepared.timing.total;
-    let planned =
-        plan_routes(&mut prepared, Some((start, goal)), args.corridors).map_err(|e| match e {
-            PlanError::Route(e) => bad(format!(
-                "{e}; at ε = {eps} m the mDP polygons may cover it: try a smaller --epsilon"
-            )),
-            other => bad(other.to_string()),
-        })?;
-    let method_prep_ms = prep_ms + prepared.timing.maklink.unwrap_or(0.0);
-    let smooth = SmoothParams::new(SmoothParams::DEFAULT_MAX_CURVATURE);
-    let certify = |p: &[Point]| crate::certify::certify(&Trajectory::polyline(p), &map, r);
-
-    let baseline_answer = |name: String, rgb, baseline: crate::baselines::Baseline, cell: f64| {
-        let limits = Limits {
-            cell,
-            ..Limits::default()
-        };
-        let run = planner::run(baseline, &map, r, (start, goal), args.seed, &limits);
-        let cert = run.path.as_deref().map(certify);
-        Answer {
-            name,
-            rgb,
-            length: run.path.as_ref().map(|_| run.length),
-            clearance: cert.as_ref().map(|c| c.min_clearance_m),
-            certified: cert.as_ref().is_some_and(|c| c.certified),
-            path: run.path,
-            visited: run.visited,
-            prepare_ms: run.prepare_ms,
-            plan_ms: run.plan_ms,
-            failure: run.failure,
-        }
+    check_query(&map, query, r)?;
+    let eps = method.epsilon_m();
+    let prepared = prepare(&map, eps, r)?;
+    let method_prep_ms = prepared.timing.total();
+    let reference = crate::pipeline::cspace_optimum(&prepared, query);
+    let options = PlanOptions {
+        method,
+        limits: Limits::default(),
     };
+    let certify_on = CertifyOn {
+        map: &map,
+        field: &prepared.field,
+    };
+
     let mut answers = Vec::new();
     for spec in &planners {
-        let name = spec.to_string();
-        let rgb = record::planner_colour(spec);
-        let answer = match *spec {
-            PlannerSpec::Method {
-                optimizer: m,
-                epsilon,
-            } => {
-                // Its own ε: the model again (timed as its preparation).
-                let own;
-                let (prepared, planned, method_prep_ms) = match epsilon {
-                    Some(e) => {
-                        let mut p = prepare(&map, e, r)?;
-                        let pl = plan_routes(&mut p, Some((start, goal)), args.corridors)
-                            .map_err(|e| bad(e.to_string()))?;
-                        let ms = p.timing.total - p.timing.route.unwrap_or(0.0);
-                        own = (p, pl);
-                        (&own.0, &own.1, ms)
-                    }
-                    None => (&prepared, &planned, method_prep_ms),
-                };
-                let optimizer = m.optimizer();
-                let t = std::time::Instant::now();
-                let o = optimize_corridors(
-                    &planned.maklink,
-                    &planned.routes,
-                    &optimizer,
-                    args.seed,
-                    false,
-                );
-                let smoothed = o
-                    .best_run()
-                    .map(|b| smooth_certified(&prepared.cspace, &map, None, &b.points, &smooth).0);
-                let plan_ms =
-                    t.elapsed().as_secs_f64() * 1e3 + prepared.timing.route.unwrap_or(0.0);
-                // The method's search range: the Maklink lines of its corridors.
-                let lines = planned
-                    .routes
-                    .iter()
-                    .flat_map(|c| c.lines.iter())
-                    .map(|&i| (planned.maklink.lines[i].a, planned.maklink.lines[i].b))
-                    .collect();
-                Answer {
-                    name,
-                    rgb,
-                    length: smoothed.as_ref().map(|s| s.trajectory.length()),
-                    clearance: smoothed.as_ref().map(|s| s.certificate.min_clearance_m),
-                    certified: smoothed.as_ref().is_some_and(|s| s.certificate.certified),
-                    path: smoothed.as_ref().map(|s| s.trajectory.sample(0.05)),
-                    visited: Visited::Tree(lines),
-                    prepare_ms: method_prep_ms,
-                    plan_ms,
-                    failure: smoothed.is_none().then(|| "no corridor".to_string()),
-                }
-            }
-            PlannerSpec::Grid { baseline, cell } => baseline_answer(name, rgb, baseline, cell),
-            PlannerSpec::Sampling(baseline) => baseline_answer(
-                name,
-                rgb,
-                baseline,
-                crate::bench::planner_spec::DEFAULT_CELL,
-            ),
+        // The method at the scenario's ε shares the prepared map; every other planner prepares
+        // its own model (timed as its preparation; a grid's inside the baseline's run).
+        let shared = matches!(spec, PlannerSpec::Method { epsilon: None, .. });
+        let t = std::time::Instant::now();
+        let own = if shared {
+            None
+        } else {
+            Some(spec.prepare(&map, &options)?)
         };
-        answers.push(answer);
+        let prepare_ms = match own {
+            None => method_prep_ms,
+            Some(Model::Method(ref p)) => p.timing.total(),
+            Some(_) => t.elapsed().as_secs_f64() * 1e3,
+        };
+        let model = match &own {
+            None => ModelRef::Method(&prepared),
+            Some(m) => m.as_ref(),
+        };
+        let a = spec.answer(model, &map, certify_on, query, args.seed, &options);
+        if let Some(e @ crate::pipeline::PlanError::Route(_)) = a.plan_error {
+            return Err(super::plan_failure(
+                e,
+                spec.method_config(&options).epsilon_m(),
+            ));
+        }
+        answers.push(Answer {
+            name: spec.to_string(),
+            rgb: crate::palette::planner_colour(spec),
+            length: a.length,
+            clearance: a.certificate.as_ref().map(|c| c.min_clearance_m),
+            certified: a.certificate.as_ref().is_some_and(|c| c.certified),
+            path: a.path,
+            visited: a.visited,
+            prepare_ms,
+            plan_ms: a.plan_ms,
+            failure: a.failure,
+        });
     }
 
     let rec = Recording::create(&args.rrd)?;
     let stream = rec.stream().clone();
-    let rec_err = |e: rerun::RecordingStreamError| bad(format!("cannot record: {e}"));
+    let rec_err = |e: rerun::RecordingStreamError| output_failed(&args.rrd, e);
     let names: Vec<&str> = answers.iter().map(|a| a.name.as_str()).collect();
     record::send_compare_blueprint(&stream, &names).map_err(rec_err)?;
     record::log_map(&stream, &map).map_err(rec_err)?;
@@ -187,7 +128,7 @@ pub(super) fn run(args: &CompareArgs) -> Result<(), Failure> {
         &answers,
         &resolved.scenario.name,
         args.query,
-        planned.reference.as_ref().map(|p| p.length),
+        reference.as_ref().map(|p| p.length),
     );
     for a in &answers {
         record::log_planner_run(

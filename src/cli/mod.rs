@@ -5,10 +5,13 @@ mod approx;
 mod baseline;
 mod bench;
 mod compare;
+mod method_args;
 mod movingai;
 mod optimizer_args;
 mod plan;
+mod query;
 mod render;
+mod summary;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -77,18 +80,80 @@ struct MapArgs {
 pub enum Failure {
     /// Exit 2: a file, flag or value is wrong.
     BadInput(String),
-    /// Exit 1: the input is fine but planning failed.
+    /// Exit 1: the input is fine but planning failed (no path, not certified).
     Planning(String),
+    /// Exit 1: the input is fine but an output could not be written (disk full, permissions).
+    Output(String),
 }
 
-impl<E: std::error::Error> From<E> for Failure {
-    fn from(e: E) -> Self {
+impl Failure {
+    /// The process exit code of this failure.
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            Failure::BadInput(_) => 2,
+            Failure::Planning(_) | Failure::Output(_) => 1,
+        }
+    }
+
+    fn message(&self) -> &str {
+        match self {
+            Failure::BadInput(m) | Failure::Planning(m) | Failure::Output(m) => m,
+        }
+    }
+}
+
+impl From<crate::map::MapError> for Failure {
+    fn from(e: crate::map::MapError) -> Self {
         Failure::BadInput(e.to_string())
+    }
+}
+
+impl From<crate::approx::ApproxError> for Failure {
+    fn from(e: crate::approx::ApproxError) -> Self {
+        Failure::BadInput(e.to_string())
+    }
+}
+
+impl From<crate::pipeline::PrepareError> for Failure {
+    fn from(e: crate::pipeline::PrepareError) -> Self {
+        Failure::BadInput(e.to_string())
+    }
+}
+
+impl From<crate::record::RecordError> for Failure {
+    fn from(e: crate::record::RecordError) -> Self {
+        Failure::Output(e.to_string())
+    }
+}
+
+impl From<crate::render::RenderError> for Failure {
+    fn from(e: crate::render::RenderError) -> Self {
+        Failure::Output(e.to_string())
     }
 }
 
 fn bad(msg: impl Into<String>) -> Failure {
     Failure::BadInput(msg.into())
+}
+
+/// An output that could not be written: exit 1, naming the file.
+fn output_failed(path: &std::path::Path, e: impl std::fmt::Display) -> Failure {
+    Failure::Output(format!("cannot write {}: {e}", path.display()))
+}
+
+/// The one place a failed query becomes a message: the start or goal outside the configuration
+/// space is bad input (with the hint that a coarse ε may be the cause), no path is a planning
+/// failure.
+fn plan_failure(e: crate::pipeline::PlanError, epsilon: f64) -> Failure {
+    use crate::pipeline::PlanError;
+    match e {
+        PlanError::Route(e) => bad(format!(
+            "{e}; at ε = {epsilon} m the mDP polygons may cover it: try a smaller --epsilon"
+        )),
+        PlanError::NoPath { .. } => Failure::Planning(e.to_string()),
+        PlanError::Config(e) => bad(format!("--{e}")),
+        PlanError::Prepare(e) => bad(e.to_string()),
+    }
 }
 
 /// A scenario with the command line's overrides applied and checked.
@@ -151,6 +216,13 @@ impl Resolved {
         })
     }
 
+    /// The method's defaults for this scenario's robot and ε.
+    fn method_config(&self) -> crate::pipeline::MethodConfig {
+        let mut c = crate::pipeline::MethodConfig::new(self.robot_radius);
+        c.epsilon = self.epsilon;
+        c
+    }
+
     fn from_args(args: &MapArgs) -> Result<Resolved, Failure> {
         let scenario = Scenario::load(&args.input)?;
         Self::new(scenario, Some(args))
@@ -198,32 +270,13 @@ pub fn main() -> ExitCode {
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
-        Err(Failure::BadInput(msg)) => {
-            eprintln!("error: {}", one_line(&msg));
-            ExitCode::from(2)
-        }
-        Err(Failure::Planning(msg)) => {
-            eprintln!("error: {}", one_line(&msg));
-            ExitCode::from(1)
+        Err(f) => {
+            eprintln!("error: {}", one_line(f.message()));
+            ExitCode::from(f.exit_code())
         }
     }
 }
 
 fn one_line(s: &str) -> String {
     s.split_whitespace().collect::<Vec<_>>().join(" ")
-}
-
-/// Parses `X,Y` in metres.
-fn parse_point(s: &str) -> Result<crate::geometry::Point, String> {
-    let (x, y) = s
-        .split_once(',')
-        .ok_or_else(|| format!("'{s}' is not a point X,Y"))?;
-    let num = |v: &str| {
-        v.trim()
-            .parse::<f64>()
-            .ok()
-            .filter(|v| v.is_finite())
-            .ok_or_else(|| format!("'{s}' is not a point X,Y of finite numbers"))
-    };
-    Ok(crate::geometry::Point::new(num(x)?, num(y)?))
 }

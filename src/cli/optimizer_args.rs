@@ -90,9 +90,6 @@ pub(super) enum BoundsArg {
     Reflect,
 }
 
-/// Upper bound of population × iterations × (1 + mutants), so that no flag can ask for hours.
-const MAX_WORK: f64 = 1e9;
-
 impl OptimizerArgs {
     /// The optimiser these flags ask for, or a one-line error naming the flag.
     pub(super) fn resolve(&self) -> Result<Optimizer, Failure> {
@@ -202,14 +199,6 @@ impl OptimizerArgs {
                 BoundsArg::Clamp => BoundHandling::Clamp,
                 BoundsArg::Reflect => BoundHandling::Reflect,
             };
-        }
-        let work = p.population as f64
-            * p.iterations as f64
-            * (1.0 + p.mutation.map_or(0, |m| m.trials) as f64 / p.population as f64);
-        if work > MAX_WORK {
-            return Err(bad(format!(
-                "--population × --iterations (with mutants) asks for {work:.0} evaluations per corridor; at most {MAX_WORK:.0}"
-            )));
         }
         Ok(match self.optimizer {
             OptimizerKind::Soa => Optimizer::Soa(p),

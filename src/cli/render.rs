@@ -10,15 +10,11 @@ use std::time::Instant;
 use clap::Args;
 use rayon::prelude::*;
 
-use super::plan::{DEFAULT_CORRIDORS, DEFAULT_SEED, check_position, select_query};
-use super::{Failure, MapArgs, Resolved, bad};
+use super::query::{check_query, select_query};
+use super::{Failure, MapArgs, Resolved, bad, plan_failure};
 use crate::baselines::{Baseline, BaselineRun, Limits, planner};
-use crate::map::Query;
-use crate::optimize::seagull::SeagullParams;
-use crate::optimize::{Optimizer, optimize_corridors};
-use crate::pipeline::{PlanError, optimize, plan_routes, prepare, smooth_and_certify};
-use crate::render::{self, Convergence, PlanFigure, PlannerBar, Target};
-use crate::smooth::SmoothParams;
+use crate::pipeline::{self, MethodConfig, NoObserver, prepare};
+use crate::render::{self, Convergence, PlanFigure, PlannerBar, Target, main_title};
 
 #[derive(Debug, Args)]
 pub(super) struct RenderArgs {
@@ -37,7 +33,7 @@ pub(super) struct RenderArgs {
     #[arg(long, requires = "start", allow_hyphen_values = true)]
     goal: Option<String>,
     /// Seed of iSOA, SOA and the sampling baselines.
-    #[arg(long, default_value_t = DEFAULT_SEED)]
+    #[arg(long, default_value_t = MethodConfig::DEFAULT_SEED)]
     seed: u64,
     /// The ε values of the polygon figures, metres, comma-separated (e.g. 0.5,1,2); default:
     /// half, once and twice the planning ε.
@@ -77,14 +73,6 @@ fn polygons_stem(dir: &Path, eps: f64) -> PathBuf {
     dir.join(format!("polygons_eps{eps:?}"))
 }
 
-/// The title of the main figure (also `plan --figure`'s).
-pub(super) fn main_title(scenario: &str, optimizer: &str) -> String {
-    format!(
-        "{scenario}: Maklink model, Dijkstra route and {} path (Fig. 11(a))",
-        render::optimizer_label(optimizer)
-    )
-}
-
 fn fig_err(e: render::RenderError) -> Failure {
     bad(e.to_string())
 }
@@ -98,7 +86,7 @@ pub(super) fn run(args: &RenderArgs) -> Result<(), Failure> {
         Some(text) => parse_eps(text)?,
         None => vec![eps / 2.0, eps, eps * 2.0],
     };
-    let (s, g) = select_query(
+    let query = select_query(
         &resolved,
         args.start.as_deref(),
         args.goal.as_deref(),
@@ -111,42 +99,28 @@ pub(super) fn run(args: &RenderArgs) -> Result<(), Failure> {
         ))
     })?;
     let (map, _) = resolved.load_map()?;
-    check_position(&map, s, r, "start")?;
-    check_position(&map, g, r, "goal")?;
+    check_query(&map, query, r)?;
+    let (s, g) = (query.start, query.goal);
     let out = &args.out;
     std::fs::create_dir_all(out).map_err(|e| bad(format!("--out {}: {e}", out.display())))?;
     let name = &resolved.scenario.name;
     let seed = args.seed;
 
-    // The paper's method, as `plan` runs it.
-    let mut prepared = prepare(&map, eps, r)?;
-    let planned =
-        plan_routes(&mut prepared, Some((s, g)), DEFAULT_CORRIDORS).map_err(|e| match e {
-            PlanError::Route(e) => bad(format!(
-                "{e}; at ε = {eps} m the mDP polygons may cover it: try a smaller --epsilon"
-            )),
-            other => bad(other.to_string()),
-        })?;
-    if planned.routes.is_empty() {
-        return Err(Failure::Planning(
-            "no path: the start and goal are in different components of the free space".into(),
-        ));
-    }
-    let isoa = Optimizer::Isoa(SeagullParams::isoa());
-    let optimized = optimize(&mut prepared, &planned, &isoa, seed);
-    let best = optimized
-        .best_run()
-        .ok_or_else(|| Failure::Planning("the optimiser returned no path".into()))?;
-    let smooth = SmoothParams::new(SmoothParams::DEFAULT_MAX_CURVATURE);
-    let smoothed = smooth_and_certify(&mut prepared, &map, &best.points.clone(), &smooth);
-    // SOA on the Dijkstra corridor; iSOA's run there is `optimized.runs[0]` (corridor k draws
-    // from stream k, so it is the run a single-corridor call would make).
-    let soa = optimize_corridors(
-        &planned.maklink,
-        &planned.routes[..1],
-        &Optimizer::Soa(SeagullParams::soa()),
+    // The paper's method, as `plan` runs it with its defaults and this seed.
+    let mut config = resolved.method_config();
+    config.seed = seed;
+    let prepared = prepare(&map, eps, r)?;
+    let run = pipeline::plan(&prepared, &map, query, &config, &mut NoObserver)
+        .map_err(|e| plan_failure(e, eps))?;
+    let evaluation = pipeline::evaluate(&prepared, query, &run.routes);
+    let isoa_name = run.optimized.optimizer.name();
+    // SOA on the Dijkstra corridor; iSOA's run there is `run.optimized.runs[0]` (corridor k
+    // draws from stream k, so it is the run a single-corridor call would make).
+    let soa = pipeline::optimizer_on(
+        &prepared,
+        &run.routes[..1],
+        &crate::planner::MethodOptimizer::Soa.optimizer(),
         seed,
-        false,
     );
     let baselines: Vec<BaselineRun> = BASELINES
         .iter()
@@ -158,24 +132,25 @@ pub(super) fn run(args: &RenderArgs) -> Result<(), Failure> {
     let fig = PlanFigure {
         map: &map,
         prepared: &prepared,
-        planned: &planned,
-        optimized: Some(&optimized),
+        query,
+        routes: &run.routes,
+        evaluation: Some(&evaluation),
+        optimized: Some(&run.optimized),
     };
     let mut curves = vec![];
-    if let Some(run) = optimized.runs.first() {
+    if let Some(first) = run.optimized.runs.first() {
         curves.push(Convergence {
-            optimizer: isoa.name(),
-            run,
+            optimizer: isoa_name,
+            run: first,
         });
     }
-    if let Some(run) = soa.runs.first() {
+    if let Some(first) = soa.runs.first() {
         curves.push(Convergence {
             optimizer: "soa",
-            run,
+            run: first,
         });
     }
-    let query = Query { start: s, goal: g };
-    let rows = planner_rows(&prepared, &planned, &optimized, &smoothed, &baselines);
+    let rows = planner_rows(&run, &evaluation, &baselines);
     // Every figure is independent: draw them in parallel, list them in this order.
     type Job<'a> = Box<dyn Fn() -> Result<Vec<PathBuf>, Failure> + Send + Sync + 'a>;
     let mut jobs: Vec<Job> = Vec::new();
@@ -202,7 +177,7 @@ pub(super) fn run(args: &RenderArgs) -> Result<(), Failure> {
         render::maklink(
             &fig,
             None,
-            &main_title(name, isoa.name()),
+            &main_title(name, isoa_name),
             &Target::both(&out.join("maklink")),
         )
         .map_err(fig_err)
@@ -210,7 +185,7 @@ pub(super) fn run(args: &RenderArgs) -> Result<(), Failure> {
     jobs.push(Box::new(|| {
         render::trajectory(
             &fig,
-            &smoothed,
+            &run.smoothed,
             &format!("{name}: smoothed cubic Bezier trajectory (Fig. 11(b))"),
             &Target::both(&out.join("trajectory")),
         )
@@ -264,41 +239,35 @@ pub(super) fn run(args: &RenderArgs) -> Result<(), Failure> {
     Ok(())
 }
 
-/// The bars of one query: the method's optimized polyline and its trajectory, the exact
-/// reference, and every baseline that found a path.
+/// The bars of one query: the method's optimized polyline and its trajectory, the
+/// configuration-space optimum, and every baseline that found a path.
 fn planner_rows(
-    prepared: &crate::pipeline::Prepared,
-    planned: &crate::pipeline::Planned,
-    optimized: &crate::optimize::Optimized,
-    smoothed: &crate::pipeline::Smoothed,
+    run: &pipeline::MethodRun,
+    evaluation: &pipeline::Evaluation,
     baselines: &[BaselineRun],
 ) -> Vec<PlannerBar> {
-    let t = &prepared.timing;
-    let route_opt = t.route.unwrap_or(0.0) + t.optimize.unwrap_or(0.0);
+    let t = &run.timing;
+    let route_opt = t.route + t.optimize;
     let bar = |planner: &str, length_m: f64, plan_ms: f64| PlannerBar {
         planner: planner.to_string(),
         length_m,
         length_std_m: 0.0,
         plan_ms,
     };
-    let mut rows = Vec::new();
-    if let Some(b) = optimized.best_run() {
-        rows.push(bar(optimized.optimizer.name(), b.length, route_opt));
+    let name = run.optimized.optimizer.name();
+    let mut rows = vec![
+        bar(name, run.best().length, route_opt),
+        bar(
+            &format!("{name}+bezier"),
+            run.smoothed.trajectory.length(),
+            route_opt + t.smooth,
+        ),
+    ];
+    if let Some(r) = &evaluation.cspace_optimum {
+        rows.push(bar("visibility-graph", r.length, evaluation.ms));
     }
-    rows.push(bar(
-        &format!("{}+bezier", optimized.optimizer.name()),
-        smoothed.trajectory.length(),
-        route_opt + t.smooth.unwrap_or(0.0),
-    ));
-    if let Some(r) = &planned.reference {
-        rows.push(bar(
-            "visibility-graph",
-            r.length,
-            t.reference.unwrap_or(0.0),
-        ));
-    }
-    for run in baselines.iter().filter(|r| r.path.is_some()) {
-        rows.push(bar(run.baseline.name(), run.length, run.plan_ms));
+    for b in baselines.iter().filter(|r| r.path.is_some()) {
+        rows.push(bar(b.baseline.name(), b.length, b.plan_ms));
     }
     rows
 }

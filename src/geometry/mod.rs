@@ -5,12 +5,16 @@
 //! an obstacle's outer boundary runs counter-clockwise (positive area), a hole clockwise. With
 //! that rule "outward" is always the right-hand normal, for outer boundaries and holes alike.
 //!
-//! Tolerances are explicit parameters; [`EPS`] is the default for "on the boundary" tests.
+//! Tolerances are explicit parameters, named in [`tol`]; [`EPS`] is the default for "on the
+//! boundary" tests.
 
+mod free_space;
 mod predicates;
 mod ring;
 mod segment_grid;
+pub mod tol;
 
+pub use free_space::{Corner, FreeSpaceIndex};
 pub use predicates::{
     SegmentIntersection, clip_segment, cross, distance_point_segment, distance_segment_polygon,
     line_intersection, orient, segment_intersection, segments_cross,
@@ -26,7 +30,7 @@ pub type Point = glam::DVec2;
 
 /// Default geometric tolerance in metres: far below any map resolution, far above f64 round-off
 /// on maps of a few kilometres.
-pub const EPS: f64 = 1e-9;
+pub const EPS: f64 = tol::TOUCH;
 
 /// An axis-aligned rectangle, e.g. the workspace `[0, W] × [0, H]` of a map.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -139,6 +143,11 @@ impl Polygon {
     pub fn bounding_box(&self) -> Option<Rect> {
         bounding_box(&self.exterior)
     }
+}
+
+/// The length of a polyline, m (the sum of its segments, in order).
+pub fn polyline_length(points: &[Point]) -> f64 {
+    points.windows(2).map(|w| w[0].distance(w[1])).sum()
 }
 
 /// The closed ring's edges `(p[i], p[i+1])`, wrapping around.

@@ -74,6 +74,21 @@ pub enum MaklinkError {
 }
 
 /// Builds the Maklink decomposition of the configuration space.
+///
+/// ```
+/// use gullpath::approx::{InflateParams, inflate};
+/// use gullpath::geometry::{Point, Polygon, Rect};
+/// use gullpath::maklink::decompose;
+/// // One 2 m × 2 m square in a 10 m × 6 m room, robot radius 0.3 m.
+/// let room = Rect::new(Point::ZERO, Point::new(10.0, 6.0));
+/// let square = Polygon::new(Rect::new(Point::new(4.0, 2.0), Point::new(6.0, 4.0)).ring(), vec![]);
+/// let cspace = inflate(&[square], room, &InflateParams::new(0.3)).unwrap();
+/// let m = decompose(&cspace).unwrap();
+/// // Free lines join the grown square to the walls; the cells tile the free space.
+/// assert!(m.lines.len() >= 4);
+/// let free: f64 = cspace.free.iter().map(|p| p.area()).sum();
+/// assert!((m.free_area() - free).abs() < 1e-6 * free);
+/// ```
 pub fn decompose(cspace: &Cspace) -> Result<Maklink, MaklinkError> {
     let free = cspace.free.clone();
     if free.is_empty() {
@@ -178,23 +193,49 @@ impl Maklink {
     }
 }
 
+/// Rooms with box obstacles, shared by the unit tests of the stages that work on a Maklink
+/// model (maklink, route, optimize).
 #[cfg(test)]
-mod tests {
-    use super::*;
+pub(crate) mod fixtures {
+    use super::{Maklink, decompose};
     use crate::approx::{InflateParams, inflate};
-    use crate::geometry::{Rect, segments_cross};
+    use crate::geometry::{Point, Polygon, Rect};
 
-    fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> Polygon {
+    /// The box obstacle [x0, x1] × [y0, y1].
+    pub fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> Polygon {
         Polygon::new(
             Rect::new(Point::new(x0, y0), Point::new(x1, y1)).ring(),
             vec![],
         )
     }
 
+    /// The Maklink model of a `w` × `h` m room holding `obstacles` (robot radius 0).
+    pub fn room(w: f64, h: f64, obstacles: &[Polygon]) -> Maklink {
+        let ws = Rect::new(Point::ZERO, Point::new(w, h));
+        decompose(&inflate(obstacles, ws, &InflateParams::new(0.0)).unwrap()).unwrap()
+    }
+
+    /// Two boxes [2, 4] × [2, 4] and [6, 8] × [2, 4] in a 10 m × 6 m room.
+    pub fn two_boxes() -> Maklink {
+        room(10.0, 6.0, &[rect(2., 2., 4., 4.), rect(6., 2., 8., 4.)])
+    }
+
+    /// Boxes [2, 4] × [1, 5] and [6, 8] × [3, 7.5] in a 12 m × 8 m room.
+    pub fn staggered_boxes() -> [Polygon; 2] {
+        [rect(2., 1., 4., 5.), rect(6., 3., 8., 7.5)]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::approx::{InflateParams, inflate};
+    use crate::geometry::{Rect, segments_cross};
+
+    use super::fixtures::rect;
+
     fn room(obstacles: &[Polygon]) -> Maklink {
-        let ws = Rect::new(Point::ZERO, Point::new(10.0, 6.0));
-        let cs = inflate(obstacles, ws, &InflateParams::new(0.0)).unwrap();
-        decompose(&cs).unwrap()
+        super::fixtures::room(10.0, 6.0, obstacles)
     }
 
     #[test]

@@ -31,7 +31,7 @@ pub enum TriangulationError {
     Insertion(String),
 }
 
-const WALL_TOL: f64 = 1e-6;
+const WALL_TOL: f64 = crate::geometry::tol::WALL;
 
 /// Triangulates the free components inside `workspace`.
 pub fn triangulate(free: &[Polygon], workspace: &Rect) -> Result<FreeMesh, TriangulationError> {

@@ -11,7 +11,7 @@ use crate::geometry::geo_bridge::{from_geo, to_geo};
 use crate::geometry::{Containment, EPS, Polygon, Rect, point_in_ring};
 
 /// How far a re-triangulated vertex may be from a kept one to be the same vertex, m.
-const SNAP: f64 = 1e-6;
+const SNAP: f64 = crate::geometry::tol::SAME_POINT;
 
 /// What a local update changed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]

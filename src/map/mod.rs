@@ -150,6 +150,33 @@ impl OccupancyMap {
         })
     }
 
+    /// A map of `width × height` pixels at `resolution` m/px, origin (0, 0), where pixel
+    /// (column, row) is occupied iff `occupied(column, row)` (row 0 at the top): for tests,
+    /// examples and generated maps.
+    ///
+    /// # Panics
+    /// When the size is below 2 × 2 px or the resolution is not a positive finite number.
+    pub fn from_fn(
+        width: usize,
+        height: usize,
+        resolution: f64,
+        occupied: impl Fn(usize, usize) -> bool,
+    ) -> Self {
+        let cells = (0..height)
+            .flat_map(|r| (0..width).map(move |c| (c, r)))
+            .map(|(c, r)| occupied(c, r))
+            .collect();
+        Self::new(
+            Path::new("<generated>"),
+            width,
+            height,
+            resolution,
+            Point::ZERO,
+            cells,
+        )
+        .expect("a generated map of at least 2 × 2 px with a positive resolution")
+    }
+
     pub fn width(&self) -> usize {
         self.width
     }
@@ -421,30 +448,7 @@ pub(crate) fn read(path: &Path) -> Result<Vec<u8>, MapError> {
 /// meet): the segment is clipped to the square (Liang–Barsky); otherwise the nearest pair lies
 /// at a segment end or a square corner.
 fn segment_square_distance(a: Point, b: Point, lo: Point, hi: Point) -> f64 {
-    let d = b - a;
-    let (mut t0, mut t1) = (0.0f64, 1.0f64);
-    let mut inside = true;
-    for (p, q) in [
-        (-d.x, a.x - lo.x),
-        (d.x, hi.x - a.x),
-        (-d.y, a.y - lo.y),
-        (d.y, hi.y - a.y),
-    ] {
-        if p == 0.0 {
-            if q < 0.0 {
-                inside = false;
-                break;
-            }
-        } else {
-            let t = q / p;
-            if p < 0.0 {
-                t0 = t0.max(t);
-            } else {
-                t1 = t1.min(t);
-            }
-        }
-    }
-    if inside && t0 <= t1 {
+    if crate::geometry::clip_segment(a, b, Rect::new(lo, hi)).is_some() {
         return 0.0;
     }
     let point_square = |p: Point| (lo - p).max(p - hi).max(Point::ZERO).length();

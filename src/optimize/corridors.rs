@@ -165,19 +165,11 @@ fn run_one(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::approx::{InflateParams, inflate};
-    use crate::geometry::{Polygon, Rect};
-    use crate::maklink::decompose;
     use crate::route::k_best_routes;
 
     fn room() -> (Maklink, Vec<Corridor>) {
-        let ws = Rect::new(Point::ZERO, Point::new(12.0, 8.0));
-        let boxes = [
-            Rect::new(Point::new(2., 1.), Point::new(4., 5.)),
-            Rect::new(Point::new(6., 3.), Point::new(8., 7.5)),
-        ]
-        .map(|r| Polygon::new(r.ring(), vec![]));
-        let m = decompose(&inflate(&boxes, ws, &InflateParams::new(0.0)).unwrap()).unwrap();
+        let boxes = crate::maklink::fixtures::staggered_boxes();
+        let m = crate::maklink::fixtures::room(12.0, 8.0, &boxes);
         let c = k_best_routes(&m, Point::new(1.0, 1.0), Point::new(11.0, 7.0), 3).unwrap();
         (m, c)
     }

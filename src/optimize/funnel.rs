@@ -251,22 +251,12 @@ mod tests {
     use crate::route::k_best_routes;
 
     fn room() -> Maklink {
-        let ws = Rect::new(Point::ZERO, Point::new(12.0, 8.0));
-        let boxes = [
-            Polygon::new(
-                Rect::new(Point::new(2., 1.), Point::new(4., 5.)).ring(),
-                vec![],
-            ),
-            Polygon::new(
-                Rect::new(Point::new(6., 3.), Point::new(8., 7.5)).ring(),
-                vec![],
-            ),
-            Polygon::new(
-                vec![Point::new(9., 1.), Point::new(11., 2.), Point::new(10., 4.)],
-                vec![],
-            ),
-        ];
-        decompose(&inflate(&boxes, ws, &InflateParams::new(0.0)).unwrap()).unwrap()
+        let [a, b] = crate::maklink::fixtures::staggered_boxes();
+        let triangle = Polygon::new(
+            vec![Point::new(9., 1.), Point::new(11., 2.), Point::new(10., 4.)],
+            vec![],
+        );
+        crate::maklink::fixtures::room(12.0, 8.0, &[a, b, triangle])
     }
 
     #[test]

@@ -196,6 +196,17 @@ fn bring_back(x: f64, how: BoundHandling) -> f64 {
 
 /// Minimises `objective` over [0, 1]^`dim` with SOA or iSOA (per `params`), drawing every random
 /// number from `rng`; `observer` sees each iteration.
+///
+/// ```
+/// use gullpath::optimize::seagull::{SeagullParams, minimize};
+/// use rand::SeedableRng;
+/// // A bowl with its minimum at (0.3, 0.7).
+/// let f = |x: &[f64]| (x[0] - 0.3).powi(2) + (x[1] - 0.7).powi(2);
+/// let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+/// let best = minimize(2, f, &SeagullParams::isoa(), &mut rng, |_| {});
+/// assert!(best.value < 1e-6, "{}", best.value);
+/// assert!((best.best[0] - 0.3).abs() < 1e-3 && (best.best[1] - 0.7).abs() < 1e-3);
+/// ```
 pub fn minimize(
     dim: usize,
     mut objective: impl FnMut(&[f64]) -> f64,

@@ -27,14 +27,14 @@ pub struct PlannerBar {
 }
 
 /// The reference's colour for "visibility-graph", a planner's own for a planner name
-/// ([`crate::record::planner_colour`]), else the method's (e.g. "isoa+bezier").
+/// ([`crate::palette::planner_colour`]), else the method's (e.g. "isoa+bezier").
 fn colour(planner: &str) -> Rgb {
     if planner == "visibility-graph" {
         return style::REFERENCE;
     }
     planner
-        .parse::<crate::bench::PlannerSpec>()
-        .map_or(style::METHOD, |p| crate::record::planner_colour(&p))
+        .parse::<crate::planner::PlannerSpec>()
+        .map_or(style::METHOD, |p| crate::palette::planner_colour(&p))
 }
 
 /// The log axis range `[lo, hi]` around positive `values`, whole decades.
@@ -289,7 +289,7 @@ mod tests {
 
     #[test]
     fn colours_by_name() {
-        let astar = crate::record::baseline_colour(crate::baselines::Baseline::Astar);
+        let astar = crate::palette::baseline_colour(crate::baselines::Baseline::Astar);
         assert_eq!(colour("astar"), astar);
         assert_eq!(colour("astar@0.1"), astar.map(|c| c / 2));
         assert_eq!(colour("isoa"), style::METHOD);

@@ -22,7 +22,7 @@ pub fn baseline(
     title: &str,
     target: &Target,
 ) -> Result<Vec<PathBuf>, RenderError> {
-    let rgb = crate::record::baseline_colour(run.baseline);
+    let rgb = crate::palette::baseline_colour(run.baseline);
     let name = run.baseline.name();
     let mut layers = Vec::new();
     let visited = match &run.visited {

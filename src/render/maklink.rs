@@ -35,7 +35,7 @@ pub(crate) fn cell_colours(m: &Maklink, palette: usize) -> Vec<usize> {
 
 /// The Maklink model's layers: cells, configuration-space outlines, lines, graph, midpoints.
 pub(crate) fn model_layers(plan: &PlanFigure) -> Vec<Layer> {
-    let m = &plan.planned.maklink;
+    let m = &plan.prepared.maklink;
     let colours = cell_colours(m, style::CELL_FILLS.len());
     let mut layers: Vec<Layer> = style::CELL_FILLS
         .iter()
@@ -103,7 +103,6 @@ pub(crate) fn model_layers(plan: &PlanFigure) -> Vec<Layer> {
 pub(crate) fn path_layers(plan: &PlanFigure, overlay: Option<&Trajectory>) -> Vec<Layer> {
     let mut layers = Vec::new();
     let others: Vec<Vec<_>> = plan
-        .planned
         .routes
         .iter()
         .skip(1)
@@ -117,14 +116,14 @@ pub(crate) fn path_layers(plan: &PlanFigure, overlay: Option<&Trajectory>) -> Ve
                 .legend(format!("other corridors' routes: {n}")),
         );
     }
-    if let Some(r) = &plan.planned.reference {
+    if let Some(r) = plan.evaluation.and_then(|e| e.cspace_optimum.as_ref()) {
         layers.push(
             Layer::lines(vec![r.points.clone()], style::REFERENCE, 2)
                 .dashed()
                 .legend(format!("visibility-graph optimum: {:.2} m", r.length)),
         );
     }
-    if let Some(route) = plan.planned.routes.first() {
+    if let Some(route) = plan.routes.first() {
         layers.push(
             Layer::lines(vec![route.waypoints.clone()], style::ROUTE, 3)
                 .legend(format!("Dijkstra route: {:.2} m", route.length)),
@@ -146,9 +145,7 @@ pub(crate) fn path_layers(plan: &PlanFigure, overlay: Option<&Trajectory>) -> Ve
                 .legend(format!("Bezier trajectory: {:.2} m", t.length())),
         );
     }
-    if let Some((s, g)) = plan.planned.query {
-        layers.extend(query_layers(s, g));
-    }
+    layers.extend(query_layers(plan.query.start, plan.query.goal));
     layers
 }
 
@@ -163,12 +160,12 @@ pub(crate) fn plan_notes(plan: &PlanFigure) -> Vec<String> {
         notes.push(format!(
             "exact optimum of the same corridor: {:.2} m ({:+.3} %)",
             best.corridor_optimum,
-            (best.length / best.corridor_optimum - 1.0) * 100.0
+            crate::pipeline::gap_percent(best.length, best.corridor_optimum)
         ));
-        if let Some(r) = &plan.planned.reference {
+        if let Some(r) = plan.evaluation.and_then(|e| e.cspace_optimum.as_ref()) {
             notes.push(format!(
                 "optimized path vs the visibility-graph optimum: {:+.2} %",
-                (best.length / r.length - 1.0) * 100.0
+                crate::pipeline::gap_percent(best.length, r.length)
             ));
         }
     }
@@ -191,19 +188,11 @@ pub fn maklink(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::approx::{InflateParams, inflate};
-    use crate::geometry::{Point, Rect};
-    use crate::maklink::decompose;
 
     #[test]
     fn neighbouring_cells_get_different_colours() {
-        let ws = Rect::new(Point::ZERO, Point::new(12.0, 8.0));
-        let boxes = [
-            Rect::new(Point::new(2., 1.), Point::new(4., 5.)),
-            Rect::new(Point::new(6., 3.), Point::new(8., 7.5)),
-        ]
-        .map(|r| Polygon::new(r.ring(), vec![]));
-        let m = decompose(&inflate(&boxes, ws, &InflateParams::new(0.0)).unwrap()).unwrap();
+        let boxes = crate::maklink::fixtures::staggered_boxes();
+        let m = crate::maklink::fixtures::room(12.0, 8.0, &boxes);
         let colours = cell_colours(&m, 6);
         assert_eq!(colours.len(), m.cells.len());
         for l in &m.lines {

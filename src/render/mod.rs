@@ -41,8 +41,10 @@ pub use polygons::polygons;
 pub use trajectory::trajectory;
 
 use crate::map::OccupancyMap;
+use crate::map::Query;
 use crate::optimize::Optimized;
-use crate::pipeline::{Planned, Prepared};
+use crate::pipeline::{Evaluation, Prepared};
+use crate::route::Corridor;
 
 /// How an optimiser is named in figures: "iSOA", "SOA", "exact".
 pub fn optimizer_label(name: &str) -> String {
@@ -51,6 +53,14 @@ pub fn optimizer_label(name: &str) -> String {
         "soa" => "SOA".into(),
         other => other.to_string(),
     }
+}
+
+/// The title of the main figure (`render`'s and `plan --figure`'s).
+pub fn main_title(scenario: &str, optimizer: &str) -> String {
+    format!(
+        "{scenario}: Maklink model, Dijkstra route and {} path (Fig. 11(a))",
+        optimizer_label(optimizer)
+    )
 }
 
 /// Why a figure could not be made.
@@ -135,8 +145,11 @@ impl Target {
 pub struct PlanFigure<'a> {
     pub map: &'a OccupancyMap,
     pub prepared: &'a Prepared,
-    /// The Maklink model, the routes (the Dijkstra route first) and the query.
-    pub planned: &'a Planned,
+    pub query: Query,
+    /// The routes, the Dijkstra route first.
+    pub routes: &'a [Corridor],
+    /// The yardsticks (the configuration-space optimum is drawn when there is one).
+    pub evaluation: Option<&'a Evaluation>,
     pub optimized: Option<&'a Optimized>,
 }
 

@@ -1,6 +1,6 @@
-//! Colours, line widths and the font of the figures. The colours are those of the Rerun
-//! recording (`record.rs`), so a figure and a recording of the same run read alike; the
-//! baselines take [`crate::record::baseline_colour`].
+//! Colours, line widths and the font of the figures. The colours come from
+//! [`crate::palette`], shared with the Rerun recording, so a figure and a recording of the same
+//! run read alike.
 
 use std::sync::OnceLock;
 
@@ -31,27 +31,12 @@ pub fn font_ref() -> Option<ab_glyph::FontRef<'static>> {
         .clone()
 }
 
-pub type Rgb = [u8; 3];
-
-pub const CONTOUR: Rgb = [40, 40, 40];
-pub const DP: Rgb = [170, 60, 200];
-pub const MDP: Rgb = [0, 170, 220];
-pub const CSPACE: Rgb = [240, 140, 20];
-pub const LINES: Rgb = [40, 170, 60];
-pub const GRAPH: Rgb = [90, 120, 230];
-pub const ROUTE: Rgb = [20, 60, 220];
-/// The other corridors' routes (the recording's light green would vanish among the lines).
-pub const ALTERNATIVE: Rgb = [130, 90, 160];
-pub const REFERENCE: Rgb = [230, 120, 0];
-pub const OPTIMIZED: Rgb = [200, 0, 40];
-pub const TRAJECTORY: Rgb = [0, 150, 60];
-pub const CONTROL: Rgb = [110, 110, 220];
-pub const BOUNDS: Rgb = [200, 160, 0];
-pub const FALLBACK: Rgb = [255, 0, 0];
-pub const START: Rgb = [0, 160, 0];
-pub const GOAL: Rgb = [220, 0, 0];
-/// A baseline's path (dark, over its translucent search range), as in the recording.
-pub const BASELINE_PATH: Rgb = [20, 20, 20];
+pub use crate::palette::{
+    BASELINE_PATH, BOUNDS, CONTOUR, CONTROL, CSPACE, DP, FALLBACK, GOAL, GRAPH, LINES, MDP,
+    OPTIMIZED, REFERENCE, ROUTE, Rgb, START, TRAJECTORY,
+};
+/// The other corridors' routes.
+pub const ALTERNATIVE: Rgb = crate::palette::ALTERNATIVE_FIGURE;
 pub const TEXT: Rgb = [20, 20, 20];
 pub const NOTE: Rgb = [70, 70, 70];
 

@@ -42,7 +42,7 @@ pub fn trajectory(
             1,
         ),
     ];
-    if let Some(route) = plan.planned.routes.first() {
+    if let Some(route) = plan.routes.first() {
         layers.push(
             Layer::lines(vec![route.waypoints.clone()], style::ROUTE, 2)
                 .alpha(0.7)
@@ -98,9 +98,7 @@ pub fn trajectory(
                 .legend(format!("pieces kept straight: {n}")),
         );
     }
-    if let Some((s, g)) = plan.planned.query {
-        layers.extend(query_layers(s, g));
-    }
+    layers.extend(query_layers(plan.query.start, plan.query.goal));
     let notes = vec![
         format!(
             "certified: {} — min clearance {:.3} m for R = {} m ({} samples)",

@@ -91,6 +91,21 @@ pub fn signature(maklink: &Maklink, points: &[Point]) -> Vec<(u32, i32)> {
 /// free space has fewer classes within the search limits: routes at most 3 × the Dijkstra
 /// route's length, and at most 2k + 2 classes expanded per node (the shortest arrivals), so
 /// that maps with many free-standing obstacles do not make the search explode.
+///
+/// ```
+/// use gullpath::approx::{InflateParams, inflate};
+/// use gullpath::geometry::{Point, Polygon, Rect};
+/// use gullpath::maklink::decompose;
+/// use gullpath::route::homotopy_routes;
+/// let room = Rect::new(Point::ZERO, Point::new(10.0, 6.0));
+/// let square = Polygon::new(Rect::new(Point::new(4.0, 2.0), Point::new(6.0, 4.0)).ring(), vec![]);
+/// let m = decompose(&inflate(&[square], room, &InflateParams::new(0.3)).unwrap()).unwrap();
+/// let routes = homotopy_routes(&m, Point::new(1.0, 3.0), Point::new(9.0, 3.0), 4).unwrap();
+/// // Above or below the square: two homotopy classes (more only with loops around it).
+/// assert!(routes.len() >= 2);
+/// assert!(routes[0].length <= routes[1].length);
+/// assert_eq!(routes[0].waypoints.first(), Some(&Point::new(1.0, 3.0)));
+/// ```
 pub fn homotopy_routes(
     maklink: &Maklink,
     start: Point,
@@ -183,20 +198,11 @@ pub fn homotopy_routes(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::approx::{InflateParams, inflate};
-    use crate::geometry::{Polygon, Rect};
-    use crate::maklink::decompose;
 
     /// Two boxes side by side in a room: from left to right, a route passes each box above or
     /// below (4 classes), and the classes are told apart by their signatures.
     fn room() -> Maklink {
-        let ws = Rect::new(Point::ZERO, Point::new(10.0, 6.0));
-        let boxes = [
-            Rect::new(Point::new(2., 2.), Point::new(4., 4.)),
-            Rect::new(Point::new(6., 2.), Point::new(8., 4.)),
-        ]
-        .map(|r| Polygon::new(r.ring(), vec![]));
-        decompose(&inflate(&boxes, ws, &InflateParams::new(0.0)).unwrap()).unwrap()
+        crate::maklink::fixtures::two_boxes()
     }
 
     #[test]

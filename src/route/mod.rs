@@ -48,7 +48,7 @@ pub enum RouteError {
 const YEN_CANDIDATES_PER_CORRIDOR: usize = 4;
 
 /// Tolerance for a point on a cell's boundary, m.
-const ON_BOUNDARY: f64 = 1e-9;
+const ON_BOUNDARY: f64 = crate::geometry::tol::TOUCH;
 
 fn cost(d: f64) -> u64 {
     (d * 1e9).round() as u64
@@ -255,23 +255,9 @@ pub fn proper_corridor(maklink: &Maklink, corridor: &Corridor) -> Option<Corrido
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::approx::{InflateParams, inflate};
-    use crate::geometry::{Polygon, Rect};
-    use crate::maklink::decompose;
 
     fn room() -> Maklink {
-        let ws = Rect::new(Point::ZERO, Point::new(10.0, 6.0));
-        let boxes = [
-            Polygon::new(
-                Rect::new(Point::new(2., 2.), Point::new(4., 4.)).ring(),
-                vec![],
-            ),
-            Polygon::new(
-                Rect::new(Point::new(6., 2.), Point::new(8., 4.)).ring(),
-                vec![],
-            ),
-        ];
-        decompose(&inflate(&boxes, ws, &InflateParams::new(0.0)).unwrap()).unwrap()
+        crate::maklink::fixtures::two_boxes()
     }
 
     #[test]

@@ -8,3 +8,7 @@ pub mod smoother;
 
 pub use bezier::CubicBezier;
 pub use smoother::{FallbackReason, Piece, SmoothParams, Trajectory, smooth};
+
+/// Largest spacing of a trajectory's dense polyline in outputs (JSON `trajectory.points`,
+/// recordings), m (design.md §5).
+pub const TRAJECTORY_SPACING: f64 = 0.1;

@@ -151,6 +151,18 @@ const ARM_GRID: [f64; 10] = [0.5, 0.45, 0.4, 0.35, 0.3, 0.25, 0.2, 0.15, 0.1, 0.
 
 /// Smooths `path` (start to goal); `is_free(a, b)` tells whether a segment stays in the free
 /// configuration space.
+///
+/// ```
+/// use gullpath::geometry::Point;
+/// use gullpath::smooth::{SmoothParams, smooth};
+/// // A right-angle turn in open space: one curved corner, curvature within the bound.
+/// let path = [Point::new(0.0, 0.0), Point::new(5.0, 0.0), Point::new(5.0, 5.0)];
+/// let params = SmoothParams::new(2.5);
+/// let t = smooth(&path, &params, |_, _| true);
+/// assert!(t.max_curvature() <= 2.5 + 1e-9);
+/// assert!(t.length() < 10.0 && t.length() > 5.0 * 2f64.sqrt());
+/// assert!(t.fallbacks().is_empty());
+/// ```
 pub fn smooth(
     path: &[Point],
     params: &SmoothParams,
@@ -195,7 +207,7 @@ pub fn smooth(
 }
 
 /// Waypoints closer than this are one (m).
-const SAME_POINT: f64 = 1e-6;
+const SAME_POINT: f64 = crate::geometry::tol::SAME_POINT;
 /// Waypoints where the path turns by less than this are dropped when the shortcut is free (rad).
 const STRAIGHT_TURN: f64 = 1e-3;
 

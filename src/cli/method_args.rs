@@ -1,0 +1,48 @@
+//! The method's flags shared by `plan`, `replan`, `render`, `compare` and `bench`, checked
+//! into one [`MethodConfig`].
+
+use clap::Args;
+
+use super::optimizer_args::OptimizerArgs;
+use super::{Failure, Resolved, bad};
+use crate::pipeline::MethodConfig;
+use crate::smooth::SmoothParams;
+
+/// Stages 4–6: corridors, optimiser, curvature bound and headings.
+#[derive(Debug, Args)]
+pub(super) struct MethodArgs {
+    /// How many corridors of distinct homotopy classes to optimise, the Dijkstra route first.
+    #[arg(long, default_value_t = MethodConfig::DEFAULT_CORRIDORS)]
+    pub corridors: usize,
+    #[command(flatten)]
+    pub optimizer: OptimizerArgs,
+    /// Curvature bound κ_max of the Bezier trajectory, 1/m.
+    #[arg(long, default_value_t = SmoothParams::DEFAULT_MAX_CURVATURE, allow_hyphen_values = true)]
+    pub max_curvature: f64,
+    /// Robot heading at the start, radians (0 = +x, counter-clockwise); default: along the path.
+    #[arg(long, allow_hyphen_values = true)]
+    pub start_heading: Option<f64>,
+    /// Heading at the goal, radians; default: along the path.
+    #[arg(long, allow_hyphen_values = true)]
+    pub goal_heading: Option<f64>,
+}
+
+impl MethodArgs {
+    /// The configuration these flags and the resolved scenario ask for.
+    pub(super) fn resolve(&self, resolved: &Resolved) -> Result<MethodConfig, Failure> {
+        let mut c = resolved.method_config();
+        c.corridors = self.corridors;
+        c.optimizer = self.optimizer.resolve()?;
+        c.seed = self.optimizer.seed;
+        c.smooth.max_curvature = self.max_curvature;
+        c.smooth.start_heading = self.start_heading;
+        c.smooth.goal_heading = self.goal_heading;
+        check(&c)?;
+        Ok(c)
+    }
+}
+
+/// [`MethodConfig::validate`] with the flag named.
+pub(super) fn check(c: &MethodConfig) -> Result<(), Failure> {
+    c.validate().map_err(|e| bad(format!("--{e}")))
+}

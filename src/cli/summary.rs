@@ -1,0 +1,172 @@
+//! The plain-text summary of `plan`: each stage with its time and result, the lengths against
+//! the reference, and the certificate — rendered from the [`PlanReport`], so the summary and
+//! the JSON can never disagree.
+
+use std::path::Path;
+
+use crate::pipeline::gap_percent;
+use crate::report::PlanReport;
+
+/// One row of the stage table: name, time (blank when `None`), result.
+fn row(stage: &str, ms: Option<f64>, result: impl std::fmt::Display) {
+    match ms {
+        Some(ms) => println!("{stage:<12} {ms:>10.2} {:>12}", result.to_string()),
+        None => println!("{stage:<12} {:>10} {:>12}", "", result.to_string()),
+    }
+}
+
+/// Prints `report` (and where the recording went).
+pub(super) fn print(report: &PlanReport, rrd: Option<&Path>) {
+    let m = &report.map;
+    let t = &report.timing_ms;
+    let totals = &report.totals;
+    println!(
+        "gullpath {} — scenario '{}': {}×{} px, {:.1} × {:.1} m at {} m/px",
+        report.version,
+        report.scenario,
+        m.width_px,
+        m.height_px,
+        m.width_m,
+        m.height_m,
+        m.resolution
+    );
+    if let (Some(s), Some(g)) = (report.start, report.goal) {
+        println!(
+            "query: start ({}, {}) → goal ({}, {})",
+            s[0], s[1], g[0], g[1]
+        );
+    }
+    println!(
+        "robot radius {} m, ε = {} m{}",
+        report.robot_radius,
+        report.epsilon,
+        if (report.epsilon - 2.0 * report.robot_radius).abs() < 1e-12 {
+            " (robot diameter)"
+        } else {
+            ""
+        }
+    );
+    println!("{:<12} {:>10} {:>12}", "stage", "time (ms)", "result");
+    row("load", Some(t.load), format!("{} px", m.occupied_px));
+    row(
+        "contours",
+        Some(t.contours),
+        format!("{} obst.", totals.obstacles),
+    );
+    row("", None, format!("{} points", totals.contour_points));
+    row(
+        "approx",
+        Some(t.approx),
+        format!("{} vert.", totals.mdp_vertices),
+    );
+    row("", None, format!("DP {} vert.", totals.dp_vertices));
+    row(
+        "",
+        None,
+        format!("+{:.1} % area", totals.redundant_area_ratio * 100.0),
+    );
+    row(
+        "inflate",
+        Some(t.inflate),
+        format!("{} c-obst.", totals.cspace_obstacles),
+    );
+    if let Some(mk) = &report.maklink {
+        row(
+            "maklink",
+            Some(t.maklink.unwrap_or(0.0)),
+            format!("{} lines", mk.lines.len()),
+        );
+        row("", None, format!("{} cells", mk.cells));
+        if let Some(ms) = t.index {
+            row("index", Some(ms), "free space");
+        }
+    }
+    if report.start.is_some() {
+        let result = match &report.route {
+            Some(c) => format!("{:.2} m", c.length_m),
+            None => "no path".to_string(),
+        };
+        row("route", Some(t.route.unwrap_or(0.0)), result);
+        for (k, c) in report.alternatives.iter().enumerate() {
+            row(
+                &format!("  corridor {}", k + 1),
+                None,
+                format!("{:.2} m", c.length_m),
+            );
+        }
+    }
+    if let Some(o) = &report.optimized {
+        row(
+            "optimize",
+            Some(t.optimize.unwrap_or(0.0)),
+            format!("{:.2} m", o.length_m),
+        );
+        row("", None, format!("{} corridor {}", o.optimizer, o.corridor));
+        row(
+            "",
+            None,
+            format!("+{:.3} % vs exact", o.gap_to_corridor_optimum_percent),
+        );
+    }
+    if let Some(tr) = &report.trajectory {
+        row(
+            "smooth",
+            Some(t.smooth.unwrap_or(0.0)),
+            format!("{:.2} m", tr.length_m),
+        );
+        row("", None, format!("{} pieces", tr.control_points.len()));
+        row(
+            "",
+            None,
+            format!("κ ≤ {:.3} /m", tr.max_curvature.unwrap_or(0.0)),
+        );
+        row("", None, format!("{} straight", tr.fallbacks.len()));
+        row(
+            "certify",
+            Some(t.certify.unwrap_or(0.0)),
+            if tr.certified { "ok" } else { "FAILED" },
+        );
+    }
+    println!("{:<12} {:>10.2}", "total", t.total);
+    if let Some(r) = &report.reference {
+        println!(
+            "{:<12} {:>10.2} {:>12}   (exact reference, not part of the method; not in total)",
+            "reference",
+            t.reference.unwrap_or(0.0),
+            format!("{:.2} m", r.visibility_optimum_m)
+        );
+    }
+    if let (Some(c), Some(o)) = (&report.route, &report.optimized) {
+        let gap = |l: f64| {
+            report.reference.as_ref().map_or(String::new(), |r| {
+                format!(" ({:+.2} %)", gap_percent(l, r.visibility_optimum_m))
+            })
+        };
+        println!("lengths vs the visibility-graph optimum:");
+        println!("  route       {:>9.3} m{}", c.length_m, gap(c.length_m));
+        println!("  optimized   {:>9.3} m{}", o.length_m, gap(o.length_m));
+        if let Some(tr) = &report.trajectory {
+            println!("  trajectory  {:>9.3} m{}", tr.length_m, gap(tr.length_m));
+            let cert = &tr.certificate;
+            println!(
+                "clearance: min {:.4} m for R = {} m over {} samples ≤ {:.3} m apart — {}",
+                cert.min_clearance_m,
+                cert.robot_radius,
+                cert.samples,
+                cert.spacing_m,
+                if cert.certified {
+                    "certified"
+                } else {
+                    "NOT certified"
+                }
+            );
+        }
+    }
+    if let Some(path) = rrd {
+        println!(
+            "recording: {} (open with `rerun {}`)",
+            path.display(),
+            path.display()
+        );
+    }
+}

@@ -1,0 +1,211 @@
+//! The per-query half of the method on a [`Prepared`] map: homotopy corridors (stage 4), the
+//! optimiser on each (stage 5), the curvature-bounded Bezier trajectory (stage 6) and its
+//! clearance certificate against the pixels.
+
+use std::time::Instant;
+
+use crate::certify::Certificate;
+use crate::geometry::Point;
+use crate::map::{DistanceField, OccupancyMap, Query};
+use crate::optimize::Optimized;
+use crate::route::{Corridor, RouteError};
+use crate::smooth::{SmoothParams, Trajectory};
+
+use super::{ConfigError, MethodConfig, Observer, Prepared, StageEvent};
+
+/// A trajectory and its certificate.
+#[derive(Debug, Clone)]
+pub struct Smoothed {
+    pub trajectory: Trajectory,
+    pub certificate: Certificate,
+}
+
+/// Per-query times of the method, ms.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct QueryTiming {
+    pub route: f64,
+    pub optimize: f64,
+    pub smooth: f64,
+    pub certify: f64,
+}
+
+impl QueryTiming {
+    pub fn total(&self) -> f64 {
+        self.route + self.optimize + self.smooth + self.certify
+    }
+}
+
+/// The method's answer to one query.
+#[derive(Debug, Clone)]
+pub struct MethodRun {
+    pub query: Query,
+    /// The corridors of distinct homotopy classes, the Dijkstra route first (never empty).
+    pub routes: Vec<Corridor>,
+    pub optimized: Optimized,
+    /// The certified (or not) trajectory of the shortest optimised path.
+    pub smoothed: Smoothed,
+    pub timing: QueryTiming,
+}
+
+impl MethodRun {
+    /// The optimiser's best run (the one that was smoothed).
+    pub fn best(&self) -> &crate::optimize::CorridorRun {
+        &self.optimized.runs[self.optimized.best]
+    }
+}
+
+/// Why a query has no answer.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PlanError {
+    #[error(transparent)]
+    Config(#[from] ConfigError),
+    #[error(transparent)]
+    Prepare(#[from] super::PrepareError),
+    /// The start or goal is not in the configuration space's free space.
+    #[error(transparent)]
+    Route(#[from] RouteError),
+    /// Start and goal are in different components of the free space.
+    #[error("no path: the start and goal are in different components of the free space")]
+    NoPath { route_ms: f64 },
+}
+
+/// Plans `query` on `prepared` with `config`, telling `observer` each stage.
+///
+/// ```
+/// use gullpath::geometry::Point;
+/// use gullpath::map::{OccupancyMap, Query};
+/// use gullpath::pipeline::{MethodConfig, NoObserver, plan, prepare};
+/// let map = OccupancyMap::from_fn(100, 60, 0.1, |c, r| (40..60).contains(&c) && (10..50).contains(&r));
+/// let config = MethodConfig::new(0.3);
+/// let prepared = prepare(&map, config.epsilon_m(), config.robot_radius).unwrap();
+/// let query = Query { start: Point::new(1.0, 3.0), goal: Point::new(9.0, 3.0) };
+/// let run = plan(&prepared, &map, query, &config, &mut NoObserver).unwrap();
+/// assert!(run.smoothed.certificate.certified);
+/// // Around the 2 m × 4 m block: longer than the straight 8 m, shorter than 8 + 2·2 m.
+/// let length = run.smoothed.trajectory.length();
+/// assert!(length > 8.0 && length < 12.0, "{length}");
+/// ```
+pub fn plan(
+    prepared: &Prepared,
+    map: &OccupancyMap,
+    query: Query,
+    config: &MethodConfig,
+    observer: &mut dyn Observer,
+) -> Result<MethodRun, PlanError> {
+    config.validate()?;
+    let r = prepared.cspace.robot_radius;
+    if r != config.robot_radius {
+        return Err(ConfigError::RadiusMismatch {
+            prepared: r,
+            config: config.robot_radius,
+        }
+        .into());
+    }
+    let Query { start, goal } = query;
+    let t = Instant::now();
+    let routes = crate::route::homotopy_routes(&prepared.maklink, start, goal, config.corridors)?;
+    let route = ms(t);
+    if routes.is_empty() {
+        return Err(PlanError::NoPath { route_ms: route });
+    }
+    observer.observe(StageEvent::Routes {
+        routes: &routes,
+        ms: route,
+    });
+
+    let t = Instant::now();
+    let optimized = crate::optimize::optimize_corridors(
+        &prepared.maklink,
+        &routes,
+        &config.optimizer,
+        config.seed,
+        observer.wants_history(),
+    );
+    let optimize = ms(t);
+    observer.observe(StageEvent::Optimized {
+        optimized: &optimized,
+        ms: optimize,
+    });
+
+    let best = &optimized.runs[optimized.best];
+    let (smoothed, smooth, certify) = smooth_certified(
+        map,
+        Some(&prepared.field),
+        r,
+        &best.points,
+        &config.smooth,
+        |a, b| prepared.free.segment_is_free(a, b),
+    );
+    observer.observe(StageEvent::Smoothed {
+        smoothed: &smoothed,
+        params: &config.smooth,
+        smooth_ms: smooth,
+        certify_ms: certify,
+    });
+    Ok(MethodRun {
+        query,
+        routes,
+        optimized,
+        smoothed,
+        timing: QueryTiming {
+            route,
+            optimize,
+            smooth,
+            certify,
+        },
+    })
+}
+
+/// Stage 6: smooths `path` with the free-space test `is_free(a, b)` for the smoother's safety
+/// checks, certifies the result against `map` for robot radius `r` (with the map's distance
+/// field when there is one: same verdict, faster), and replaces every piece the certifier
+/// rejects by its straight segment (then certifies again). Returns the smoothing and the
+/// certification times, ms.
+pub fn smooth_certified(
+    map: &OccupancyMap,
+    field: Option<&DistanceField>,
+    r: f64,
+    path: &[Point],
+    params: &SmoothParams,
+    is_free: impl Fn(Point, Point) -> bool,
+) -> (Smoothed, f64, f64) {
+    let t0 = Instant::now();
+    let mut trajectory = crate::smooth::smooth(path, params, is_free);
+    let smooth = ms(t0);
+    let t1 = Instant::now();
+    let check = |t: &Trajectory| match field {
+        Some(f) => crate::certify::certify_with_field(t, map, f, r),
+        None => crate::certify::certify(t, map, r),
+    };
+    let mut certificate = check(&trajectory);
+    if !certificate.violating_pieces.is_empty() {
+        for &k in &certificate.violating_pieces {
+            trajectory.fall_back(k, crate::smooth::FallbackReason::Certification);
+        }
+        certificate = check(&trajectory);
+    }
+    (
+        Smoothed {
+            trajectory,
+            certificate,
+        },
+        smooth,
+        ms(t1),
+    )
+}
+
+/// The certificate of a polyline (a baseline's path) for robot radius `r` on `map`, with the
+/// map's distance field: the same check the method's trajectory passes.
+pub fn certify_polyline(
+    points: &[Point],
+    map: &OccupancyMap,
+    field: &DistanceField,
+    r: f64,
+) -> Certificate {
+    crate::certify::certify_with_field(&Trajectory::polyline(points), map, field, r)
+}
+
+/// Milliseconds since `t`.
+pub(crate) fn ms(t: Instant) -> f64 {
+    t.elapsed().as_secs_f64() * 1e3
+}

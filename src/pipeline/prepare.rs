@@ -1,0 +1,111 @@
+//! The per-map half of the method: contours → DP/mDP polygons → configuration space → Maklink
+//! decomposition, plus the two indexes the per-query half asks (the free space's segment index
+//! for the smoother, the distance field for the certifier). Built once per (map, ε, R); every
+//! query on the map reuses it.
+
+use std::time::Instant;
+
+use crate::approx::{ApproxError, ApproxObstacle, Cspace, InflateError, InflateParams};
+use crate::geometry::FreeSpaceIndex;
+use crate::maklink::{Maklink, MaklinkError};
+use crate::map::{DistanceField, OccupancyMap, TracedObstacle};
+
+/// Everything computed from one map for one (ε, R).
+#[derive(Debug, Clone)]
+pub struct Prepared {
+    /// Stage 1: traced obstacles (pixel-corner contours).
+    pub obstacles: Vec<TracedObstacle>,
+    /// Stage 2: DP and mDP polygons per obstacle.
+    pub approx: Vec<ApproxObstacle>,
+    /// Stage 2: the mDP polygons grown by R and merged.
+    pub cspace: Cspace,
+    /// Stage 3: free Maklink lines, convex cells, midpoint graph.
+    pub maklink: Maklink,
+    /// The configuration space's free space as a segment index (stage 6's safety checks).
+    pub free: FreeSpaceIndex,
+    /// The map's distance field (the certifier's lower bounds; same verdict, faster).
+    pub field: DistanceField,
+    /// The mDP tolerance used, m.
+    pub epsilon: f64,
+    pub timing: PrepareTiming,
+}
+
+/// Per-map times, ms.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct PrepareTiming {
+    pub contours: f64,
+    pub approx: f64,
+    pub inflate: f64,
+    pub maklink: f64,
+    /// The free-space index and the distance field.
+    pub index: f64,
+}
+
+impl PrepareTiming {
+    pub fn total(&self) -> f64 {
+        self.contours + self.approx + self.inflate + self.maklink + self.index
+    }
+}
+
+/// Why preparing a map failed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PrepareError {
+    #[error(transparent)]
+    Approx(#[from] ApproxError),
+    #[error(transparent)]
+    Inflate(#[from] InflateError),
+    #[error(transparent)]
+    Maklink(#[from] MaklinkError),
+}
+
+/// Traces, approximates (tolerance `epsilon`, m), inflates (robot radius `robot_radius`, m)
+/// and decomposes `map`.
+///
+/// ```
+/// use gullpath::map::OccupancyMap;
+/// use gullpath::pipeline::prepare;
+/// // A 10 m × 6 m room (0.1 m/px) with one 2 m × 2 m block in the middle.
+/// let map = OccupancyMap::from_fn(100, 60, 0.1, |c, r| (40..60).contains(&c) && (20..40).contains(&r));
+/// let prepared = prepare(&map, 0.2, 0.3).unwrap();
+/// assert_eq!(prepared.obstacles.len(), 1);
+/// assert_eq!(prepared.cspace.obstacles.len(), 1);
+/// assert!(!prepared.maklink.lines.is_empty());
+/// ```
+pub fn prepare(
+    map: &OccupancyMap,
+    epsilon: f64,
+    robot_radius: f64,
+) -> Result<Prepared, PrepareError> {
+    crate::approx::check_epsilon(epsilon)?;
+    let params = InflateParams::new(robot_radius);
+    let t0 = Instant::now();
+    let obstacles = crate::map::trace_contours(map);
+    let t1 = Instant::now();
+    let approx = crate::approx::approximate(&obstacles, epsilon, &map.bounds())?;
+    let t2 = Instant::now();
+    let mdp: Vec<_> = approx.iter().map(|a| a.mdp.clone()).collect();
+    let cspace = crate::approx::inflate(&mdp, map.bounds(), &params)?;
+    let t3 = Instant::now();
+    let maklink = crate::maklink::decompose(&cspace)?;
+    let t4 = Instant::now();
+    let free = FreeSpaceIndex::new(&cspace.free, &cspace.workspace);
+    let field = DistanceField::new(map);
+    let t5 = Instant::now();
+    let ms = |a: Instant, b: Instant| (b - a).as_secs_f64() * 1e3;
+    Ok(Prepared {
+        obstacles,
+        approx,
+        cspace,
+        maklink,
+        free,
+        field,
+        epsilon,
+        timing: PrepareTiming {
+            contours: ms(t0, t1),
+            approx: ms(t1, t2),
+            inflate: ms(t2, t3),
+            maklink: ms(t3, t4),
+            index: ms(t4, t5),
+        },
+    })
+}

@@ -1,0 +1,204 @@
+//! Rerun recordings of the pipeline (design.md §6): the only module that talks to Rerun.
+//!
+//! All geometry is logged in world metres under `world/`. The 2D view draws y downwards, so
+//! `world` carries a static transform that flips y: the map then appears upright, and the map
+//! image (in pixels) carries its own transform (scale = resolution, translation = origin) so it
+//! lies exactly under the geometry. Stepping the `stage` timeline reveals the pipeline stage by
+//! stage ([`Stage`]). A plan recording is written by a [`PlanRecorder`], the pipeline's
+//! observer: the method runs once and the recording listens. `stages` logs the method's
+//! stages, `baselines` the baselines and `compare`, `blueprint` the views.
+
+use std::path::{Path, PathBuf};
+
+use rerun::{RecordingStream, RecordingStreamBuilder};
+
+use crate::geometry::{Point, Polygon};
+use crate::palette::Rgb;
+use crate::pipeline::Stage;
+
+mod baselines;
+mod blueprint;
+mod stages;
+
+pub use baselines::{
+    PlannerRun, log_baseline, log_baseline_replan, log_planner_run, planner_entity,
+};
+pub use blueprint::{send_blueprint, send_compare_blueprint};
+pub use stages::{
+    PlanRecorder, log_approximations, log_comparison, log_contours, log_evaluation, log_map,
+    log_no_path, log_optimized, log_polygons, log_prepared, log_query, log_replanned, log_routes,
+    log_trajectory,
+};
+
+/// Entity paths of design.md §6, defined once.
+pub mod entity {
+    pub const WORLD: &str = "world";
+    pub const MAP: &str = "world/map";
+    pub const CONTOURS: &str = "world/contours";
+    pub const DP: &str = "world/dp";
+    pub const MDP: &str = "world/mdp";
+    pub const CSPACE: &str = "world/cspace";
+    pub const CSPACE_WORKSPACE: &str = "world/cspace/workspace";
+    pub const MAKLINK_LINES: &str = "world/maklink/lines";
+    pub const MAKLINK_CELLS: &str = "world/maklink/cells";
+    pub const MAKLINK_GRAPH: &str = "world/maklink/graph";
+    pub const ROUTE: &str = "world/route";
+    pub const ROUTE_ALTERNATIVES: &str = "world/route/alternatives";
+    /// The exact optimum of Eq. (9) over the Dijkstra corridor (what iSOA aims at).
+    pub const ROUTE_OPTIMUM: &str = "world/route/corridor_optimum";
+    /// The global reference: the shortest path in the same free space.
+    pub const REFERENCE: &str = "world/reference";
+    pub const OPTIMIZE_POPULATION: &str = "world/optimize/population";
+    pub const OPTIMIZE_BEST: &str = "world/optimize/best";
+    pub const OPTIMIZED: &str = "world/optimized";
+    /// Another optimiser's final path on the same corridor, for comparison.
+    pub const OPTIMIZE_COMPARE: &str = "world/optimize/compare";
+    /// Another optimiser's convergence curve on the same corridor.
+    pub const PLOT_COMPARE: &str = "plots/optimize/compare";
+    pub const PLOT_BEST_LENGTH: &str = "plots/optimize/best_length";
+    /// The exact corridor optimum of the winning corridor, as a flat line under the curve.
+    pub const PLOT_CORRIDOR_OPTIMUM: &str = "plots/optimize/corridor_optimum";
+    pub const TRAJECTORY: &str = "world/trajectory";
+    pub const TRAJECTORY_CONTROL_POINTS: &str = "world/trajectory/control_points";
+    pub const TRAJECTORY_BOUNDS: &str = "world/trajectory/bounds";
+    /// Pieces kept as straight segments.
+    pub const TRAJECTORY_FALLBACKS: &str = "world/trajectory/fallbacks";
+    /// The certifier's closest point to an obstacle.
+    pub const TRAJECTORY_WORST: &str = "world/trajectory/min_clearance";
+    pub const PLOT_CURVATURE: &str = "plots/trajectory/curvature";
+    pub const PLOT_CURVATURE_LIMIT: &str = "plots/trajectory/curvature_limit";
+    pub const ADDED_OBSTACLES: &str = "world/added_obstacles";
+    pub const START: &str = "world/start";
+    pub const GOAL: &str = "world/goal";
+    pub const LOG: &str = "log";
+}
+
+/// Timelines.
+pub mod timeline {
+    /// The pipeline stage, numbered by [`crate::pipeline::Stage`]: 0 map, 1 contours,
+    /// 2 polygons, 3 maklink, 4 route, 5 optimize, 6 trajectory; a replan run adds 7 (the
+    /// Maklink model after the added obstacles) and 8 (the new route).
+    pub const STAGE: &str = "stage";
+    /// Optimiser iteration (stage 5): populations and the convergence curve.
+    pub const ITERATION: &str = "iteration";
+    /// Arc length along the trajectory in millimetres (stage 6's curvature plot).
+    pub const ARC_LENGTH: &str = "arc_length_mm";
+    /// Index of the ε value in an `approx` sweep.
+    pub const EPSILON_STEP: &str = "epsilon_step";
+}
+
+/// Why a recording could not be written.
+#[derive(Debug, thiserror::Error)]
+pub enum RecordError {
+    #[error("cannot write recording {path}: {reason}")]
+    Write { path: PathBuf, reason: String },
+}
+
+/// A recording being written to a temporary file, renamed into place by [`Recording::finish`].
+pub struct Recording {
+    stream: RecordingStream,
+    files: Option<(tempfile::TempPath, PathBuf)>,
+}
+
+impl Recording {
+    /// Starts a recording that will end up at `path`.
+    pub fn create(path: &Path) -> Result<Recording, RecordError> {
+        let err = |reason: String| RecordError::Write {
+            path: path.to_path_buf(),
+            reason,
+        };
+        let dir = match path.parent() {
+            Some(d) if !d.as_os_str().is_empty() => d,
+            _ => Path::new("."),
+        };
+        std::fs::create_dir_all(dir).map_err(|e| err(e.to_string()))?;
+        let tmp = tempfile::Builder::new()
+            .prefix(".gullpath-")
+            .suffix(".rrd.part")
+            .tempfile_in(dir)
+            .map_err(|e| err(e.to_string()))?
+            .into_temp_path();
+        let stream = RecordingStreamBuilder::new("gullpath")
+            .save(&tmp)
+            .map_err(|e| err(e.to_string()))?;
+        Ok(Recording {
+            stream,
+            files: Some((tmp, path.to_path_buf())),
+        })
+    }
+
+    /// A recording that discards everything (for callers that do not record).
+    pub fn disabled() -> Recording {
+        Recording {
+            stream: RecordingStream::disabled(),
+            files: None,
+        }
+    }
+
+    pub fn stream(&self) -> &RecordingStream {
+        &self.stream
+    }
+
+    /// Flushes and moves the file into place.
+    pub fn finish(self) -> Result<(), RecordError> {
+        let Some((tmp, path)) = self.files else {
+            return Ok(());
+        };
+        let err = |reason: String| RecordError::Write {
+            path: path.clone(),
+            reason,
+        };
+        self.stream
+            .flush_blocking()
+            .map_err(|e| err(e.to_string()))?;
+        drop(self.stream);
+        tmp.persist(&path).map_err(|e| err(e.error.to_string()))?;
+        crate::report::make_readable(&path).map_err(|e| err(e.to_string()))
+    }
+}
+
+fn color([r, g, b]: Rgb) -> rerun::Color {
+    rerun::Color::from_rgb(r, g, b)
+}
+
+fn closed_strip(ring: &[Point]) -> Vec<[f32; 2]> {
+    ring.iter()
+        .chain(ring.first())
+        .map(|p| [p.x as f32, p.y as f32])
+        .collect()
+}
+
+fn polygon_strips(p: &Polygon) -> Vec<Vec<[f32; 2]>> {
+    std::iter::once(&p.exterior)
+        .chain(&p.holes)
+        .map(|r| closed_strip(r))
+        .collect()
+}
+
+fn strips(rings: Vec<Vec<[f32; 2]>>, rgb: Rgb, radius: f32) -> rerun::LineStrips2D {
+    rerun::LineStrips2D::new(rings)
+        .with_colors([color(rgb)])
+        .with_radii([rerun::Radius::new_ui_points(radius)])
+}
+
+/// Logs a line to `log` on the current time.
+pub fn log_text(rec: &RecordingStream, text: &str) -> rerun::RecordingStreamResult<()> {
+    rec.log(
+        entity::LOG,
+        &rerun::TextLog::new(text).with_level(rerun::TextLogLevel::INFO),
+    )
+}
+
+fn xy32(p: Point) -> [f32; 2] {
+    [p.x as f32, p.y as f32]
+}
+
+/// The blueprint stored in every recording: the map view beside the log.
+fn path_strip(points: &[Point]) -> Vec<[f32; 2]> {
+    points.iter().map(|&p| xy32(p)).collect()
+}
+
+/// Puts what follows on `stage`'s step of the `stage` timeline.
+fn set_stage(rec: &RecordingStream, stage: Stage) {
+    rec.set_time_sequence(timeline::STAGE, stage.index());
+}
