@@ -16,6 +16,7 @@ pub mod map;
 pub mod optimize;
 pub mod pipeline;
 pub mod record;
+pub mod reference;
 pub mod render;
 pub mod report;
 pub mod route;

@@ -1,0 +1,149 @@
+//! Shortest path through the corners of one approximation ([`ArcNodes`]): A* over the
+//! *bitangent* visibility graph, with edges checked lazily.
+//!
+//! A shortest path among polygons is taut: at each bend it wraps around the corner, so its two
+//! segments there touch the obstacle without entering it, i.e. a normal of each segment lies in
+//! the corner's normal cone. Only such "tangent at both ends" corner pairs can be consecutive
+//! on a shortest path (start and goal need no tangency), which leaves a few percent of all
+//! pairs. Whether a candidate segment is actually free is the expensive part; it is decided
+//! only when the search pops it (lazy A*: queue entries are edges u → v with key
+//! g(u) + |uv| + |v − goal|; a popped edge is checked, and v is closed by the first valid one).
+//! Each edge is checked at most once, and the result is the exact shortest path of the graph,
+//! because the costs are exact Euclidean lengths and the heuristic is consistent.
+
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
+
+use super::arcs::ArcNodes;
+use super::pixel_cspace::PixelObstacles;
+use crate::geometry::Point;
+
+/// A path of the graph and its length.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GraphPath {
+    pub points: Vec<Point>,
+    pub length: f64,
+    /// Candidate edges whose segment was checked (a measure of the work done).
+    pub checked_edges: usize,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct Entry {
+    key: f64,
+    g: f64,
+    node: usize,
+    parent: usize,
+}
+
+impl PartialEq for Entry {
+    fn eq(&self, other: &Self) -> bool {
+        self.cmp(other) == Ordering::Equal
+    }
+}
+impl Eq for Entry {}
+impl PartialOrd for Entry {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+impl Ord for Entry {
+    /// Smallest key first (`BinaryHeap` is a max-heap), ties by larger g (deeper first).
+    fn cmp(&self, other: &Self) -> Ordering {
+        other
+            .key
+            .total_cmp(&self.key)
+            .then(self.g.total_cmp(&other.g))
+            .then(other.node.cmp(&self.node))
+    }
+}
+
+const NONE: usize = usize::MAX;
+
+/// The shortest path from `start` to `goal` whose bends are corners of `nodes` and whose
+/// segments keep `nodes.accept` from the pixel squares and `nodes.wall` from the wall; `None`
+/// when the graph does not connect them. Start and goal are taken as given (the caller
+/// checks their clearance).
+pub fn shortest_path(
+    obstacles: &PixelObstacles,
+    nodes: &ArcNodes,
+    start: Point,
+    goal: Point,
+) -> Option<GraphPath> {
+    let n = nodes.len();
+    let (s, t) = (n, n + 1);
+    let pos = |k: usize| -> Point {
+        match k {
+            k if k == s => start,
+            k if k == t => goal,
+            k => nodes.points[k],
+        }
+    };
+    let mut closed_g = vec![f64::NAN; n + 2];
+    let mut parent = vec![NONE; n + 2];
+    let mut heap = BinaryHeap::new();
+    heap.push(Entry {
+        key: start.distance(goal),
+        g: 0.0,
+        node: s,
+        parent: NONE,
+    });
+    let mut checked = 0usize;
+    while let Some(e) = heap.pop() {
+        if !closed_g[e.node].is_nan() {
+            continue;
+        }
+        if e.parent != NONE {
+            checked += 1;
+            if !obstacles.segment_clear(pos(e.parent), pos(e.node), nodes.accept, nodes.wall) {
+                continue;
+            }
+        }
+        closed_g[e.node] = e.g;
+        parent[e.node] = e.parent;
+        if e.node == t {
+            let mut points = vec![goal];
+            let mut k = t;
+            while parent[k] != NONE {
+                k = parent[k];
+                points.push(pos(k));
+            }
+            points.reverse();
+            let length = points.windows(2).map(|w| w[0].distance(w[1])).sum();
+            return Some(GraphPath {
+                points,
+                length,
+                checked_edges: checked,
+            });
+        }
+        let u = e.node;
+        let p = pos(u);
+        let mut push = |v: usize, q: Point| {
+            let g = e.g + p.distance(q);
+            heap.push(Entry {
+                key: g + q.distance(goal),
+                g,
+                node: v,
+                parent: u,
+            });
+        };
+        if closed_g[t].is_nan() {
+            push(t, goal);
+        }
+        let mut visit = |v: usize| {
+            if v == u || !closed_g[v].is_nan() {
+                return;
+            }
+            let q = nodes.points[v];
+            let d = q - p;
+            if nodes.tangent(v, d) && (u == s || nodes.tangent(u, d)) {
+                push(v, q);
+            }
+        };
+        if u == s {
+            (0..n).for_each(&mut visit);
+        } else {
+            nodes.tangent_candidates(u).for_each(&mut visit);
+        }
+    }
+    None
+}

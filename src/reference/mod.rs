@@ -1,0 +1,379 @@
+//! The exact reference in the obstacle model of design.md §1: a certified bracket
+//! `lower ≤ true optimum ≤ upper` on the length of the shortest collision-free path of a disc of
+//! radius R among the occupied pixel squares and the border wall, with a collision-free path of
+//! length `upper` (design.md §5: `reference.exact_lower_m`, `exact_upper_m`, `exact_points`).
+//!
+//! The true configuration-space obstacle is the pixels grown by R: edges offset by R and
+//! circular arcs at convex pixel corners. Both bounds replace the arcs by polygons
+//! ([`arcs`]): an *enclosing* one (circumscribed arcs, upper bound, path certified in the true
+//! model) and an *inscribed* one (arc chords, lower bound). Each is searched as a bitangent
+//! visibility graph over its corners ([`bitangent`]); the obstacle boundary and the clearance
+//! tests come from the pixels themselves ([`pixel_cspace`]).
+//!
+//! **Arc segmentation.** With `m` polygon steps per quarter turn, φ = (π/2)/m. Along an arc of
+//! radius R turned by angle Θ, the enclosing path is at most R⁺·2·tan(φ/2)/φ·Θ long (its corners
+//! sit at R⁺/cos(φ/2)) and the inscribed graph's at least R·cos(φ/2)·Θ (its segments keep that
+//! clearance), against the true RΘ: the relative gap on arcs is tan(φ/2)/(φ/2)/cos(φ/2) − 1
+//! ≈ φ²/12 + φ²/8 = 5φ²/24 (the radial error R(1/cos(φ/2) − 1) ≈ Rφ²/8 of each side, plus
+//! the polygon-vs-arc length tan(x)/x − 1 ≈ φ²/12). Straight segments carry (to first order) no
+//! gap, so the bracket's relative width is at most 5φ²/24 times the path's arc share R·Θ/L ≤ 1.
+//! For a target relative width w the default takes φ = √(24w/5), i.e. m = ⌈(π/2)/√(24w/5)⌉:
+//! w = 0.2 % gives m = 17 (φ ≈ 5.3°), so even a path that is all arc meets the target. Real
+//! paths are mostly straight (R·Θ/L of a few percent on the generated maps), so their width is
+//! far below it; what the bound cannot cover is a passage whose width lies between the two
+//! approximations' (open for the inscribed, closed for the enclosing one): then the upper path
+//! takes a detour, and the width says so.
+
+pub mod arcs;
+pub mod bitangent;
+pub mod pixel_cspace;
+
+use arcs::{ArcNodes, MARGIN, Side};
+use pixel_cspace::PixelObstacles;
+
+use crate::geometry::Point;
+use crate::map::OccupancyMap;
+
+/// How finely the arcs are approximated.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ReferenceParams {
+    /// Target relative bracket width (upper − lower) / upper for a path that is all arc; the
+    /// number of polygon steps per quarter turn follows from it (see the module docs).
+    pub rel_width: f64,
+    /// Overrides the steps per quarter turn derived from `rel_width`.
+    pub steps: Option<usize>,
+}
+
+impl Default for ReferenceParams {
+    fn default() -> Self {
+        Self {
+            rel_width: 0.002,
+            steps: None,
+        }
+    }
+}
+
+impl ReferenceParams {
+    /// Steps per quarter turn: m = ⌈(π/2)/√(24·w/5)⌉ (at least 1).
+    pub fn steps_per_quarter(&self) -> usize {
+        self.steps.unwrap_or_else(|| {
+            let phi = (24.0 * self.rel_width.max(1e-12) / 5.0).sqrt();
+            ((std::f64::consts::FRAC_PI_2 / phi).ceil() as usize).clamp(1, 1024)
+        })
+    }
+}
+
+/// Why no reference can be built for a map.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ReferenceError {
+    #[error("robot radius must be a finite number > 0 m, got {0}")]
+    BadRadius(f64),
+    #[error("robot radius {radius} m leaves no room in the {width} × {height} m map")]
+    NoRoom {
+        radius: f64,
+        width: f64,
+        height: f64,
+    },
+}
+
+/// Why a query has no bracket.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum QueryError {
+    #[error("{which} {point} is not free: clearance {clearance} m < robot radius {radius} m")]
+    NotFree {
+        which: &'static str,
+        point: Point,
+        clearance: f64,
+        radius: f64,
+    },
+    /// Not even the inscribed approximation, whose free space contains the true one,
+    /// connects them: there is provably no path.
+    #[error("start and goal are not connected (not even in the inscribed approximation)")]
+    Disconnected,
+    /// The lower bound exists but the enclosing approximation finds no path (a passage that
+    /// is open in truth narrower than the enclosing margin, or an end within that margin of an
+    /// obstacle); no upper bound is claimed.
+    #[error("no certified path found (lower bound {lower_m} m): {reason}")]
+    UpperUnavailable { lower_m: f64, reason: &'static str },
+}
+
+/// The certified bracket of one query.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ExactBracket {
+    /// ≤ the true optimum, m.
+    pub lower_m: f64,
+    /// ≥ the true optimum: the length of `points`, m.
+    pub upper_m: f64,
+    /// A collision-free polyline from start to goal (clearance ≥ R in the pixel model).
+    pub points: Vec<Point>,
+    /// Candidate segments checked by the two searches (work done).
+    pub checked_edges: usize,
+}
+
+impl ExactBracket {
+    pub fn width_m(&self) -> f64 {
+        self.upper_m - self.lower_m
+    }
+    /// (upper − lower) / upper (0 for a zero-length query).
+    pub fn rel_width(&self) -> f64 {
+        if self.upper_m > 0.0 {
+            self.width_m() / self.upper_m
+        } else {
+            0.0
+        }
+    }
+}
+
+/// Slack subtracted from the lower bound, m: the f64 round-off of summing a path's segment
+/// lengths (≪ the 1e-4 m that matters).
+const LENGTH_SLACK: f64 = 1e-9;
+
+/// The per-map part: the pixel obstacle boundary, indexed, and the free corners of both
+/// approximations.
+#[derive(Debug, Clone)]
+pub struct ExactReference {
+    obstacles: PixelObstacles,
+    upper: ArcNodes,
+    lower: ArcNodes,
+    robot_radius: f64,
+    steps: usize,
+}
+
+impl ExactReference {
+    /// Builds both approximations for a disc of `robot_radius` with the default 0.2 % target.
+    pub fn new(map: &OccupancyMap, robot_radius: f64) -> Result<Self, ReferenceError> {
+        Self::with_params(map, robot_radius, &ReferenceParams::default())
+    }
+
+    pub fn with_params(
+        map: &OccupancyMap,
+        robot_radius: f64,
+        params: &ReferenceParams,
+    ) -> Result<Self, ReferenceError> {
+        let r = robot_radius;
+        if !(r.is_finite() && r > 0.0) {
+            return Err(ReferenceError::BadRadius(r));
+        }
+        if map.bounds().shrunk(r + MARGIN).is_none() {
+            return Err(ReferenceError::NoRoom {
+                radius: r,
+                width: map.width_m(),
+                height: map.height_m(),
+            });
+        }
+        let steps = params.steps_per_quarter();
+        let phi = std::f64::consts::FRAC_PI_2 / steps as f64;
+        let reach = (r + MARGIN) / (phi / 2.0).cos() + MARGIN;
+        let obstacles = PixelObstacles::new(map, reach);
+        let upper = ArcNodes::new(&obstacles, r, steps, Side::Enclosing);
+        let lower = ArcNodes::new(&obstacles, r, steps, Side::Inscribed);
+        Ok(Self {
+            obstacles,
+            upper,
+            lower,
+            robot_radius: r,
+            steps,
+        })
+    }
+
+    pub fn robot_radius(&self) -> f64 {
+        self.robot_radius
+    }
+
+    /// Polygon steps per quarter turn.
+    pub fn steps_per_quarter(&self) -> usize {
+        self.steps
+    }
+
+    /// (corners of the enclosing, of the inscribed approximation, crack edges, convex corners).
+    pub fn sizes(&self) -> (usize, usize, usize, usize) {
+        (
+            self.upper.len(),
+            self.lower.len(),
+            self.obstacles.edge_count(),
+            self.obstacles.corners().len(),
+        )
+    }
+
+    /// The bracket for one query. Start and goal may be anywhere with clearance ≥ R; an end in
+    /// the thin shell between the true and the enclosing obstacle is joined by segments checked
+    /// against the true model, like every other segment of the upper path.
+    pub fn query(&self, start: Point, goal: Point) -> Result<ExactBracket, QueryError> {
+        let r = self.robot_radius;
+        let map = self.obstacles.map();
+        for (which, p) in [("start", start), ("goal", goal)] {
+            let clearance = if p.is_finite() {
+                map.clearance(p, r + 1.0)
+            } else {
+                0.0
+            };
+            if clearance < r {
+                return Err(QueryError::NotFree {
+                    which,
+                    point: p,
+                    clearance,
+                    radius: r,
+                });
+            }
+        }
+        let low = bitangent::shortest_path(&self.obstacles, &self.lower, start, goal)
+            .ok_or(QueryError::Disconnected)?;
+        let lower_m = (low.length - LENGTH_SLACK).max(0.0);
+        let near_limit = [start, goal]
+            .iter()
+            .any(|&p| map.clearance(p, r + 1.0) < self.upper.accept);
+        let up = bitangent::shortest_path(&self.obstacles, &self.upper, start, goal).ok_or(
+            QueryError::UpperUnavailable {
+                lower_m,
+                reason: if near_limit {
+                    "start or goal closer than R + 5e-8 m to an obstacle"
+                } else {
+                    "the enclosing approximation closes every way (a passage within its margin)"
+                },
+            },
+        )?;
+        Ok(ExactBracket {
+            lower_m,
+            upper_m: up.length,
+            points: up.points,
+            checked_edges: low.checked_edges + up.checked_edges,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::certify::certify;
+    use crate::smooth::Trajectory;
+    use std::path::Path;
+
+    /// A `size`² map at 1 m/px with the pixel blocks `[c0, c1) × [r0, r1)` (columns, rows from
+    /// the bottom) occupied.
+    fn blocks(size: usize, blocks: &[(usize, usize, usize, usize)]) -> OccupancyMap {
+        let occ = (0..size * size)
+            .map(|i| {
+                let (row, col) = (i / size, i % size);
+                let y = size - 1 - row;
+                blocks
+                    .iter()
+                    .any(|&(c0, c1, r0, r1)| (c0..c1).contains(&col) && (r0..r1).contains(&y))
+            })
+            .collect();
+        OccupancyMap::new(Path::new("blocks"), size, size, 1.0, Point::ZERO, occ).unwrap()
+    }
+
+    fn certified(map: &OccupancyMap, b: &ExactBracket, r: f64) -> bool {
+        certify(&Trajectory::polyline(&b.points), map, r).certified
+    }
+
+    /// Around the square [8, 12]² grown by R = 1 from (4, 10) to (16, 10): two tangents of
+    /// length √(|s − c|² − R²) to the corner circles at (8, 12) and (12, 12), two arcs from the
+    /// tangent points up to the top side, and the top side itself (4 m).
+    #[test]
+    fn around_one_block_matches_the_hand_computed_optimum() {
+        let map = blocks(20, &[(8, 12, 8, 12)]);
+        let (s, g) = (Point::new(4.0, 10.0), Point::new(16.0, 10.0));
+        let c = Point::new(8.0, 12.0);
+        let d = s.distance(c);
+        let to_s = (s - c).y.atan2((s - c).x).rem_euclid(std::f64::consts::TAU);
+        let touch = to_s - (1.0 / d).acos();
+        let exact = 2.0 * ((d * d - 1.0).sqrt() + (touch - std::f64::consts::FRAC_PI_2)) + 4.0;
+        assert!((exact - 14.0960).abs() < 1e-3, "{exact}");
+        for steps in [None, Some(3)] {
+            let params = ReferenceParams {
+                steps,
+                ..ReferenceParams::default()
+            };
+            let reference = ExactReference::with_params(&map, 1.0, &params).unwrap();
+            let b = reference.query(s, g).unwrap();
+            assert!(b.lower_m <= exact && exact <= b.upper_m, "{b:?} vs {exact}");
+            // The width bound of the module docs (here the arcs are only 1.38 m of 14.1 m).
+            let phi = std::f64::consts::FRAC_PI_2 / reference.steps_per_quarter() as f64;
+            assert!(b.rel_width() <= 5.0 * phi * phi / 24.0, "{b:?}");
+            assert!(certified(&map, &b, 1.0));
+        }
+    }
+
+    #[test]
+    fn nothing_in_the_way_is_a_straight_line() {
+        let map = blocks(20, &[(8, 12, 8, 12)]);
+        let reference = ExactReference::new(&map, 1.0).unwrap();
+        let (s, g) = (Point::new(2.0, 3.0), Point::new(18.0, 4.0));
+        let b = reference.query(s, g).unwrap();
+        assert_eq!(b.points, vec![s, g]);
+        assert!(b.lower_m <= b.upper_m && b.width_m() < 1e-8);
+    }
+
+    #[test]
+    fn a_gap_narrower_than_the_robot_is_closed_and_a_wider_one_open() {
+        // Two walls with a gap between columns 10 and 12 (2 m): open for R = 0.99, closed for
+        // R = 1.01 (then the way round the walls' ends is much longer).
+        let map = blocks(24, &[(0, 10, 11, 13), (12, 24, 11, 13)]);
+        let (s, g) = (Point::new(11.0, 5.0), Point::new(11.0, 19.0));
+        let open = ExactReference::new(&map, 0.99)
+            .unwrap()
+            .query(s, g)
+            .unwrap();
+        assert!((open.upper_m - 14.0).abs() < 1e-6, "{open:?}");
+        assert!(certified(&map, &open, 0.99));
+        assert_eq!(
+            ExactReference::new(&map, 1.01).unwrap().query(s, g),
+            Err(QueryError::Disconnected)
+        );
+    }
+
+    #[test]
+    fn an_end_in_the_enclosing_shell_is_still_honest() {
+        // The start 0.1 mm outside the corner circle at (8, 12), halfway between two enclosing
+        // corners (where the shell is thickest), and one exactly on the circle's clearance.
+        let map = blocks(20, &[(8, 12, 8, 12)]);
+        let reference = ExactReference::with_params(
+            &map,
+            1.0,
+            &ReferenceParams {
+                steps: Some(2),
+                ..ReferenceParams::default()
+            },
+        )
+        .unwrap();
+        let c = Point::new(8.0, 12.0);
+        let g = Point::new(16.0, 10.0);
+        for a in [2.0f64, 2.2, 2.6] {
+            let s = c + Point::new(a.cos(), a.sin()) * 1.0001;
+            match reference.query(s, g) {
+                Ok(b) => {
+                    assert!(b.lower_m <= b.upper_m);
+                    assert!(certified(&map, &b, 1.0), "{b:?}");
+                }
+                Err(QueryError::UpperUnavailable { .. }) => {}
+                Err(e) => panic!("{e}"),
+            }
+        }
+        let inside = c + Point::new(-0.5, 0.5);
+        assert!(matches!(
+            reference.query(inside, g),
+            Err(QueryError::NotFree { which: "start", .. })
+        ));
+    }
+
+    #[test]
+    fn bad_radii_are_rejected() {
+        let map = blocks(10, &[]);
+        assert!(ExactReference::new(&map, 0.0).is_err());
+        assert!(ExactReference::new(&map, f64::NAN).is_err());
+        assert!(matches!(
+            ExactReference::new(&map, 5.0),
+            Err(ReferenceError::NoRoom { .. })
+        ));
+    }
+
+    #[test]
+    fn the_default_segmentation_meets_the_target_on_pure_arcs() {
+        let m = ReferenceParams::default().steps_per_quarter();
+        assert_eq!(m, 17);
+        let phi = std::f64::consts::FRAC_PI_2 / m as f64;
+        let x = phi / 2.0;
+        assert!(x.tan() / x / x.cos() - 1.0 <= 0.002);
+    }
+}
