@@ -1,0 +1,34 @@
+//! The exact reference (src/reference) on maps/generated/map_s1..3 (1100×700 px, R = 0.5 m):
+//! the per-map build (pixel boundary, both approximations) and each map's five queries
+//! (budget of issue 13: ≤ 20 ms per map, ≤ 5 ms per query).
+
+use std::path::Path;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use gullpath::map::Scenario;
+use gullpath::reference::ExactReference;
+
+fn reference(c: &mut Criterion) {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("maps/generated");
+    for k in 1..=3 {
+        let s = Scenario::load(&dir.join(format!("map_s{k}.toml"))).expect("scenario loads");
+        let map = s.load_map(&s.load_options()).expect("map loads");
+        let r = s.robot_radius;
+        c.bench_function(&format!("reference_build_map_s{k}"), |b| {
+            b.iter(|| ExactReference::new(&map, r).unwrap())
+        });
+        let reference = ExactReference::new(&map, r).unwrap();
+        for (qi, q) in s.queries.iter().enumerate() {
+            c.bench_function(&format!("reference_query_map_s{k}_q{qi}"), |b| {
+                b.iter(|| reference.query(q.start, q.goal).unwrap())
+            });
+        }
+    }
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default().sample_size(10);
+    targets = reference
+}
+criterion_main!(benches);
