@@ -18,6 +18,7 @@ pub mod palette;
 pub mod pipeline;
 pub mod planner;
 pub mod record;
+pub mod reference;
 pub mod render;
 pub mod report;
 pub mod route;
