@@ -5,7 +5,7 @@
 # with Mesa's software Vulkan (lavapipe), then a check that the picture is not blank.
 #
 #   ci/viewer_shot.sh recordings/default.rrd /tmp/default.png
-#   ci/viewer_shot.sh a.rrd shot.png --expect-data-soon     # extra args go to `rerun`
+#   ci/viewer_shot.sh a.rrd shot.png --threads 1 b.rrd   # extra args go to `rerun`, before RRD
 #
 # Installs what is missing: Debian packages (apt-get; `apt-get update` only when something is
 # missing) and the rerun-sdk venv ($RERUN_VENV, else ${TMPDIR:-/tmp}/gullpath-rerun-venv-0.36.3,
@@ -17,7 +17,13 @@
 #                all (no apt-get / not root for a missing package, no network to Debian or PyPI);
 #              1 with "viewer_shot: FAILED: <why>" when the viewer ran and did not deliver
 #                (error or panic in its output, timeout, no PNG, blank image).
+# Takes here (2 cores, lavapipe): install 15 s apt (xvfb mesa-vulkan-drivers libvulkan1) + 20 s
+# pip, once; then ~10-40 s per screenshot (the viewer; the default recording ~35 s) + 3-9 s check.
+# The PNG is 2x the window (3200x2000): the viewer's screenshot mode renders at 2 pixels per point.
+# Every screenshot shows the viewer's own toast "Wgpu validation error ... (40000, 40000)" in the
+# top right corner (see below); it is harmless.
 # Env: RERUN_VENV, VIEWER_SHOT_TIMEOUT (seconds for the viewer, default 240),
+#      VIEWER_SHOT_SCREEN (Xvfb screen, default 6600x4200x24, see below),
 #      VIEWER_SHOT_LOG (file to keep the viewer's output in). Not blank means: >= 2 % of the
 #      pixels off the dominant colour and >= 200 colours in the whole image (UI included), and
 #      >= 0.2 % off the dominant colour in the view area (the middle of the window, without the
@@ -49,6 +55,10 @@ TIMEOUT=${VIEWER_SHOT_TIMEOUT:-240}
 MIN_FRACTION=${VIEWER_SHOT_MIN_FRACTION:-0.02}
 MIN_COLOURS=${VIEWER_SHOT_MIN_COLOURS:-200}
 MIN_VIEW_FRACTION=${VIEWER_SHOT_MIN_VIEW_FRACTION:-0.002}
+# The X screen is larger than the window on purpose: Xvfb puts the pointer in the middle of the
+# screen, and the screenshot mode doubles the window to 3200x2000 pixels at (0, 0); on a
+# 1600x1000 screen the pointer then hovers over the first view and its tooltip is in the picture.
+SCREEN=${VIEWER_SHOT_SCREEN:-6600x4200x24}
 TMP_BASE=${TMPDIR:-/tmp}
 WORK=$(mktemp -d "$TMP_BASE/viewer_shot.XXXXXX") || fail "mktemp failed"
 XVFB_PID=
@@ -142,7 +152,7 @@ phase_start
 DISP=
 for n in $(seq 99 1 160); do
     [[ -e /tmp/.X$n-lock || -e /tmp/.X11-unix/X$n ]] && continue
-    Xvfb ":$n" -screen 0 1600x1000x24 -nolisten tcp -extension Composite >"$WORK/xvfb.log" 2>&1 &
+    Xvfb ":$n" -screen 0 "$SCREEN"  -nolisten tcp -extension Composite >"$WORK/xvfb.log" 2>&1 &
     XVFB_PID=$!
     # Ours once the lock file names our Xvfb (another script may be starting one on :$n too).
     ours() { [[ -S /tmp/.X11-unix/X$n ]] && [[ $(tr -dc 0-9 </tmp/.X$n-lock 2>/dev/null) == "$XVFB_PID" ]]; }
