@@ -181,6 +181,10 @@ pub struct TrajectoryReport {
     pub control_points: Vec<[[f64; 2]; 4]>,
     pub start_heading: Option<f64>,
     pub goal_heading: Option<f64>,
+    /// (length / `reference.exact_upper_m` − 1) × 100: the gap to the true optimum's certified
+    /// upper bound.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub gap_to_exact_percent: Option<f64>,
 }
 
 /// A baseline planner's run.
@@ -243,9 +247,24 @@ pub struct CorridorRunReport {
 /// The global reference (design.md §5 `reference`).
 #[derive(Debug, Serialize)]
 pub struct ReferenceReport {
-    /// The exact shortest path length in the same free space (visibility graph), m.
-    pub visibility_optimum_m: f64,
+    /// The shortest path inside the method's configuration space (the grown mDP polygons;
+    /// visibility graph), m: the method's own optimum, not the truth of the pixels.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub visibility_optimum_m: Option<f64>,
+    /// That path.
     pub points: Vec<[f64; 2]>,
+    /// The certified bracket of the true optimum in the pixel model (design.md §1):
+    /// `exact_lower_m` ≤ true optimum ≤ `exact_upper_m`, m.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub exact_lower_m: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub exact_upper_m: Option<f64>,
+    /// A collision-free path of length `exact_upper_m`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub exact_points: Option<Vec<[f64; 2]>>,
+    /// Why there is no exact bracket (e.g. a passage within the enclosing margin).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub exact_unavailable: Option<String>,
 }
 
 #[derive(Debug, Serialize)]
@@ -459,12 +478,29 @@ impl PlanReport {
         }
     }
 
-    /// Adds the yardsticks of [`crate::pipeline::evaluate`].
-    pub fn add_reference(&mut self, reference: Option<&crate::baselines::ShortestPath>) {
-        self.reference = reference.map(|r| ReferenceReport {
-            visibility_optimum_m: r.length,
-            points: ring(&r.points),
+    /// Adds the yardsticks: the configuration-space optimum and the exact bracket (see
+    /// [`crate::pipeline::Evaluation`]), and the trajectory's gap to the exact upper bound.
+    pub fn add_reference(
+        &mut self,
+        cspace: Option<&crate::baselines::ShortestPath>,
+        exact: Option<&Result<crate::reference::ExactBracket, crate::reference::QueryError>>,
+    ) {
+        if cspace.is_none() && exact.is_none() {
+            self.reference = None;
+            return;
+        }
+        let bracket = exact.and_then(|e| e.as_ref().ok());
+        self.reference = Some(ReferenceReport {
+            visibility_optimum_m: cspace.map(|r| r.length),
+            points: cspace.map(|r| ring(&r.points)).unwrap_or_default(),
+            exact_lower_m: bracket.map(|b| b.lower_m),
+            exact_upper_m: bracket.map(|b| b.upper_m),
+            exact_points: bracket.map(|b| ring(&b.points)),
+            exact_unavailable: exact.and_then(|e| e.as_ref().err()).map(|e| e.to_string()),
         });
+        if let (Some(t), Some(b)) = (&mut self.trajectory, bracket) {
+            t.gap_to_exact_percent = Some(crate::pipeline::gap_percent(t.length_m, b.upper_m));
+        }
     }
 
     /// Adds a whole method run: its corridors (with `evaluation`'s optima and reference), the
@@ -476,9 +512,11 @@ impl PlanReport {
         params: &crate::smooth::SmoothParams,
     ) {
         self.add_routes(&run.routes, evaluation);
-        self.add_reference(evaluation.and_then(|e| e.cspace_optimum.as_ref()));
         self.add_optimized(&run.optimized);
         self.add_trajectory(&run.smoothed, params);
+        if let Some(e) = evaluation {
+            self.add_reference(e.cspace_optimum.as_ref(), e.exact.as_ref());
+        }
     }
 
     /// Adds stage 5's result.
@@ -556,6 +594,7 @@ impl PlanReport {
                 .collect(),
             start_heading: params.start_heading,
             goal_heading: params.goal_heading,
+            gap_to_exact_percent: None,
         });
     }
 
@@ -564,7 +603,7 @@ impl PlanReport {
         &mut self,
         run: &crate::baselines::BaselineRun,
         path: Option<&crate::pipeline::Smoothed>,
-        reference: Option<&crate::baselines::ShortestPath>,
+        evaluation: &crate::pipeline::Evaluation,
     ) {
         self.planner = run.baseline.name();
         self.stages.push(run.baseline.name());
@@ -610,9 +649,10 @@ impl PlanReport {
                 control_points: vec![],
                 start_heading: None,
                 goal_heading: None,
+                gap_to_exact_percent: None,
             });
         }
-        self.add_reference(reference);
+        self.add_reference(evaluation.cspace_optimum.as_ref(), evaluation.exact.as_ref());
     }
 
     /// Adds D* Lite's repair (`replan --planner dstar-lite`).

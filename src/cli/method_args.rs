@@ -1,7 +1,7 @@
 //! The method's flags shared by `plan`, `replan`, `render`, `compare` and `bench`, checked
 //! into one [`MethodConfig`].
 
-use clap::Args;
+use clap::{Args, ValueEnum};
 
 use super::optimizer_args::OptimizerArgs;
 use super::{Failure, Resolved, bad};
@@ -45,4 +45,50 @@ impl MethodArgs {
 /// [`MethodConfig::validate`] with the flag named.
 pub(super) fn check(c: &MethodConfig) -> Result<(), Failure> {
     c.validate().map_err(|e| bad(format!("--{e}")))
+}
+
+/// `--reference`: which yardstick a run is measured against (evaluation, not the method).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, ValueEnum)]
+pub(super) enum ReferenceArg {
+    /// The exact bracket in the pixel model (design.md §1) and the configuration-space optimum.
+    #[default]
+    Exact,
+    /// Only the configuration-space optimum (the method's own optimum).
+    Cspace,
+    /// No yardstick.
+    Off,
+}
+
+/// The exact reference of `map` for radius `r` when `which` asks for it, and its build time
+/// (ms). `None` for R = 0 (the exact model needs a disc).
+pub(super) fn exact_reference(
+    which: ReferenceArg,
+    map: &crate::map::OccupancyMap,
+    r: f64,
+) -> (Option<crate::reference::ExactReference>, f64) {
+    if which != ReferenceArg::Exact {
+        return (None, 0.0);
+    }
+    let t = std::time::Instant::now();
+    let reference = crate::reference::ExactReference::new(map, r).ok();
+    (reference, t.elapsed().as_secs_f64() * 1e3)
+}
+
+/// The yardsticks of one query: the corridor optima and the configuration-space optimum
+/// (unless `which` is off), with the exact bracket when there is an exact reference.
+pub(super) fn evaluate(
+    which: ReferenceArg,
+    prepared: &crate::pipeline::Prepared,
+    exact: Option<&crate::reference::ExactReference>,
+    query: crate::map::Query,
+    routes: &[crate::route::Corridor],
+) -> crate::pipeline::Evaluation {
+    let e = match which {
+        ReferenceArg::Off => crate::pipeline::evaluate_corridors(prepared, routes),
+        _ => crate::pipeline::evaluate(prepared, query, routes),
+    };
+    match exact {
+        Some(x) => e.with_exact(x, query),
+        None => e,
+    }
 }

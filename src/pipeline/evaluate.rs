@@ -1,10 +1,13 @@
 //! Evaluation, not the method: the yardsticks a run is measured against. Computed apart from
-//! [`super::plan`] and never in its timing.
+//! [`super::plan`] and never in its timing. The truth is the exact bracket in the pixel model
+//! ([`crate::reference::ExactReference`]: lower ≤ true optimum ≤ upper); the
+//! configuration-space optimum is the method's own optimum inside its grown mDP polygons.
 
 use std::time::Instant;
 
 use crate::baselines::{ShortestPath, VisibilityGraph};
 use crate::map::Query;
+use crate::reference::{ExactBracket, ExactReference, QueryError};
 use crate::optimize::CorridorOptimum;
 use crate::route::Corridor;
 
@@ -18,22 +21,59 @@ pub struct Evaluation {
     /// The shortest path in the method's configuration space (the grown mDP polygons): the
     /// method's own optimum, not the truth of the pixels.
     pub cspace_optimum: Option<ShortestPath>,
-    /// Time of all of it, ms.
+    /// The exact bracket of the true optimum in the pixel model (design.md §1), when an exact
+    /// reference was given ([`Evaluation::with_exact`]); the error says why there is none.
+    pub exact: Option<Result<ExactBracket, QueryError>>,
+    /// Time of the corridor optima and the configuration-space optimum, ms.
     pub ms: f64,
+    /// Time of the exact bracket's query, ms.
+    pub exact_ms: f64,
+}
+
+impl Evaluation {
+    /// Adds the exact bracket of `query` from `reference`.
+    pub fn with_exact(mut self, reference: &ExactReference, query: Query) -> Self {
+        let t = Instant::now();
+        self.exact = Some(reference.query(query.start, query.goal));
+        self.exact_ms = super::plan::ms(t);
+        self
+    }
+
+    /// The exact bracket, if there is one.
+    pub fn bracket(&self) -> Option<&ExactBracket> {
+        self.exact.as_ref().and_then(|e| e.as_ref().ok())
+    }
+
+    /// The yardstick every gap is measured against: the exact upper bound (a certified path,
+    /// so no planner can be shorter than it by more than the bracket's width).
+    pub fn exact_upper_m(&self) -> Option<f64> {
+        self.bracket().map(|b| b.upper_m)
+    }
 }
 
 /// The corridor optima of `routes` and the configuration-space optimum of `query`.
 pub fn evaluate(prepared: &Prepared, query: Query, routes: &[Corridor]) -> Evaluation {
     let t = Instant::now();
+    let mut e = evaluate_corridors(prepared, routes);
+    e.cspace_optimum = cspace_optimum(prepared, query);
+    e.ms = super::plan::ms(t);
+    e
+}
+
+/// Only the corridor optima of `routes`.
+pub fn evaluate_corridors(prepared: &Prepared, routes: &[Corridor]) -> Evaluation {
+    let t = Instant::now();
     let corridor_optima = routes
         .iter()
         .map(|c| crate::optimize::corridor_optimum(&prepared.maklink, c))
         .collect();
-    let cspace_optimum = cspace_optimum(prepared, query);
+    let cspace_optimum = None;
     Evaluation {
         corridor_optima,
         cspace_optimum,
+        exact: None,
         ms: super::plan::ms(t),
+        exact_ms: 0.0,
     }
 }
 

@@ -20,7 +20,8 @@ mod replan;
 
 pub use config::{ConfigError, MethodConfig};
 pub use evaluate::{
-    Evaluation, cspace_optimum, evaluate, gap_percent, optimizer_comparison, optimizer_on,
+    Evaluation, cspace_optimum, evaluate, evaluate_corridors, gap_percent, optimizer_comparison,
+    optimizer_on,
 };
 pub use observer::{NoObserver, Observer, Stage, StageEvent};
 pub use plan::{
