@@ -6,29 +6,58 @@ use std::path::Path;
 
 use image::{GrayImage, ImageFormat, ImageReader};
 
-use super::{MapError, OccupancyMap};
+use super::{InputLimits, MapError, OccupancyMap};
 use crate::geometry::Point;
 
-/// Decodes an image (format from its content, not its name) to 8-bit grey.
-pub(crate) fn decode_grey(path: &Path, bytes: &[u8]) -> Result<GrayImage, MapError> {
+/// Decodes an image (format from its content, not its name) to 8-bit grey. The size is read
+/// from the header first: more than `limits.max_pixels` pixels is an error before anything is
+/// decoded (a 439 KB PNG can claim 20000² pixels).
+pub(crate) fn decode_grey(
+    path: &Path,
+    bytes: &[u8],
+    limits: &InputLimits,
+) -> Result<GrayImage, MapError> {
     let bad = |reason: String| MapError::Image {
         path: path.to_path_buf(),
         reason,
     };
-    let reader = ImageReader::new(Cursor::new(bytes))
-        .with_guessed_format()
+    let reader = || {
+        let reader = ImageReader::new(Cursor::new(bytes))
+            .with_guessed_format()
+            .map_err(|e| bad(e.to_string()))?;
+        match reader.format() {
+            Some(ImageFormat::Png | ImageFormat::Jpeg | ImageFormat::Pnm) => Ok(reader),
+            Some(other) => Err(bad(format!("{other:?} images are not supported"))),
+            None => Err(bad("the content is not an image".into())),
+        }
+    };
+    let (width, height) = reader()?
+        .into_dimensions()
         .map_err(|e| bad(e.to_string()))?;
-    match reader.format() {
-        Some(ImageFormat::Png | ImageFormat::Jpeg | ImageFormat::Pnm) => {}
-        Some(other) => return Err(bad(format!("{other:?} images are not supported"))),
-        None => return Err(bad("the content is not an image".into())),
+    if u64::from(width) * u64::from(height) > limits.max_pixels {
+        return Err(MapError::TooManyPixels {
+            path: path.to_path_buf(),
+            width,
+            height,
+            max: limits.max_pixels,
+        });
     }
+    // The decoder's own allocation cap: room for 16-bit RGBA at the pixel cap.
+    let mut decode_limits = image::Limits::default();
+    decode_limits.max_alloc = Some(
+        limits
+            .max_pixels
+            .saturating_mul(8)
+            .max(decode_limits.max_alloc.unwrap_or(0)),
+    );
+    let mut reader = reader()?;
+    reader.limits(decode_limits);
     let img = reader.decode().map_err(|e| bad(e.to_string()))?;
     Ok(img.to_luma8())
 }
 
 /// An occupancy map from encoded image bytes: grey < `threshold` is an obstacle.
-/// `path` names the source in errors (the built-in map has no file).
+/// `path` names the source in errors (the built-in map has no file). Default [`InputLimits`].
 pub fn image_map_from_bytes(
     path: &Path,
     bytes: &[u8],
@@ -36,7 +65,26 @@ pub fn image_map_from_bytes(
     origin: Point,
     threshold: u8,
 ) -> Result<OccupancyMap, MapError> {
-    let grey = decode_grey(path, bytes)?;
+    image_map_from_bytes_with(
+        path,
+        bytes,
+        resolution,
+        origin,
+        threshold,
+        &InputLimits::default(),
+    )
+}
+
+/// [`image_map_from_bytes`] with an explicit pixel cap.
+pub fn image_map_from_bytes_with(
+    path: &Path,
+    bytes: &[u8],
+    resolution: f64,
+    origin: Point,
+    threshold: u8,
+    limits: &InputLimits,
+) -> Result<OccupancyMap, MapError> {
+    let grey = decode_grey(path, bytes, limits)?;
     let (w, h) = (grey.width() as usize, grey.height() as usize);
     let occupied = grey.as_raw().iter().map(|&v| v < threshold).collect();
     OccupancyMap::new(path, w, h, resolution, origin, occupied)
@@ -66,6 +114,26 @@ mod tests {
     fn text_is_not_an_image() {
         let e = image_map_from_bytes(Path::new("t.png"), b"hello", 0.1, Point::ZERO, 128);
         assert!(matches!(e, Err(MapError::Image { .. })), "{e:?}");
+    }
+
+    #[test]
+    fn the_pixel_cap_is_checked_from_the_header() {
+        // A PGM header claiming 20000 × 20000 pixels with no data: refused before decoding.
+        let bytes = b"P5\n20000 20000\n255\n\x00".to_vec();
+        let e = image_map_from_bytes(Path::new("t.pgm"), &bytes, 0.1, Point::ZERO, 128);
+        let e = e.unwrap_err().to_string();
+        assert!(e.contains("20000×20000 = 400000000 pixels"), "{e}");
+        let small = InputLimits {
+            max_pixels: 3,
+            ..InputLimits::default()
+        };
+        let bytes = png(2, 2, &[0, 127, 128, 255]);
+        let e =
+            image_map_from_bytes_with(Path::new("t.png"), &bytes, 0.1, Point::ZERO, 128, &small);
+        assert!(
+            matches!(e, Err(MapError::TooManyPixels { max: 3, .. })),
+            "{e:?}"
+        );
     }
 
     #[test]

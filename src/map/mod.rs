@@ -8,6 +8,7 @@
 pub mod contours;
 mod distance_field;
 mod image_file;
+mod input;
 mod movingai;
 mod ros;
 pub mod scenario;
@@ -15,10 +16,17 @@ pub mod scenario;
 use std::path::{Path, PathBuf};
 
 use crate::geometry::{Point, Rect};
+use crate::units::fmt_num;
 
 pub use contours::{TracedObstacle, trace_contours};
 pub use distance_field::DistanceField;
-pub use image_file::image_map_from_bytes;
+pub use image_file::{image_map_from_bytes, image_map_from_bytes_with};
+pub use input::{
+    DEFAULT_MAX_INPUT_BYTES, DEFAULT_MAX_NESTING, DEFAULT_MAX_PIXELS, DEFAULT_MAX_TEXT_BYTES,
+    InputLimits, TextFormat, check_nesting, file_kind, read_input,
+};
+pub use movingai::movingai_map_from_bytes;
+pub use ros::ros_map_from_yaml;
 pub use scenario::{Epsilon, MapSource, Query, Scenario};
 
 /// Grey value below which a plain image pixel is an obstacle (design.md §1).
@@ -62,6 +70,32 @@ pub enum MapError {
     NoObstacles { path: PathBuf },
     #[error("{path}: every pixel of the map is an obstacle, there is no free space")]
     NoFreeSpace { path: PathBuf },
+    #[error("{path} is {kind}, not a regular file: only regular files are read as inputs")]
+    NotRegular { path: PathBuf, kind: &'static str },
+    #[error("{path} has {bytes} bytes, more than the {max} read at most")]
+    TooLarge { path: PathBuf, bytes: u64, max: u64 },
+    #[error(
+        "{path}: the image is {width}×{height} = {} pixels, more than the {max} decoded at most (raise the pixel limit to load it)",
+        u64::from(*.width) * u64::from(*.height)
+    )]
+    TooManyPixels {
+        path: PathBuf,
+        width: u32,
+        height: u32,
+        max: u64,
+    },
+    #[error("{path}:{line}: nested more than {max} levels deep; not parsed")]
+    TooDeep {
+        path: PathBuf,
+        line: usize,
+        max: usize,
+    },
+    #[error("{path}: the field '{field}' is empty: {hint}")]
+    EmptyField {
+        path: PathBuf,
+        field: &'static str,
+        hint: &'static str,
+    },
     #[error("{path}: {name} must be {expected}, got {value}")]
     BadValue {
         path: PathBuf,
@@ -132,14 +166,7 @@ impl OccupancyMap {
             });
         }
         check_resolution(path, resolution)?;
-        if !origin.is_finite() {
-            return Err(MapError::BadValue {
-                path: path.to_path_buf(),
-                name: "origin",
-                expected: "finite",
-                value: format!("{origin:?}"),
-            });
-        }
+        check_origin(path, origin, width, height, resolution)?;
         assert_eq!(occupied.len(), width * height, "occupancy size mismatch");
         Ok(Self {
             width,
@@ -379,14 +406,55 @@ fn check_resolution(path: &Path, resolution: f64) -> Result<(), MapError> {
             path: path.to_path_buf(),
             name: "resolution",
             expected: "a positive number of metres per pixel",
-            value: resolution.to_string(),
+            value: fmt_num(resolution),
         })
     }
 }
 
+/// Largest |coordinate| of a map corner per metre of resolution: beyond it one f64 ulp exceeds
+/// 1e-6 pixel, and the geometry (tolerances of 1e-9 m, pixel squares) stops being exact.
+const MAX_COORDINATE_PER_RESOLUTION: f64 = 4e9;
+
+/// The origin must be finite and the map's far corner representable with sub-pixel precision
+/// (a ROS `origin: [1e308, …]` would otherwise give a 0 × 0 m map).
+fn check_origin(
+    path: &Path,
+    origin: Point,
+    width: usize,
+    height: usize,
+    resolution: f64,
+) -> Result<(), MapError> {
+    let bad = |expected: &'static str| MapError::BadValue {
+        path: path.to_path_buf(),
+        name: "origin",
+        expected,
+        value: format!("({}, {})", fmt_num(origin.x), fmt_num(origin.y)),
+    };
+    if !origin.is_finite() {
+        return Err(bad("a finite point"));
+    }
+    let far = origin + Point::new(width as f64, height as f64) * resolution;
+    let reach = origin.abs().max(far.abs()).max_element();
+    if !far.is_finite() || reach > MAX_COORDINATE_PER_RESOLUTION * resolution {
+        return Err(bad(
+            "a point whose map corners stay within 4e9 pixels of (0, 0) (coordinates this large lose the pixel precision)",
+        ));
+    }
+    Ok(())
+}
+
 /// Reads a map file by its extension: `.png`/`.jpg`/`.jpeg`/`.pgm` images, a ROS map_server
-/// `.yaml` (+ its image), or a Moving AI `.map`.
+/// `.yaml` (+ its image), or a Moving AI `.map`; with the default [`InputLimits`].
 pub fn load_map(path: &Path, opts: &LoadOptions) -> Result<OccupancyMap, MapError> {
+    load_map_with(path, opts, &InputLimits::default())
+}
+
+/// [`load_map`] with explicit input limits (only regular files; byte, pixel and nesting caps).
+pub fn load_map_with(
+    path: &Path,
+    opts: &LoadOptions,
+    limits: &InputLimits,
+) -> Result<OccupancyMap, MapError> {
     let ext = path
         .extension()
         .and_then(|e| e.to_str())
@@ -394,15 +462,15 @@ pub fn load_map(path: &Path, opts: &LoadOptions) -> Result<OccupancyMap, MapErro
         .unwrap_or_default();
     match ext.as_str() {
         "png" | "jpg" | "jpeg" | "pgm" => {
-            let bytes = read(path)?;
+            let bytes = read_input(path, limits.max_bytes)?;
             let res = opts.resolution.unwrap_or(DEFAULT_IMAGE_RESOLUTION);
-            image_map_from_bytes(path, &bytes, res, Point::ZERO, opts.threshold)
+            image_map_from_bytes_with(path, &bytes, res, Point::ZERO, opts.threshold, limits)
         }
-        "yaml" | "yml" => ros::load_ros_map(path, opts.unknown),
+        "yaml" | "yml" => ros::load_ros_map(path, opts.unknown, limits),
         "map" => {
-            let text = read(path)?;
+            let text = read_input(path, limits.max_bytes)?;
             let res = opts.resolution.unwrap_or(DEFAULT_MOVINGAI_RESOLUTION);
-            movingai::parse_movingai(path, &text, res)
+            movingai_map_from_bytes(path, &text, res, limits)
         }
         _ => Err(MapError::UnknownFormat {
             path: path.to_path_buf(),
@@ -410,11 +478,34 @@ pub fn load_map(path: &Path, opts: &LoadOptions) -> Result<OccupancyMap, MapErro
     }
 }
 
-pub(crate) fn read(path: &Path) -> Result<Vec<u8>, MapError> {
-    std::fs::read(path).map_err(|source| MapError::Io {
-        path: path.to_path_buf(),
-        source,
-    })
+/// The files a command reads for the input `path` (a scenario `.toml`, a ROS `.yaml` or any map
+/// file): `path` itself, the scenario's map, and a ROS YAML's image, as far as they can be
+/// found (best effort: a broken file is reported by the loader, not here). An output must be
+/// none of them ([`crate::output::OutputSet::new`]).
+pub fn input_files(path: &Path) -> Vec<PathBuf> {
+    let mut out = vec![path.to_path_buf()];
+    let ext = |p: &Path| {
+        p.extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase)
+            .unwrap_or_default()
+    };
+    let mut map = path.to_path_buf();
+    if ext(path) == "toml" {
+        match Scenario::load(path).map(|s| s.map) {
+            Ok(MapSource::File(m)) => {
+                out.push(m.clone());
+                map = m;
+            }
+            _ => return out,
+        }
+    }
+    if matches!(ext(&map).as_str(), "yaml" | "yml")
+        && let Ok(image) = ros::image_path(&map, &InputLimits::default())
+    {
+        out.push(image);
+    }
+    out
 }
 
 /// Distance between the segment a → b and the closed axis-aligned square [lo, hi] (0 when they

@@ -4,23 +4,47 @@
 
 use std::path::Path;
 
-use super::{MapError, OccupancyMap};
+use super::{InputLimits, MapError, OccupancyMap};
 use crate::geometry::Point;
 
-/// Largest map accepted, in cells (a header is not trusted with memory).
-const MAX_CELLS: usize = 1 << 28;
+/// A character as a reader should see it in a message: `'x'`, or what an invisible one is
+/// (`tab`, `U+FEFF (byte-order mark)`, `U+0007 (control character)`).
+pub(crate) fn describe_char(c: char) -> String {
+    match c {
+        '\t' => "tab".into(),
+        ' ' => "space".into(),
+        '\u{feff}' => "U+FEFF (byte-order mark)".into(),
+        '\u{a0}' => "U+00A0 (no-break space)".into(),
+        c if c.is_control() => format!("U+{:04X} (control character)", c as u32),
+        c if c.is_whitespace() => format!("U+{:04X} (white space)", c as u32),
+        c => format!("'{c}'"),
+    }
+}
 
-pub(crate) fn parse_movingai(
+/// A Moving AI map from the bytes of a `.map` file; at most `limits.max_pixels` cells.
+pub fn movingai_map_from_bytes(
     path: &Path,
     bytes: &[u8],
     resolution: f64,
+    limits: &InputLimits,
 ) -> Result<OccupancyMap, MapError> {
     let bad = |line: usize, reason: String| MapError::MovingAi {
         path: path.to_path_buf(),
         line,
         reason,
     };
-    let text = std::str::from_utf8(bytes).map_err(|_| bad(1, "not ASCII text".into()))?;
+    let max_cells = usize::try_from(limits.max_pixels).unwrap_or(usize::MAX);
+    let text = std::str::from_utf8(bytes).map_err(|e| {
+        let at = e.valid_up_to();
+        let line = 1 + bytes[..at].iter().filter(|&&b| b == b'\n').count();
+        bad(line, format!("not ASCII text (byte 0x{:02X})", bytes[at]))
+    })?;
+    if text.starts_with('\u{feff}') {
+        return Err(bad(
+            1,
+            "the file starts with U+FEFF (byte-order mark); save it without one".into(),
+        ));
+    }
     let mut lines = text.lines().map(|l| l.trim_end_matches('\r')).enumerate();
     let (mut width, mut height) = (None, None);
     loop {
@@ -44,7 +68,12 @@ pub(crate) fn parse_movingai(
             }
             (Some("map"), None) => break,
             (None, _) => {}
-            _ => return Err(bad(i + 1, format!("unexpected header line '{line}'"))),
+            _ => {
+                return Err(bad(
+                    i + 1,
+                    format!("unexpected header line \"{}\"", line.escape_debug()),
+                ));
+            }
         }
     }
     let (Some(width), Some(height)) = (width, height) else {
@@ -52,11 +81,11 @@ pub(crate) fn parse_movingai(
     };
     let cells = width
         .checked_mul(height)
-        .filter(|&c| c <= MAX_CELLS)
+        .filter(|&c| c <= max_cells)
         .ok_or_else(|| {
             bad(
                 1,
-                format!("{width}×{height} cells is more than the {MAX_CELLS} supported"),
+                format!("{width}×{height} cells is more than the {max_cells} supported"),
             )
         })?;
     let mut occupied = Vec::with_capacity(cells);
@@ -71,6 +100,20 @@ pub(crate) fn parse_movingai(
                 format!("more than the {height} rows the header declares"),
             ));
         }
+        if let Some((col, ch)) = line
+            .chars()
+            .enumerate()
+            .find(|(_, c)| !matches!(c, '.' | 'G' | 'S' | '@' | 'O' | 'T' | 'W'))
+        {
+            return Err(bad(
+                i + 1,
+                format!(
+                    "unknown terrain character {} in column {}",
+                    describe_char(ch),
+                    col + 1
+                ),
+            ));
+        }
         if line.chars().count() != width {
             return Err(bad(
                 i + 1,
@@ -80,13 +123,8 @@ pub(crate) fn parse_movingai(
                 ),
             ));
         }
-        for ch in line.chars() {
-            occupied.push(match ch {
-                '.' | 'G' | 'S' => false,
-                '@' | 'O' | 'T' | 'W' => true,
-                other => return Err(bad(i + 1, format!("unknown terrain character '{other}'"))),
-            });
-        }
+        // Every character is a known terrain (checked above): passable or blocked.
+        occupied.extend(line.chars().map(|ch| matches!(ch, '@' | 'O' | 'T' | 'W')));
         rows += 1;
     }
     if rows < height {
@@ -105,6 +143,46 @@ fn parse_dim(v: &str) -> Option<usize> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn parse_movingai(path: &Path, bytes: &[u8], res: f64) -> Result<OccupancyMap, MapError> {
+        movingai_map_from_bytes(path, bytes, res, &InputLimits::default())
+    }
+
+    #[test]
+    fn tabs_and_byte_order_marks_are_named() {
+        let e = parse_movingai(
+            Path::new("t.map"),
+            b"\xef\xbb\xbftype octile\nheight 1\nwidth 2\nmap\n..\n",
+            1.0,
+        );
+        assert!(
+            e.unwrap_err()
+                .to_string()
+                .contains("U+FEFF (byte-order mark)")
+        );
+        let e = parse_movingai(
+            Path::new("t.map"),
+            b"type octile\nheight 1\nwidth 2\nmap\n.\t\n",
+            1.0,
+        );
+        let e = e.unwrap_err().to_string();
+        assert!(
+            e.contains("t.map:5") && e.contains("character tab in column 2"),
+            "{e}"
+        );
+        let e = parse_movingai(Path::new("t.map"), b"type octile\nhei\tght 1\n", 1.0);
+        assert!(e.unwrap_err().to_string().contains("\"hei\\tght 1\""));
+        let e = parse_movingai(
+            Path::new("t.map"),
+            b"type octile\nheight 1\nwidth 2\nmap\n.\xff\n",
+            1.0,
+        );
+        assert!(
+            e.unwrap_err()
+                .to_string()
+                .contains("t.map:5: bad Moving AI map: not ASCII text (byte 0xFF)")
+        );
+    }
 
     #[test]
     fn crlf_map_without_final_newline() {

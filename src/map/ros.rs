@@ -5,13 +5,15 @@
 //! (`p = v / 255` with `negate: 1`); it is occupied if `p > occupied_thresh`, free if
 //! `p < free_thresh`, unknown otherwise (the map_server rules for `trinary` and `scale`).
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
 use super::image_file::decode_grey;
-use super::{MapError, OccupancyMap, UnknownCells, read};
+use super::input::{TextFormat, check_nesting, read_input, read_text};
+use super::{InputLimits, MapError, OccupancyMap, UnknownCells};
 use crate::geometry::Point;
+use crate::units::{fmt_num, fmt_nums};
 
 #[derive(Debug, Deserialize)]
 struct RosMapYaml {
@@ -45,29 +47,91 @@ fn default_free() -> f64 {
     0.196
 }
 
-pub(crate) fn load_ros_map(path: &Path, unknown: UnknownCells) -> Result<OccupancyMap, MapError> {
-    let bad = |reason: String| MapError::Ros {
+pub(crate) fn load_ros_map(
+    path: &Path,
+    unknown: UnknownCells,
+    limits: &InputLimits,
+) -> Result<OccupancyMap, MapError> {
+    let text = read_text(path, limits, |reason| bad(path, reason))?;
+    let base = path.parent().unwrap_or_else(|| Path::new("."));
+    ros_map_from_yaml(path, &text, base, unknown, limits)
+}
+
+fn bad(path: &Path, reason: String) -> MapError {
+    MapError::Ros {
         path: path.to_path_buf(),
         reason,
-    };
-    let text = read(path)?;
-    let text = String::from_utf8(text).map_err(|_| bad("not UTF-8 text".into()))?;
-    let y: RosMapYaml = serde_yaml_ng::from_str(&text).map_err(|e| bad(e.to_string()))?;
+    }
+}
+
+/// Parses ROS map YAML text (size and nesting checked before parsing).
+fn parse_yaml(path: &Path, text: &str, limits: &InputLimits) -> Result<RosMapYaml, MapError> {
+    if text.len() as u64 > limits.max_text_bytes {
+        return Err(MapError::TooLarge {
+            path: path.to_path_buf(),
+            bytes: text.len() as u64,
+            max: limits.max_text_bytes,
+        });
+    }
+    check_nesting(path, text, TextFormat::Yaml, limits.max_nesting)?;
+    let y: RosMapYaml =
+        serde_yaml_ng::from_str(text).map_err(|e| bad(path, one_line(&e.to_string())))?;
+    if y.image.trim().is_empty() {
+        return Err(MapError::EmptyField {
+            path: path.to_path_buf(),
+            field: "image",
+            hint: "it must name the map image beside the YAML (e.g. image: map.pgm)",
+        });
+    }
+    Ok(y)
+}
+
+fn one_line(s: &str) -> String {
+    let s: String = s.split_whitespace().collect::<Vec<_>>().join(" ");
+    // A hostile document can make the parser quote a long stretch of it.
+    if s.chars().count() > 300 {
+        s.chars().take(300).collect::<String>() + "…"
+    } else {
+        s
+    }
+}
+
+/// The image file a ROS map YAML names, resolved beside the YAML.
+pub(crate) fn image_path(path: &Path, limits: &InputLimits) -> Result<PathBuf, MapError> {
+    let text = read_text(path, limits, |reason| bad(path, reason))?;
+    let y = parse_yaml(path, &text, limits)?;
+    Ok(path
+        .parent()
+        .unwrap_or_else(|| Path::new("."))
+        .join(&y.image))
+}
+
+/// A ROS map from its YAML `text` (`path` names it in errors); the image it names is read from
+/// `base` (the YAML's folder), as a regular file within `limits`.
+pub fn ros_map_from_yaml(
+    path: &Path,
+    text: &str,
+    base: &Path,
+    unknown: UnknownCells,
+    limits: &InputLimits,
+) -> Result<OccupancyMap, MapError> {
+    let bad = |reason: String| bad(path, reason);
+    let y = parse_yaml(path, text, limits)?;
     let negate = match y.negate {
         Flag::Unset | Flag::Int(0) | Flag::Bool(false) => false,
         Flag::Int(1) | Flag::Bool(true) => true,
         Flag::Int(n) => return Err(bad(format!("negate must be 0 or 1, got {n}"))),
     };
-    if y.origin.len() < 2 || y.origin.iter().any(|v| !v.is_finite()) {
+    if y.origin.len() < 2 || y.origin.len() > 3 || y.origin.iter().any(|v| !v.is_finite()) {
         return Err(bad(format!(
-            "origin must be [x, y, yaw], got {:?}",
-            y.origin
+            "origin must be [x, y, yaw] with finite numbers, got {}",
+            fmt_nums(&y.origin)
         )));
     }
     if y.origin.get(2).is_some_and(|yaw| yaw.abs() > 1e-12) {
         return Err(bad(format!(
             "origin yaw {} is not supported: only unrotated maps",
-            y.origin[2]
+            fmt_num(y.origin[2])
         )));
     }
     let thresholds_ok = (0.0..=1.0).contains(&y.free_thresh)
@@ -76,19 +140,17 @@ pub(crate) fn load_ros_map(path: &Path, unknown: UnknownCells) -> Result<Occupan
     if !thresholds_ok {
         return Err(bad(format!(
             "need 0 ≤ free_thresh ≤ occupied_thresh ≤ 1, got {} and {}",
-            y.free_thresh, y.occupied_thresh
+            fmt_num(y.free_thresh),
+            fmt_num(y.occupied_thresh)
         )));
     }
     match y.mode.as_deref() {
         None | Some("trinary") | Some("scale") => {}
         Some(other) => return Err(bad(format!("mode '{other}' is not supported"))),
     }
-    let image_path = path
-        .parent()
-        .unwrap_or_else(|| Path::new("."))
-        .join(&y.image);
-    let bytes = read(&image_path)?;
-    let grey = decode_grey(&image_path, &bytes)?;
+    let image_path = base.join(&y.image);
+    let bytes = read_input(&image_path, limits.max_bytes)?;
+    let grey = decode_grey(&image_path, &bytes, limits)?;
     let occupied = grey
         .as_raw()
         .iter()
@@ -138,12 +200,12 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let yaml = "image: m.pgm\nresolution: 0.05\norigin: [-1.0, 2.0, 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
         let p = write_map(dir.path(), yaml, Some(PGM));
-        let m = load_ros_map(&p, UnknownCells::Obstacle).unwrap();
+        let m = load_ros_map(&p, UnknownCells::Obstacle, &InputLimits::default()).unwrap();
         // 0 → occupied, 205 → unknown (obstacle), 254 → free.
         assert_eq!(&m.occupancy()[..3], &[true, true, false]);
         assert_eq!(m.origin(), Point::new(-1.0, 2.0));
         assert_eq!(m.resolution(), 0.05);
-        let m = load_ros_map(&p, UnknownCells::Free).unwrap();
+        let m = load_ros_map(&p, UnknownCells::Free, &InputLimits::default()).unwrap();
         assert_eq!(&m.occupancy()[..3], &[true, false, false]);
     }
 
@@ -152,7 +214,7 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let yaml = "image: m.pgm\nresolution: 0.1\norigin: [0, 0, 0]\nnegate: 1\n";
         let p = write_map(dir.path(), yaml, Some(PGM));
-        let m = load_ros_map(&p, UnknownCells::Free).unwrap();
+        let m = load_ros_map(&p, UnknownCells::Free, &InputLimits::default()).unwrap();
         assert_eq!(&m.occupancy()[..3], &[false, true, true]);
     }
 
@@ -161,7 +223,38 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let yaml = "image: nowhere.pgm\nresolution: 0.1\norigin: [0, 0, 0]\n";
         let p = write_map(dir.path(), yaml, None);
-        let e = load_ros_map(&p, UnknownCells::Obstacle).unwrap_err();
+        let e = load_ros_map(&p, UnknownCells::Obstacle, &InputLimits::default()).unwrap_err();
         assert!(e.to_string().contains("nowhere.pgm"), "{e}");
+    }
+
+    #[test]
+    fn hostile_image_fields_and_origins_are_named() {
+        let dir = tempfile::tempdir().unwrap();
+        let lim = InputLimits::default();
+        let load = |yaml: &str| {
+            let p = write_map(dir.path(), yaml, Some(PGM));
+            load_ros_map(&p, UnknownCells::Obstacle, &lim)
+                .unwrap_err()
+                .to_string()
+        };
+        let e = load("image: \"\"\nresolution: 0.1\norigin: [0, 0, 0]\n");
+        assert!(
+            e.contains("m.yaml") && e.contains("'image' is empty"),
+            "{e}"
+        );
+        let e = load("image: /dev/zero\nresolution: 0.1\norigin: [0, 0, 0]\n");
+        assert!(e.contains("/dev/zero is a character device"), "{e}");
+        std::os::unix::fs::symlink("/dev/urandom", dir.path().join("rand.pgm")).unwrap();
+        let e = load("image: rand.pgm\nresolution: 0.1\norigin: [0, 0, 0]\n");
+        assert!(e.contains("rand.pgm is a character device"), "{e}");
+        let e = load("image: m.pgm\nresolution: 0.1\norigin: [1e308, 0, 0]\n");
+        assert!(e.contains("origin") && e.contains("(1e308, 0)"), "{e}");
+        let e = load("image: m.pgm\nresolution: 1e-300\norigin: [0, 0, 0, 0]\n");
+        assert!(e.contains("[0, 0, 0, 0]"), "{e}");
+        let e = load(&format!(
+            "image: m.pgm\nresolution: 0.1\norigin: {}\n",
+            "[".repeat(150_000)
+        ));
+        assert!(e.contains("nested more than 64"), "{e}");
     }
 }

@@ -5,8 +5,13 @@ use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
-use super::{LoadOptions, MapError, OccupancyMap, UnknownCells, image_map_from_bytes, load_map};
+use super::input::{TextFormat, check_nesting, read_text};
+use super::{
+    InputLimits, LoadOptions, MapError, OccupancyMap, UnknownCells, image_map_from_bytes_with,
+    load_map_with,
+};
 use crate::geometry::Point;
+use crate::units::fmt_nums;
 
 /// The built-in default scenario, compiled into the binary so `gullpath` runs from any directory.
 const BUILTIN_TOML: &str = include_str!("../../maps/default.toml");
@@ -121,14 +126,15 @@ enum EpsilonField {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct QueryFile {
-    start: [f64; 2],
-    goal: [f64; 2],
+    // Vectors, not [f64; 2]: a third value must be an error, not dropped.
+    start: Vec<f64>,
+    goal: Vec<f64>,
 }
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct AddedObstacleFile {
-    polygon: Vec<[f64; 2]>,
+    polygon: Vec<Vec<f64>>,
 }
 
 impl Scenario {
@@ -153,6 +159,11 @@ impl Scenario {
 
     /// A scenario `.toml` file, or any map file as [`Scenario::for_map`].
     pub fn load(path: &Path) -> Result<Scenario, MapError> {
+        Self::load_with(path, &InputLimits::default())
+    }
+
+    /// [`Scenario::load`] with explicit input limits (a regular file; text size and nesting).
+    pub fn load_with(path: &Path, limits: &InputLimits) -> Result<Scenario, MapError> {
         let is_toml = path
             .extension()
             .and_then(|e| e.to_str())
@@ -160,13 +171,31 @@ impl Scenario {
         if !is_toml {
             return Ok(Scenario::for_map(path));
         }
-        let bytes = super::read(path)?;
-        let text = String::from_utf8(bytes).map_err(|_| MapError::Scenario {
+        let text = read_text(path, limits, |reason| MapError::Scenario {
             path: path.to_path_buf(),
-            reason: "not UTF-8 text".into(),
+            reason,
         })?;
         let base = path.parent().unwrap_or_else(|| Path::new("."));
-        Self::from_toml(path, &text, |map| MapSource::File(base.join(map)))
+        Self::from_toml_str(path, &text, base, limits)
+    }
+
+    /// A scenario from TOML `text` (`path` names it in errors), its map resolved beside `base`;
+    /// the text's size and nesting are checked before parsing.
+    pub fn from_toml_str(
+        path: &Path,
+        text: &str,
+        base: &Path,
+        limits: &InputLimits,
+    ) -> Result<Scenario, MapError> {
+        if text.len() as u64 > limits.max_text_bytes {
+            return Err(MapError::TooLarge {
+                path: path.to_path_buf(),
+                bytes: text.len() as u64,
+                max: limits.max_text_bytes,
+            });
+        }
+        check_nesting(path, text, TextFormat::Toml, limits.max_nesting)?;
+        Self::from_toml(path, text, |map| MapSource::File(base.join(map)))
     }
 
     /// The built-in default scenario (map compiled into the binary).
@@ -201,21 +230,35 @@ impl Scenario {
                 .parse()
                 .map_err(|e: String| bad(format!("epsilon: {e}")))?,
         };
-        let point = |xy: [f64; 2], what: &str| -> Result<Point, MapError> {
+        let point = |xy: &[f64], what: &dyn Fn() -> String| -> Result<Point, MapError> {
+            if xy.len() != 2 {
+                return Err(bad(format!(
+                    "{} must be [x, y], got {} value{} {}",
+                    what(),
+                    xy.len(),
+                    if xy.len() == 1 { "" } else { "s" },
+                    fmt_nums(xy)
+                )));
+            }
             let p = Point::new(xy[0], xy[1]);
             if p.is_finite() {
                 Ok(p)
             } else {
-                Err(bad(format!("{what} {xy:?} is not a finite point")))
+                Err(bad(format!(
+                    "{} {} is not a finite point",
+                    what(),
+                    fmt_nums(xy)
+                )))
             }
         };
         let queries = file
             .query
             .iter()
-            .map(|q| {
+            .enumerate()
+            .map(|(k, q)| {
                 Ok(Query {
-                    start: point(q.start, "query start")?,
-                    goal: point(q.goal, "query goal")?,
+                    start: point(&q.start, &|| format!("query {} start", k + 1))?,
+                    goal: point(&q.goal, &|| format!("query {} goal", k + 1))?,
                 })
             })
             .collect::<Result<Vec<_>, MapError>>()?;
@@ -232,7 +275,8 @@ impl Scenario {
                 }
                 o.polygon
                     .iter()
-                    .map(|&xy| point(xy, "added_obstacle point"))
+                    .enumerate()
+                    .map(|(j, xy)| point(xy, &|| format!("added_obstacle {k} point {}", j + 1)))
                     .collect()
             })
             .collect::<Result<Vec<_>, MapError>>()?;
@@ -267,14 +311,24 @@ impl Scenario {
     /// Reads the scenario's map with `opts` (whose fields, when set by the caller, win over the
     /// scenario's own).
     pub fn load_map(&self, opts: &LoadOptions) -> Result<OccupancyMap, MapError> {
+        self.load_map_with(opts, &InputLimits::default())
+    }
+
+    /// [`Scenario::load_map`] with explicit input limits.
+    pub fn load_map_with(
+        &self,
+        opts: &LoadOptions,
+        limits: &InputLimits,
+    ) -> Result<OccupancyMap, MapError> {
         match &self.map {
-            MapSource::File(path) => load_map(path, opts),
-            MapSource::Embedded { name, bytes } => image_map_from_bytes(
+            MapSource::File(path) => load_map_with(path, opts, limits),
+            MapSource::Embedded { name, bytes } => image_map_from_bytes_with(
                 Path::new(name),
                 bytes,
                 opts.resolution.unwrap_or(super::DEFAULT_IMAGE_RESOLUTION),
                 Point::ZERO,
                 opts.threshold,
+                limits,
             ),
         }
     }
@@ -318,5 +372,55 @@ mod tests {
         assert!(parse("map = \"m.png\"\nrobot_radios = 1\n").is_err());
         let e = parse("map = \"m.png\"\n[[added_obstacle]]\npolygon = [[0.0, 0.0], [1.0, 0.0]]\n");
         assert!(e.unwrap_err().to_string().contains("at least 3"));
+    }
+
+    #[test]
+    fn a_third_coordinate_names_the_query() {
+        let parse = |text: &str| {
+            Scenario::from_toml(Path::new("t.toml"), text, |m| MapSource::File(m.into()))
+        };
+        let q = "map = \"m.png\"\n[[query]]\nstart = [1.0, 1.0]\ngoal = [2.0, 2.0]\n[[query]]\n";
+        let e = parse(&format!("{q}start = [0.5, 0.5, 99.0]\ngoal = [3.0, 3.0]\n")).unwrap_err();
+        let e = e.to_string();
+        assert!(
+            e.contains("t.toml")
+                && e.contains("query 2 start must be [x, y], got 3 values [0.5, 0.5, 99]"),
+            "{e}"
+        );
+        let e = parse(&format!("{q}start = [0.5, 0.5]\ngoal = [3.0]\n")).unwrap_err();
+        assert!(
+            e.to_string()
+                .contains("query 2 goal must be [x, y], got 1 value [3]"),
+            "{e}"
+        );
+        let e = parse(
+            "map = \"m.png\"\n[[added_obstacle]]\npolygon = [[0.0, 0.0], [1.0, 0.0], [1.0]]\n",
+        );
+        assert!(
+            e.unwrap_err()
+                .to_string()
+                .contains("added_obstacle 0 point 3")
+        );
+        assert_eq!(
+            parse(&format!("{q}start = [0.5, 0.5]\ngoal = [3.0, 3.0]\n"))
+                .unwrap()
+                .queries
+                .len(),
+            2
+        );
+    }
+
+    #[test]
+    fn deep_toml_is_refused_before_parsing() {
+        let t = std::time::Instant::now();
+        let text = format!("map = \"m.png\"\nx = {}", "[".repeat(150_000));
+        let lim = InputLimits::default();
+        let e = Scenario::from_toml_str(Path::new("d.toml"), &text, Path::new("."), &lim);
+        assert!(
+            e.unwrap_err()
+                .to_string()
+                .contains("d.toml:2: nested more than 64")
+        );
+        assert!(t.elapsed().as_secs_f64() < 1.0);
     }
 }
