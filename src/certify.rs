@@ -118,6 +118,27 @@ pub fn certify(trajectory: &Trajectory, map: &OccupancyMap, robot_radius: f64) -
     tally.certificate(&samples, max_gap, robot_radius)
 }
 
+/// Certifies the one-point path `[p]` (a query whose start is its goal): one sample, `p`, with
+/// its exact clearance; certified when it is at least `robot_radius`.
+pub fn certify_point(p: Point, map: &OccupancyMap, robot_radius: f64) -> Certificate {
+    let mut cap = robot_radius + FIRST_REACH;
+    let mut d = map.clearance(p, cap);
+    while d >= cap && cap < map.width_m() + map.height_m() {
+        cap *= 2.0;
+        d = map.clearance(p, cap);
+    }
+    Certificate {
+        min_clearance_m: d,
+        worst_point: [p.x, p.y],
+        samples: 1,
+        spacing_m: 0.0,
+        violations: usize::from(d < robot_radius),
+        violating_pieces: vec![],
+        robot_radius,
+        certified: d >= robot_radius,
+    }
+}
+
 /// [`certify`] with a precomputed [`DistanceField`] of the map (build it once per map): the
 /// same certificate, but the exact distance is computed only for the samples whose lower bound
 /// could still be the minimum or a violation, nearest first.

@@ -164,6 +164,13 @@ pub fn bitstar(
     if !robot.point_free(start) || !robot.point_free(goal) {
         return SampledPath::default();
     }
+    if super::same_point(start, goal) {
+        return SampledPath {
+            points: Some(vec![start]),
+            ..SampledPath::default()
+        };
+    }
+    let c_min = start.distance(goal);
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut s = Search {
         start,
@@ -181,6 +188,12 @@ pub fn bitstar(
     s.g[START] = 0.0;
     let free_area = area.area();
     while s.out.samples < params.max_samples {
+        // The straight line is the shortest possible path: once found, nothing can improve it,
+        // and the informed ellipse has collapsed onto the segment (all its samples would share
+        // a coordinate when start and goal share one, which the k-d tree cannot hold).
+        if s.c_best() <= c_min * (1.0 + 1e-9) {
+            break;
+        }
         // A new batch: prune, sample, and queue every vertex.
         s.prune();
         let mut drawn = 0;
@@ -315,4 +328,53 @@ pub fn bitstar(
         out.points = Some(path);
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::map::{LoadOptions, Scenario};
+
+    fn map_s1() -> crate::map::OccupancyMap {
+        let path =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("maps/generated/map_s1.png");
+        Scenario::for_map(&path)
+            .load_map(&LoadOptions {
+                resolution: Some(0.1),
+                ..LoadOptions::default()
+            })
+            .unwrap()
+    }
+
+    #[test]
+    fn start_and_goal_on_one_axis_line_of_sight() {
+        // Issue 15: kiddo panicked "Too many items with the same position on one axis".
+        let map = map_s1();
+        let robot = Robot { map: &map, r: 0.5 };
+        let params = BitStarParams::default();
+        for (a, b) in [
+            (Point::new(5.05, 3.05), Point::new(30.05, 3.05)),
+            (Point::new(3.05, 10.05), Point::new(3.05, 30.05)),
+        ] {
+            assert!(robot.segment_free(a, b));
+            let out = bitstar(&robot, a, b, 7, &params);
+            let path = out.points.expect("found");
+            assert_eq!(path, vec![a, b]);
+            assert_eq!(out.length, a.distance(b));
+            // Deterministic.
+            assert_eq!(bitstar(&robot, a, b, 7, &params).length, out.length);
+        }
+    }
+
+    #[test]
+    fn start_equal_to_goal_is_a_one_point_path() {
+        let map = map_s1();
+        let robot = Robot { map: &map, r: 0.5 };
+        let a = Point::new(5.05, 3.05);
+        for b in [a, a + Point::new(5e-8, 0.0)] {
+            let out = bitstar(&robot, a, b, 1, &BitStarParams::default());
+            assert_eq!(out.points, Some(vec![a]));
+            assert_eq!(out.length, 0.0);
+        }
+    }
 }

@@ -173,6 +173,10 @@ pub fn run_on_grid(baseline: Baseline, grid: &Grid, start: Point, goal: Point) -
             return out;
         }
     }
+    if super::same_point(start, goal) {
+        out.path = Some(vec![start]);
+        return out;
+    }
     let t = Instant::now();
     let res = match baseline {
         Baseline::Astar => astar(grid, a, b),
@@ -238,7 +242,11 @@ pub fn dstar_replan(
     let updated = d.grid.clone();
     let scratch = run_on_grid(Baseline::Astar, &updated, start, goal);
     let dscratch = run_on_grid(Baseline::DstarLite, &updated, start, goal);
-    let path = res.world_path(&updated, start, goal);
+    let path = if super::same_point(start, goal) {
+        (!updated.is_blocked(a)).then(|| vec![start])
+    } else {
+        res.world_path(&updated, start, goal)
+    };
     let replanned = BaselineRun {
         baseline: Baseline::DstarLite,
         length: path
@@ -264,4 +272,48 @@ pub fn dstar_replan(
         dstar_scratch_ms: dscratch.plan_ms,
         blocked_cells: changed.len(),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::certify::certify_point;
+    use crate::map::{LoadOptions, Scenario};
+
+    #[test]
+    fn start_equal_to_goal_is_a_certified_one_point_path_for_every_baseline() {
+        let path =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("maps/generated/map_s1.png");
+        let map = Scenario::for_map(&path)
+            .load_map(&LoadOptions {
+                resolution: Some(0.1),
+                ..LoadOptions::default()
+            })
+            .unwrap();
+        let a = Point::new(5.05, 3.05);
+        for goal in [a, a + Point::new(0.0, 1e-7)] {
+            for b in Baseline::ALL {
+                let run = run(b, &map, 0.5, (a, goal), 3, &Limits::default());
+                assert_eq!(run.path, Some(vec![a]), "{b:?}: {:?}", run.failure);
+                assert_eq!(run.length, 0.0, "{b:?}");
+                assert!(run.failure.is_none(), "{b:?}");
+                assert!(run.length.is_finite());
+            }
+            let c = certify_point(a, &map, 0.5);
+            assert!(
+                c.certified && c.samples == 1 && c.min_clearance_m >= 0.5,
+                "{c:?}"
+            );
+        }
+        // Inside an obstacle's reach it stays a failure, not a path.
+        let wall = Point::new(0.2, 0.2);
+        for b in Baseline::ALL {
+            let run = run(b, &map, 0.5, (wall, wall), 3, &Limits::default());
+            assert!(run.path.is_none(), "{b:?}");
+        }
+        assert!(!certify_point(wall, &map, 0.5).certified);
+        let replan = dstar_replan(&map, 0.5, (a, a), &[], &Limits::default()).unwrap();
+        assert_eq!(replan.first.path, Some(vec![a]));
+        assert_eq!(replan.replanned.path, Some(vec![a]));
+    }
 }

@@ -37,6 +37,10 @@ pub fn rrt(robot: &Robot, start: Point, goal: Point, seed: u64, params: &RrtPara
     if !robot.point_free(start) || !robot.point_free(goal) {
         return out;
     }
+    if super::same_point(start, goal) {
+        out.points = Some(vec![start]);
+        return out;
+    }
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut nodes = vec![start];
     let mut parent = vec![usize::MAX];

@@ -16,9 +16,13 @@ pub struct Robot<'a> {
 }
 
 impl Robot<'_> {
-    /// The region the robot centre may sample: the map shrunk by R.
+    /// The region the robot centre may sample: the map shrunk by R (`None` when narrower than
+    /// 1 µm: such a strip cannot be sampled at distinct points, which the k-d trees need).
     pub fn workspace(&self) -> Option<Rect> {
-        self.map.bounds().shrunk(self.r)
+        self.map
+            .bounds()
+            .shrunk(self.r)
+            .filter(|r| r.width() >= 1e-6 && r.height() >= 1e-6)
     }
 
     pub fn point_free(&self, p: Point) -> bool {

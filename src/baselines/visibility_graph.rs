@@ -134,6 +134,12 @@ impl VisibilityGraph {
     /// The shortest path from `start` to `goal` (both in the free space), or `None` when they
     /// are not connected.
     pub fn shortest_path(&self, start: Point, goal: Point) -> Option<ShortestPath> {
+        if super::same_point(start, goal) {
+            return Some(ShortestPath {
+                points: vec![start],
+                length: 0.0,
+            });
+        }
         #[derive(Clone, Copy, PartialEq, Eq, Hash)]
         enum Node {
             Start,
@@ -202,6 +208,12 @@ mod tests {
             .unwrap();
         assert_eq!(p.points.len(), 2);
         assert!((p.length - 8.0).abs() < 1e-12);
+        // Start = goal (or 1e-7 m apart): the one-point path.
+        let a = Point::new(1.0, 1.0);
+        for b in [a, a + Point::new(1e-7, 0.0)] {
+            let p = g.shortest_path(a, b).unwrap();
+            assert_eq!((p.points, p.length), (vec![a], 0.0));
+        }
     }
 
     #[test]
