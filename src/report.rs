@@ -34,6 +34,10 @@ pub struct PlanReport {
     pub obstacles: Vec<ObstacleReport>,
     /// The configuration-space obstacles (grown, merged) the planner uses.
     pub cspace: CspaceReport,
+    /// Stage 2b: the obstacles approximated again at a finer ε so that the grown polygons
+    /// keep every passage the pixels leave open (absent with `--paper`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub refinement: Option<crate::approx::Refinement>,
     pub totals: TotalsReport,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub maklink: Option<MaklinkReport>,
@@ -442,6 +446,7 @@ impl PlanReport {
                     .collect(),
             },
             totals,
+            refinement: prepared.refinement.clone(),
             maklink: None,
             route: None,
             alternatives: Vec::new(),

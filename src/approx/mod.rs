@@ -8,6 +8,7 @@
 pub mod douglas_peucker;
 pub mod inflate;
 pub mod mdp;
+pub mod refine;
 pub mod sweep;
 
 pub use douglas_peucker::{
@@ -15,6 +16,7 @@ pub use douglas_peucker::{
 };
 pub use inflate::{Cspace, CspaceObstacle, InflateError, InflateParams, inflate};
 pub use mdp::{Construction, MdpRing, mdp_hole, mdp_outer};
+pub use refine::{RefineError, RefinedObstacle, Refinement, refine};
 
 use crate::geometry::{Point, Polygon, Rect, clip_ring_to_rect, signed_area};
 use crate::map::TracedObstacle;

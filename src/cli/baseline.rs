@@ -7,6 +7,7 @@ use std::time::Instant;
 
 use clap::ValueEnum;
 
+use super::method_args::{ReferenceArg, evaluate, exact_reference};
 use super::{Failure, Resolved, bad, output_failed};
 use crate::baselines::{Baseline, BaselineRun, Limits, planner};
 use crate::geometry::Point;
@@ -82,15 +83,14 @@ pub(super) fn execute(
     baseline: Baseline,
     (seed, limits): (u64, &Limits),
     added: Option<&[Vec<Point>]>,
-    rrd: Option<&Path>,
-    json: Option<&Path>,
+    (rrd, json, which): (Option<&Path>, Option<&Path>, ReferenceArg),
 ) -> Result<(), Failure> {
     let r = resolved.robot_radius;
-    // The configuration space is built for the reference (the c-space optimum) only.
+    // The configuration space is built for the c-space reference (and the distance field of
+    // the certifier) only.
     let prepared = prepare(map, resolved.epsilon.resolve(r), r)?;
-    let t = Instant::now();
-    let reference = crate::pipeline::cspace_optimum(&prepared, query);
-    let reference_ms = t.elapsed().as_secs_f64() * 1e3;
+    let (exact, exact_build_ms) = exact_reference(which, map, r);
+    let evaluation = evaluate(which, &prepared, exact.as_ref(), query, &[]);
     let spec = spec(baseline, limits.cell);
     let options = PlanOptions {
         method: resolved.method_config(),
@@ -128,7 +128,9 @@ pub(super) fn execute(
         prepare: Some(run.prepare_ms),
         plan: Some(run.plan_ms),
         certify: Some(answer.certify_ms),
-        reference: Some(p.contours + p.approx + p.inflate + reference_ms),
+        reference: Some(
+            p.contours + p.approx + p.inflate + evaluation.ms + exact_build_ms + evaluation.exact_ms,
+        ),
         total: load_ms + run.prepare_ms + run.plan_ms,
         ..Timing::default()
     };
@@ -141,7 +143,7 @@ pub(super) fn execute(
         timing,
     );
     report.seed = seed;
-    report.add_baseline(&run, checked.as_ref(), reference.as_ref());
+    report.add_baseline(&run, checked.as_ref(), &evaluation);
     // `replan --planner dstar-lite`: the obstacles appear after the first plan; D* Lite
     // repairs its search, timed against planning again from scratch.
     let replanned = match added {
@@ -199,14 +201,7 @@ pub(super) fn execute(
         );
     }
     if json.is_none_or(|p| p.as_os_str() != "-") {
-        print_summary(
-            &resolved.scenario.name,
-            &timing,
-            &run,
-            checked.as_ref(),
-            reference.as_ref().map(|r| r.length),
-            rrd,
-        );
+        print_summary(&resolved.scenario.name, &report, &run, checked.as_ref(), rrd);
     }
     if let Some((d, certified, _)) = &replanned {
         if d.replanned.path.is_none() {
@@ -236,12 +231,12 @@ pub(super) fn execute(
 
 fn print_summary(
     name: &str,
-    t: &Timing,
+    report: &PlanReport,
     run: &BaselineRun,
     checked: Option<&Smoothed>,
-    reference: Option<f64>,
     rrd: Option<&Path>,
 ) {
+    let t = &report.timing_ms;
     println!(
         "gullpath {} — scenario '{name}', planner {}",
         env!("CARGO_PKG_VERSION"),
@@ -268,23 +263,9 @@ fn print_summary(
     );
     match (&run.path, checked) {
         (Some(_), Some(sm)) => {
-            let gap = reference.map_or(String::new(), |r| {
-                format!(
-                    " ({:+.2} % vs the visibility optimum {r:.3} m)",
-                    crate::pipeline::gap_percent(run.length, r)
-                )
-            });
-            println!("path: {:.3} m{gap}", run.length);
-            println!(
-                "clearance: min {:.4} m for R = {} m — {}",
-                sm.certificate.min_clearance_m,
-                sm.certificate.robot_radius,
-                if sm.certificate.certified {
-                    "certified"
-                } else {
-                    "NOT certified"
-                }
-            );
+            super::summary::print_reference(report);
+            super::summary::print_lengths(report, std::iter::once(("path", run.length)));
+            super::summary::print_clearance(&sm.certificate);
         }
         _ => println!("no path: {}", run.failure.as_deref().unwrap_or("")),
     }

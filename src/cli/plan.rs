@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use clap::Args;
 
 use super::baseline::PlannerArg;
-use super::method_args::MethodArgs;
+use super::method_args::{MethodArgs, ReferenceArg, evaluate, exact_reference};
 use super::query::{check_query, parse_point, select_query};
 use super::{Failure, MapArgs, Resolved, bad, output_failed, plan_failure};
 use crate::baselines::{Baseline, Limits};
@@ -57,6 +57,10 @@ pub(super) struct PlanArgs {
     /// Most iterations (RRT) or samples (BIT*) of the sampling baselines.
     #[arg(long, default_value_t = 10_000)]
     max_samples: usize,
+    /// The yardstick every length is measured against (evaluation, not the method): the
+    /// exact optimum in the pixel model, only the configuration-space optimum, or none.
+    #[arg(long, value_enum, default_value = "exact")]
+    reference: ReferenceArg,
 }
 
 /// `gullpath replan`: plan, then add obstacles (the scenario's `[[added_obstacle]]` and
@@ -73,6 +77,7 @@ pub(super) struct ReplanArgs {
 /// What one `plan` run is asked for.
 struct PlanSettings {
     method: MethodConfig,
+    reference: ReferenceArg,
     /// A baseline instead of the paper's method.
     baseline: Option<Baseline>,
     limits: Limits,
@@ -93,6 +98,7 @@ pub(super) fn run_default() -> Result<(), Failure> {
     let query = resolved.scenario.queries.first().copied();
     let settings = PlanSettings {
         method: resolved.method_config(),
+        reference: ReferenceArg::default(),
         baseline: None,
         limits: Limits::default(),
         figure: None,
@@ -173,6 +179,7 @@ fn run_with(args: &PlanArgs, added: Option<Vec<Vec<Point>>>) -> Result<(), Failu
     }
     let settings = PlanSettings {
         method,
+        reference: args.reference,
         baseline,
         limits,
         figure,
@@ -218,13 +225,16 @@ fn execute(
             b,
             (settings.method.seed, &settings.limits),
             added.as_deref(),
-            outputs.rrd,
-            outputs.json,
+            (outputs.rrd, outputs.json, settings.reference),
         );
     }
     let config = &settings.method;
     let eps = config.epsilon_m();
     let prepared = pipeline::prepare(&map, eps, r)?;
+    let (exact, exact_build_ms) = match query {
+        Some(_) => exact_reference(settings.reference, &map, r),
+        None => (None, 0.0),
+    };
     let recording = outputs.rrd.map(Recording::create).transpose()?;
     let rec_err =
         |e: rerun::RecordingStreamError| output_failed(outputs.rrd.unwrap_or(Path::new("")), e);
@@ -246,7 +256,9 @@ fn execute(
             };
             match pipeline::plan(&prepared, &map, q, config, observer) {
                 Ok(run) => {
-                    let evaluation = pipeline::evaluate(&prepared, q, &run.routes);
+                    let mut evaluation =
+                        evaluate(settings.reference, &prepared, exact.as_ref(), q, &run.routes);
+                    evaluation.exact_ms += exact_build_ms;
                     Answer::Run(Box::new(run), evaluation)
                 }
                 Err(PlanError::NoPath { route_ms }) => Answer::NoPath(route_ms),
@@ -388,7 +400,7 @@ fn report(
     report.add_maklink(&prepared.maklink);
     match answer {
         Answer::Run(run, evaluation) => {
-            timing.reference = Some(evaluation.ms);
+            timing.reference = Some(evaluation.ms + evaluation.exact_ms);
             report.add_run(run, Some(evaluation), &config.smooth);
         }
         Answer::NoPath(route_ms) => {

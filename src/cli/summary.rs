@@ -128,38 +128,17 @@ pub(super) fn print(report: &PlanReport, rrd: Option<&Path>) {
         );
     }
     println!("{:<12} {:>10.2}", "total", t.total);
-    if let Some(r) = &report.reference {
-        println!(
-            "{:<12} {:>10.2} {:>12}   (exact reference, not part of the method; not in total)",
-            "reference",
-            t.reference.unwrap_or(0.0),
-            format!("{:.2} m", r.visibility_optimum_m)
-        );
-    }
+    print_reference(report);
     if let (Some(c), Some(o)) = (&report.route, &report.optimized) {
-        let gap = |l: f64| {
-            report.reference.as_ref().map_or(String::new(), |r| {
-                format!(" ({:+.2} %)", gap_percent(l, r.visibility_optimum_m))
-            })
-        };
-        println!("lengths vs the visibility-graph optimum:");
-        println!("  route       {:>9.3} m{}", c.length_m, gap(c.length_m));
-        println!("  optimized   {:>9.3} m{}", o.length_m, gap(o.length_m));
+        let lengths = [
+            ("route", c.length_m),
+            ("optimized", o.length_m),
+        ]
+        .into_iter()
+        .chain(report.trajectory.as_ref().map(|tr| ("trajectory", tr.length_m)));
+        print_lengths(report, lengths);
         if let Some(tr) = &report.trajectory {
-            println!("  trajectory  {:>9.3} m{}", tr.length_m, gap(tr.length_m));
-            let cert = &tr.certificate;
-            println!(
-                "clearance: min {:.4} m for R = {} m over {} samples ≤ {:.3} m apart — {}",
-                cert.min_clearance_m,
-                cert.robot_radius,
-                cert.samples,
-                cert.spacing_m,
-                if cert.certified {
-                    "certified"
-                } else {
-                    "NOT certified"
-                }
-            );
+            print_clearance(&tr.certificate);
         }
     }
     if let Some(path) = rrd {
@@ -169,4 +148,85 @@ pub(super) fn print(report: &PlanReport, rrd: Option<&Path>) {
             path.display()
         );
     }
+}
+
+/// The yardsticks' line: the exact bracket in the pixel model and the configuration-space
+/// optimum (evaluation, not in the method's total).
+pub(super) fn print_reference(report: &PlanReport) {
+    let Some(r) = &report.reference else {
+        return;
+    };
+    let ms = report.timing_ms.reference.unwrap_or(0.0);
+    match (r.exact_lower_m, r.exact_upper_m) {
+        (Some(lo), Some(up)) => println!(
+            "{:<12} {ms:>10.2} {:>12}   (true optimum in [{lo:.3}, {up:.3}] m, pixel model; not part of the method, not in total)",
+            "reference",
+            format!("{up:.2} m"),
+        ),
+        _ => {
+            if let Some(why) = &r.exact_unavailable {
+                println!("{:<12} {ms:>10.2} {:>12}   (no exact bracket: {why})", "reference", "-");
+            }
+        }
+    }
+    if let Some(v) = r.visibility_optimum_m {
+        println!(
+            "{:<12} {:>10} {:>12}   (the optimum inside the method's configuration space)",
+            "c-space opt.",
+            "",
+            format!("{v:.2} m")
+        );
+    }
+}
+
+/// Each length with its gap to the exact optimum's upper bound (the truth) and, as an extra
+/// column, to the configuration-space optimum.
+pub(super) fn print_lengths<'a>(
+    report: &PlanReport,
+    lengths: impl Iterator<Item = (&'a str, f64)>,
+) {
+    let r = report.reference.as_ref();
+    let exact = r.and_then(|r| r.exact_upper_m);
+    let cspace = r.and_then(|r| r.visibility_optimum_m);
+    let gap = |l: f64, reference: Option<f64>| {
+        reference.map_or(String::new(), |x| format!("{:+.2} %", gap_percent(l, x)))
+    };
+    println!(
+        "lengths vs {}:{}",
+        if exact.is_some() {
+            "the exact optimum (upper bound, pixel model)"
+        } else {
+            "the configuration-space optimum"
+        },
+        if exact.is_some() && cspace.is_some() {
+            "    (vs c-space optimum)"
+        } else {
+            ""
+        }
+    );
+    for (name, l) in lengths {
+        let first = gap(l, exact.or(cspace));
+        let second = if exact.is_some() {
+            gap(l, cspace)
+        } else {
+            String::new()
+        };
+        println!("  {name:<11} {l:>9.3} m {first:>9} {second:>12}");
+    }
+}
+
+/// The certificate's line.
+pub(super) fn print_clearance(cert: &crate::certify::Certificate) {
+    println!(
+        "clearance: min {:.4} m for R = {} m over {} samples ≤ {:.3} m apart — {}",
+        cert.min_clearance_m,
+        cert.robot_radius,
+        cert.samples,
+        cert.spacing_m,
+        if cert.certified {
+            "certified"
+        } else {
+            "NOT certified"
+        }
+    );
 }

@@ -27,7 +27,7 @@ pub use observer::{NoObserver, Observer, Stage, StageEvent};
 pub use plan::{
     MethodRun, PlanError, QueryTiming, Smoothed, certify_polyline, plan, smooth_certified,
 };
-pub use prepare::{PrepareError, PrepareTiming, Prepared, prepare};
+pub use prepare::{PrepareError, PrepareOptions, PrepareTiming, Prepared, prepare, prepare_with};
 pub use replan::{ReplanError, ReplanRequest, ReplanTiming, Replanned, UpdatedMap, replan};
 
 /// Wall-clock time per stage of one run, ms, as `timing_ms` of the JSON (design.md §5).
@@ -37,6 +37,9 @@ pub struct Timing {
     pub contours: f64,
     pub approx: f64,
     pub inflate: f64,
+    /// Stage 2b: the mDP polygons approximated again where they closed a passage.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub refine: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub maklink: Option<f64>,
     /// The free-space index and the certifier's distance field (per map, part of the
@@ -77,6 +80,7 @@ impl Timing {
             contours: prepared.contours,
             approx: prepared.approx,
             inflate: prepared.inflate,
+            refine: Some(prepared.refine),
             maklink: Some(prepared.maklink),
             index: Some(prepared.index),
             route: q.map(|q| q.route),

@@ -5,7 +5,10 @@
 
 use std::time::Instant;
 
-use crate::approx::{ApproxError, ApproxObstacle, Cspace, InflateError, InflateParams};
+use crate::approx::{
+    ApproxError, ApproxObstacle, Cspace, InflateError, InflateParams, RefineError, Refinement,
+};
+use crate::geometry::Point;
 use crate::geometry::FreeSpaceIndex;
 use crate::maklink::{Maklink, MaklinkError};
 use crate::map::{DistanceField, OccupancyMap, TracedObstacle};
@@ -25,9 +28,22 @@ pub struct Prepared {
     pub free: FreeSpaceIndex,
     /// The map's distance field (the certifier's lower bounds; same verdict, faster).
     pub field: DistanceField,
-    /// The mDP tolerance used, m.
+    /// The mDP tolerance used, m (the map's; refined obstacles have their own, see
+    /// `refinement`).
     pub epsilon: f64,
+    /// What stage 2b approximated again so the grown polygons keep the pixels' passages
+    /// (`None`: not asked for, e.g. `--paper`).
+    pub refinement: Option<Refinement>,
     pub timing: PrepareTiming,
+}
+
+/// What the per-map preparation is asked for beyond ε and R.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct PrepareOptions {
+    /// Skip stage 2b (the paper's pipeline: one ε for every obstacle).
+    pub paper: bool,
+    /// Points that must stay free when their clearance is ≥ R (the queries' starts and goals).
+    pub keep_free: Vec<Point>,
 }
 
 /// Per-map times, ms.
@@ -36,6 +52,8 @@ pub struct PrepareTiming {
     pub contours: f64,
     pub approx: f64,
     pub inflate: f64,
+    /// Stage 2b, the refinement (0 with `paper`).
+    pub refine: f64,
     pub maklink: f64,
     /// The free-space index and the distance field.
     pub index: f64,
@@ -43,7 +61,7 @@ pub struct PrepareTiming {
 
 impl PrepareTiming {
     pub fn total(&self) -> f64 {
-        self.contours + self.approx + self.inflate + self.maklink + self.index
+        self.contours + self.approx + self.inflate + self.refine + self.maklink + self.index
     }
 }
 
@@ -56,6 +74,8 @@ pub enum PrepareError {
     Inflate(#[from] InflateError),
     #[error(transparent)]
     Maklink(#[from] MaklinkError),
+    #[error(transparent)]
+    Refine(#[from] RefineError),
 }
 
 /// Traces, approximates (tolerance `epsilon`, m), inflates (robot radius `robot_radius`, m)
@@ -76,20 +96,46 @@ pub fn prepare(
     epsilon: f64,
     robot_radius: f64,
 ) -> Result<Prepared, PrepareError> {
+    prepare_with(map, epsilon, robot_radius, &PrepareOptions::default())
+}
+
+/// [`prepare`] with options: the paper's pipeline (no refinement), points to keep free.
+pub fn prepare_with(
+    map: &OccupancyMap,
+    epsilon: f64,
+    robot_radius: f64,
+    options: &PrepareOptions,
+) -> Result<Prepared, PrepareError> {
     crate::approx::check_epsilon(epsilon)?;
     let params = InflateParams::new(robot_radius);
     let t0 = Instant::now();
     let obstacles = crate::map::trace_contours(map);
     let t1 = Instant::now();
-    let approx = crate::approx::approximate(&obstacles, epsilon, &map.bounds())?;
+    let mut approx = crate::approx::approximate(&obstacles, epsilon, &map.bounds())?;
     let t2 = Instant::now();
     let mdp: Vec<_> = approx.iter().map(|a| a.mdp.clone()).collect();
-    let cspace = crate::approx::inflate(&mdp, map.bounds(), &params)?;
+    let mut cspace = crate::approx::inflate(&mdp, map.bounds(), &params)?;
     let t3 = Instant::now();
+    let field = DistanceField::new(map);
+    let t_field = Instant::now();
+    let refinement = if options.paper {
+        None
+    } else {
+        Some(crate::approx::refine(
+            map,
+            &field,
+            &obstacles,
+            &mut approx,
+            &mut cspace,
+            epsilon,
+            &params,
+            &options.keep_free,
+        )?)
+    };
+    let t_refine = Instant::now();
     let maklink = crate::maklink::decompose(&cspace)?;
     let t4 = Instant::now();
     let free = FreeSpaceIndex::new(&cspace.free, &cspace.workspace);
-    let field = DistanceField::new(map);
     let t5 = Instant::now();
     let ms = |a: Instant, b: Instant| (b - a).as_secs_f64() * 1e3;
     Ok(Prepared {
@@ -100,12 +146,14 @@ pub fn prepare(
         free,
         field,
         epsilon,
+        refinement,
         timing: PrepareTiming {
             contours: ms(t0, t1),
             approx: ms(t1, t2),
             inflate: ms(t2, t3),
-            maklink: ms(t3, t4),
-            index: ms(t4, t5),
+            refine: ms(t_field, t_refine),
+            maklink: ms(t_refine, t4),
+            index: ms(t3, t_field) + ms(t4, t5),
         },
     })
 }

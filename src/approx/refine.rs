@@ -1,0 +1,485 @@
+//! Stage 2b: a configuration space that never closes what the pixels leave open (issue 13).
+//!
+//! At the paper's ε (= robot diameter) the mDP polygons give away free space; grown by R they
+//! can close a passage between two obstacles (or an obstacle and the wall) that is open in the
+//! pixel model, or swallow a start that is free. Giving away free space is the method's
+//! trade-off; changing the free space's topology is not. The test works on the pixel centres:
+//!
+//! - *free* centres: true clearance to the occupied squares and the wall ≥ T = R + res/2 + the
+//!   inflation's corner excess R·(1/cos(α/2) − 1) (+ margins). Every passage at least one pixel
+//!   wider than 2R has such centres along it (its centre line has clearance ≥ R + res/2);
+//! - *swallowed* centres: free ones inside a configuration-space obstacle;
+//! - each 8-connected blob of swallowed centres is put back in turn: if that changes the
+//!   number of components of the kept free centres, or their Euler number (components − holes,
+//!   counted on 2 × 2 windows, Gray 1971), the blob closed a passage (or filled a pocket), and
+//!   the obstacles whose grown mDP polygon covers it are approximated again at half their ε.
+//!
+//! Rounds repeat until no blob changes the topology or ε reaches the floor res/2. Query points
+//! with clearance ≥ R (`keep_free`) are checked the same way: one inside an obstacle refines
+//! it. Blobs that only widen an obstacle (the redundant area along its side) are kept: they are
+//! the paper's trade-off of vertices against area.
+
+use super::{ApproxError, ApproxObstacle, Cspace, InflateError, InflateParams, approximate_obstacle, inflate};
+use crate::geometry::{Point, Polygon, distance_segment_polygon};
+use crate::map::{DistanceField, OccupancyMap, TracedObstacle};
+
+/// What the refinement changed.
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize)]
+pub struct Refinement {
+    /// Rounds of re-approximation (0: nothing was swallowed).
+    pub rounds: usize,
+    /// The obstacles approximated again, with their final ε.
+    pub obstacles: Vec<RefinedObstacle>,
+    /// Swallowed centres still covered at the ε floor (0 when the topology is kept).
+    pub unresolved: usize,
+    /// Pixel centres found swallowed in the first round.
+    pub swallowed: usize,
+}
+
+/// One obstacle approximated at a finer ε than the map's.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct RefinedObstacle {
+    /// Index into the traced obstacles.
+    pub obstacle: usize,
+    /// Its ε, m.
+    pub epsilon: f64,
+}
+
+/// Why refining failed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum RefineError {
+    #[error(transparent)]
+    Approx(#[from] ApproxError),
+    #[error(transparent)]
+    Inflate(#[from] InflateError),
+}
+
+/// Most rounds: ε halves each round, so 8 rounds take ε from 2 m to below 1 cm.
+const MAX_ROUNDS: usize = 8;
+
+/// Refines `approx` (and `cspace`, grown with `params`) in place until no blob of swallowed
+/// free pixel centres changes the free space's topology (module docs), and none of
+/// `keep_free` (clearance ≥ R) lies inside a configuration-space obstacle.
+#[allow(clippy::too_many_arguments)]
+pub fn refine(
+    map: &OccupancyMap,
+    field: &DistanceField,
+    obstacles: &[TracedObstacle],
+    approx: &mut [ApproxObstacle],
+    cspace: &mut Cspace,
+    epsilon: f64,
+    params: &InflateParams,
+    keep_free: &[Point],
+) -> Result<Refinement, RefineError> {
+    let r = params.robot_radius;
+    let res = map.resolution();
+    let floor = res / 2.0;
+    let excess = r * (1.0 / (params.max_join_angle / 2.0).cos() - 1.0) + params.margin;
+    let grid = Grid::new(map, field, r + floor + excess + 1e-6);
+    let keep: Vec<Point> = keep_free
+        .iter()
+        .copied()
+        .filter(|&p| map.bounds().contains(p) && map.clearance(p, r + res) >= r)
+        .collect();
+    let mut eps = vec![epsilon; approx.len()];
+    let mut out = Refinement::default();
+    for round in 0..=MAX_ROUNDS {
+        let cover = grid.cover(cspace);
+        let mut blocked: Vec<(Point, usize)> = grid.blocking(&cover);
+        if round == 0 {
+            out.swallowed = blocked.len();
+        }
+        for &p in &keep {
+            if let Some(k) = cspace.obstacles.iter().position(|o| contains(&o.polygon, p)) {
+                blocked.push((p, k));
+            }
+        }
+        // The obstacles whose grown mDP polygon covers a blocking point, and can still be
+        // made finer.
+        let mut culprits = vec![false; approx.len()];
+        let mut unresolved = 0;
+        for &(p, k) in &blocked {
+            let mut found = false;
+            for &m in &cspace.obstacles[k].members {
+                if eps[m] > floor
+                    && distance_segment_polygon(p, p, &approx[m].mdp) < r + excess + 1e-6
+                {
+                    culprits[m] = true;
+                    found = true;
+                }
+            }
+            unresolved += usize::from(!found);
+        }
+        out.unresolved = unresolved;
+        if !culprits.contains(&true) || round == MAX_ROUNDS {
+            break;
+        }
+        out.rounds = round + 1;
+        for (m, _) in culprits.iter().enumerate().filter(|(_, c)| **c) {
+            eps[m] = (eps[m] / 2.0).max(floor);
+            approx[m] = approximate_obstacle(&obstacles[m], eps[m], &map.bounds())?;
+        }
+        let mdp: Vec<Polygon> = approx.iter().map(|a| a.mdp.clone()).collect();
+        *cspace = inflate(&mdp, map.bounds(), params)?;
+    }
+    out.obstacles = eps
+        .iter()
+        .enumerate()
+        .filter(|(_, e)| **e < epsilon)
+        .map(|(obstacle, &epsilon)| RefinedObstacle { obstacle, epsilon })
+        .collect();
+    Ok(out)
+}
+
+/// The pixel centres of a map with their clearance verdict, padded by one cell of "not free"
+/// on every side so that the 8 neighbours of a cell are constant index offsets.
+struct Grid {
+    w: usize,
+    h: usize,
+    res: f64,
+    origin: Point,
+    /// Clearance ≥ the threshold, row-major from the top row, (w + 2) × (h + 2) with the pad.
+    free: Vec<bool>,
+    /// Index offsets of the 8 neighbours.
+    offsets: [isize; 8],
+}
+
+const NONE: u32 = u32::MAX;
+
+impl Grid {
+    fn new(map: &OccupancyMap, field: &DistanceField, threshold: f64) -> Grid {
+        let (w, h, res, origin) = (map.width(), map.height(), map.resolution(), map.origin());
+        let stride = w + 2;
+        let mut free = vec![false; stride * (h + 2)];
+        for row in 0..h {
+            for col in 0..w {
+                let p = Point::new(
+                    origin.x + (col as f64 + 0.5) * res,
+                    origin.y + (h - row) as f64 * res - res / 2.0,
+                );
+                free[(row + 1) * stride + col + 1] = is_clear(map, field, row, col, p, threshold);
+            }
+        }
+        let s = stride as isize;
+        Grid {
+            w,
+            h,
+            res,
+            origin,
+            free,
+            offsets: [-s - 1, -s, -s + 1, -1, 1, s - 1, s, s + 1],
+        }
+    }
+
+    /// The padded index of pixel (row, col).
+    fn index(&self, row: usize, col: usize) -> usize {
+        (row + 1) * (self.w + 2) + col + 1
+    }
+
+    /// The world position of the centre of the cell with padded index `i`.
+    fn centre(&self, i: usize) -> Point {
+        let (row, col) = (i / (self.w + 2) - 1, i % (self.w + 2) - 1);
+        Point::new(
+            self.origin.x + (col as f64 + 0.5) * self.res,
+            self.origin.y + (self.h - row) as f64 * self.res - self.res / 2.0,
+        )
+    }
+
+    /// For each free centre inside a configuration-space obstacle, that obstacle's index
+    /// (`NONE` elsewhere).
+    fn cover(&self, cspace: &Cspace) -> Vec<u32> {
+        let (w, h, res, origin) = (self.w, self.h, self.res, self.origin);
+        let mut cover = vec![NONE; self.free.len()];
+        let top = origin.y + h as f64 * res;
+        for (k, o) in cspace.obstacles.iter().enumerate() {
+            let Some(bb) = crate::geometry::bounding_box(&o.polygon.exterior) else {
+                continue;
+            };
+            let row_lo = ((top - bb.max.y) / res).floor().max(0.0) as usize;
+            let row_hi = (((top - bb.min.y) / res).ceil().max(0.0) as usize).min(h);
+            for row in row_lo..row_hi {
+                let y = top - (row as f64 + 0.5) * res;
+                for (x0, x1) in scanline(&o.polygon, y) {
+                    let c0 = ((x0 - origin.x) / res - 0.5).ceil().max(0.0);
+                    let c1 = ((x1 - origin.x) / res - 0.5).floor();
+                    if c1 < c0 || c1 < 0.0 {
+                        continue;
+                    }
+                    for col in c0 as usize..=(c1 as usize).min(w - 1) {
+                        let i = self.index(row, col);
+                        if self.free[i] {
+                            cover[i] = k as u32;
+                        }
+                    }
+                }
+            }
+        }
+        cover
+    }
+
+    /// The 8 neighbours of the (unpadded) cell `i`: the pad keeps them in range.
+    fn neighbours(&self, i: usize) -> impl Iterator<Item = usize> + '_ {
+        self.offsets.iter().map(move |&o| (i as isize + o) as usize)
+    }
+
+    /// One point of every blob of swallowed centres (per covering obstacle) whose return
+    /// would change the topology of the kept free centres.
+    fn blocking(&self, cover: &[u32]) -> Vec<(Point, usize)> {
+        let n = self.free.len();
+        if cover.iter().all(|&c| c == NONE) {
+            return Vec::new();
+        }
+        let kept = |i: usize| self.free[i] && cover[i] == NONE;
+        let comp = self.components(&kept);
+        let mut stack = Vec::new();
+        // Each blob of swallowed centres, put back on its own (`blob_id` marks its cells).
+        let mut blob_id = vec![NONE; n];
+        let mut out = Vec::new();
+        let mut blob = Vec::new();
+        let mut id = 0u32;
+        for s in 0..n {
+            if cover[s] == NONE || blob_id[s] != NONE {
+                continue;
+            }
+            blob.clear();
+            blob_id[s] = id;
+            stack.push(s);
+            while let Some(i) = stack.pop() {
+                blob.push(i);
+                for j in self.neighbours(i) {
+                    if cover[j] != NONE && blob_id[j] == NONE {
+                        blob_id[j] = id;
+                        stack.push(j);
+                    }
+                }
+            }
+            let mut touched: Vec<u32> = blob
+                .iter()
+                .flat_map(|&i| self.neighbours(i))
+                .filter(|&j| kept(j))
+                .map(|j| comp[j])
+                .collect();
+            touched.sort_unstable();
+            touched.dedup();
+            let this = id;
+            let in_blob = |i: usize| blob_id[i] == this;
+            if touched.len() != 1 || self.euler_change(&blob, &kept, &in_blob) != 0 {
+                // One point per covering obstacle of the blob.
+                let mut obstacles: Vec<u32> = blob.iter().map(|&i| cover[i]).collect();
+                obstacles.sort_unstable();
+                obstacles.dedup();
+                for k in obstacles {
+                    let i = blob.iter().copied().find(|&i| cover[i] == k).unwrap_or(s);
+                    out.push((self.centre(i), k as usize));
+                }
+            }
+            id += 1;
+        }
+        out
+    }
+
+    /// The 8-connected components of the `kept` cells, as a component id per padded cell
+    /// (`NONE` elsewhere): runs of kept cells per row, joined with the runs of the row above
+    /// that touch them (union–find).
+    fn components(&self, kept: &impl Fn(usize) -> bool) -> Vec<u32> {
+        let stride = self.w + 2;
+        let mut run_of = vec![NONE; self.free.len()];
+        let mut parent: Vec<u32> = Vec::new();
+        fn find(parent: &mut [u32], mut x: u32) -> u32 {
+            while parent[x as usize] != x {
+                parent[x as usize] = parent[parent[x as usize] as usize];
+                x = parent[x as usize];
+            }
+            x
+        }
+        // (start, end) columns (padded, inclusive) and id of the previous row's runs.
+        let mut above: Vec<(usize, usize, u32)> = Vec::new();
+        let mut this: Vec<(usize, usize, u32)> = Vec::new();
+        for row in 1..=self.h {
+            this.clear();
+            let base = row * stride;
+            let mut col = 1;
+            while col <= self.w {
+                if !kept(base + col) {
+                    col += 1;
+                    continue;
+                }
+                let start = col;
+                while col <= self.w && kept(base + col) {
+                    col += 1;
+                }
+                let id = parent.len() as u32;
+                parent.push(id);
+                run_of[base + start..base + col].fill(id);
+                this.push((start, col - 1, id));
+            }
+            // Join each run with the runs above that overlap it, diagonals included.
+            let mut k = 0;
+            for &(s, e, id) in &this {
+                while k < above.len() && above[k].1 + 1 < s {
+                    k += 1;
+                }
+                let mut j = k;
+                while j < above.len() && above[j].0 <= e + 1 {
+                    let (a, b) = (find(&mut parent, id), find(&mut parent, above[j].2));
+                    if a != b {
+                        parent[a.max(b) as usize] = a.min(b);
+                    }
+                    j += 1;
+                }
+            }
+            std::mem::swap(&mut above, &mut this);
+        }
+        for c in run_of.iter_mut().filter(|c| **c != NONE) {
+            *c = find(&mut parent, *c);
+        }
+        run_of
+    }
+
+    /// 4 × the change of the Euler number (8-connected foreground: (n1 − n3 − 2·nD)/4 over the
+    /// 2 × 2 windows) when the `blob` cells join the `kept` ones.
+    fn euler_change(
+        &self,
+        blob: &[usize],
+        kept: &impl Fn(usize) -> bool,
+        in_blob: &impl Fn(usize) -> bool,
+    ) -> i64 {
+        // Padded coordinates: row and column 0 and the last ones are the pad (never kept).
+        let stride = (self.w + 2) as isize;
+        let cell = |r: isize, c: isize, with_blob: bool| -> bool {
+            let i = (r * stride + c) as usize;
+            kept(i) || (with_blob && in_blob(i))
+        };
+        let window = |r: isize, c: isize, with_blob: bool| -> i64 {
+            let q = [
+                cell(r, c, with_blob),
+                cell(r, c + 1, with_blob),
+                cell(r + 1, c, with_blob),
+                cell(r + 1, c + 1, with_blob),
+            ];
+            match q.iter().filter(|&&b| b).count() {
+                1 => 1,
+                3 => -1,
+                2 if q[0] == q[3] => -2,
+                _ => 0,
+            }
+        };
+        let mut windows: Vec<(isize, isize)> = blob
+            .iter()
+            .flat_map(|&i| {
+                let (r, c) = (i as isize / stride, i as isize % stride);
+                [(r - 1, c - 1), (r - 1, c), (r, c - 1), (r, c)]
+            })
+            .collect();
+        windows.sort_unstable();
+        windows.dedup();
+        windows
+            .iter()
+            .map(|&(r, c)| window(r, c, true) - window(r, c, false))
+            .sum()
+    }
+}
+
+/// Whether the centre `p` of pixel (row, col) has clearance ≥ `threshold` to the occupied
+/// squares and the wall: the distance field decides when it can (its bounds are exact-safe),
+/// the exact clearance otherwise.
+fn is_clear(
+    map: &OccupancyMap,
+    field: &DistanceField,
+    row: usize,
+    col: usize,
+    p: Point,
+    threshold: f64,
+) -> bool {
+    let b = map.bounds();
+    let wall = (p.x - b.min.x)
+        .min(b.max.x - p.x)
+        .min(p.y - b.min.y)
+        .min(b.max.y - p.y);
+    if wall < threshold {
+        return false;
+    }
+    let half_diagonal = map.resolution() * std::f64::consts::FRAC_1_SQRT_2;
+    let centre = field.centre_distance(row, col);
+    if centre - half_diagonal >= threshold {
+        return true;
+    }
+    if centre + half_diagonal < threshold {
+        return false;
+    }
+    map.clearance(p, threshold + map.resolution()) >= threshold
+}
+
+/// The x intervals where the horizontal line at `y` is inside `poly` (even-odd over the
+/// exterior and the holes).
+fn scanline(poly: &Polygon, y: f64) -> Vec<(f64, f64)> {
+    let mut xs: Vec<f64> = Vec::new();
+    for ring in std::iter::once(&poly.exterior).chain(&poly.holes) {
+        for (a, b) in crate::geometry::ring_edges(ring) {
+            if (a.y <= y) != (b.y <= y) {
+                xs.push(a.x + (y - a.y) / (b.y - a.y) * (b.x - a.x));
+            }
+        }
+    }
+    xs.sort_by(f64::total_cmp);
+    xs.chunks_exact(2).map(|c| (c[0], c[1])).collect()
+}
+
+/// Whether `p` is inside `poly` (even-odd, exterior and holes).
+fn contains(poly: &Polygon, p: Point) -> bool {
+    scanline(poly, p.y)
+        .iter()
+        .any(|&(x0, x1)| p.x >= x0 && p.x <= x1)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::map::trace_contours;
+
+    /// Two 1 m blocks 1.3 m apart (0.1 m/px) in a 10 m × 6 m room: open for R = 0.5 in the
+    /// pixel model (1.3 > 2R + 1 px), closed by mDP at ε = 1.
+    fn two_blocks() -> OccupancyMap {
+        OccupancyMap::from_fn(100, 60, 0.1, |c, r| {
+            (20..30).contains(&r) && ((30..40).contains(&c) || (53..63).contains(&c))
+        })
+    }
+
+    #[test]
+    fn a_passage_closed_at_the_papers_epsilon_is_reopened() {
+        let map = two_blocks();
+        let field = DistanceField::new(&map);
+        let params = InflateParams::new(0.5);
+        let obstacles = trace_contours(&map);
+        let eps = 1.0;
+        let mut approx = super::super::approximate(&obstacles, eps, &map.bounds()).unwrap();
+        let mdp: Vec<Polygon> = approx.iter().map(|a| a.mdp.clone()).collect();
+        let mut cspace = inflate(&mdp, map.bounds(), &params).unwrap();
+        let gap = Point::new(4.65, 3.5);
+        let closed = cspace.obstacles.iter().any(|o| contains(&o.polygon, gap));
+        let out = refine(
+            &map, &field, &obstacles, &mut approx, &mut cspace, eps, &params, &[],
+        )
+        .unwrap();
+        assert!(closed, "the test needs ε = 1 to close the gap");
+        assert!(out.rounds >= 1 && !out.obstacles.is_empty(), "{out:?}");
+        assert_eq!(out.unresolved, 0);
+        assert!(cspace.obstacles.iter().all(|o| !contains(&o.polygon, gap)));
+        // Refining again changes nothing.
+        let again = refine(
+            &map, &field, &obstacles, &mut approx, &mut cspace, eps, &params, &[],
+        )
+        .unwrap();
+        assert_eq!(again.rounds, 0);
+    }
+
+    #[test]
+    fn scanlines_follow_holes() {
+        let outer = crate::geometry::Rect::new(Point::ZERO, Point::new(4.0, 4.0)).ring();
+        let mut hole = crate::geometry::Rect::new(Point::new(1.0, 1.0), Point::new(3.0, 3.0)).ring();
+        hole.reverse();
+        let p = Polygon::new(outer, vec![hole]);
+        assert_eq!(scanline(&p, 2.0), vec![(0.0, 1.0), (3.0, 4.0)]);
+        assert!(contains(&p, Point::new(0.5, 2.0)) && !contains(&p, Point::new(2.0, 2.0)));
+    }
+}
