@@ -19,6 +19,13 @@ With --expect auto (the default) a file whose name contains "approx" is checked
 as an approx recording, one whose name starts with "base_" as a baseline recording, one
 whose name starts with "compare" as a compare recording,
 anything else as a plan/default recording.
+The blueprint stored in the file is checked too: a plan recording (plan, route, optimize,
+replan) opens on tabs, the overview and one per stage (names starting "0–1", "2" (twice: DP/mDP
+and c-space), "3", "4", "5", "6"), a baseline recording on the overview, stages 0–3 and
+"baseline", an approx recording on the overview, "0–1" and "2"; every stage tab's 2D view
+includes /world/map. Every recording has a name (RecordingInfo:name) and the properties
+/__properties/gullpath with command_line and commit.
+
 Prints one line per file; exits 1 if any file fails.
 """
 
@@ -117,6 +124,86 @@ def expected_kind(path: Path, expect: str) -> str:
     return "baseline" if path.name.startswith("base_") else "plan"
 
 
+# The first word of each tab's name, in order, per kind (None: not checked).
+TABS = {
+    "plan": ["overview", "0–1", "2", "2", "3", "4", "5", "6"],
+    "baseline": ["overview", "0–1", "2", "2", "3", "baseline"],
+    "approx": ["overview", "0–1", "2"],
+}
+TABS["route"] = TABS["optimize"] = TABS["plan"]
+TABS["replan"] = TABS["plan"] + ["7–8"]
+
+
+def columns(store) -> dict[str, dict[str, list]]:
+    """Entity path -> {column: values} of a store's non-time columns."""
+    import pyarrow as pa
+
+    out: dict[str, dict[str, list]] = {}
+    for chunk in store.stream().to_chunks():
+        batch = chunk.to_record_batch()
+        row = out.setdefault(normalise(chunk.entity_path), {})
+        for name, col in zip(batch.schema.names, batch.columns):
+            if name.startswith("rerun.") or pa.types.is_timestamp(col.type):
+                continue
+            try:
+                row[name] = col.to_pylist()
+            except Exception:  # noqa: BLE001 - a column we do not read
+                pass
+    return out
+
+
+def first(values):
+    """The first scalar of a column's [[...]] values."""
+    while isinstance(values, list):
+        if not values:
+            return None
+        values = values[0]
+    return values
+
+
+def check_blueprint(reader, kind: str) -> list[str]:
+    """Problems with the file's blueprint (tabs, their names, the map in every stage view)."""
+    expected = TABS.get(kind)
+    if expected is None:
+        return []
+    blueprints = reader.blueprints()
+    if not blueprints:
+        return ["no blueprint in the file"]
+    bp = columns(reader.stream(store=blueprints[-1]).collect())
+    tabs = [c for c in bp.values() if first(c.get("ContainerBlueprint:container_kind")) == 1]
+    if len(tabs) != 1:
+        return [f"{len(tabs)} Tabs containers in the blueprint, expected 1"]
+    children = tabs[0].get("ContainerBlueprint:contents", [[]])[0]
+    names, problems = [], []
+    for child in children:
+        c = bp.get(normalise(child), {})
+        name = first(c.get("ViewBlueprint:display_name") or c.get("ContainerBlueprint:display_name")) or "?"
+        names.append(name.split(" ")[0])
+        # The stage's 2D view: the tab itself, or the first view of its container.
+        view = normalise(child)
+        if child.startswith("/container/") or child.startswith("container/"):
+            view = normalise((c.get("ContainerBlueprint:contents") or [[""]])[0][0])
+        if names[-1] != "overview":
+            query = (bp.get(view + "/ViewContents", {}).get("ViewContents:query") or [[]])[0]
+            if "+ /world/map" not in query:
+                problems.append(f"tab {name!r} does not include /world/map ({query})")
+    if names != expected:
+        problems.append(f"tabs {names}, expected {expected}")
+    return problems
+
+
+def check_properties(store) -> list[str]:
+    props = {e: c for e, c in columns(store).items() if e.startswith("/__properties")}
+    problems = []
+    if not first(props.get("/__properties", {}).get("RecordingInfo:name")):
+        problems.append("no recording name")
+    own = props.get("/__properties/gullpath", {})
+    for key in ["command_line", "commit"]:
+        if not first(own.get(key)):
+            problems.append(f"no property gullpath/{key}")
+    return problems
+
+
 def check_file(path: Path, kind: str) -> tuple[bool, str]:
     from rerun.experimental import RrdReader
 
@@ -130,8 +217,12 @@ def check_file(path: Path, kind: str) -> tuple[bool, str]:
     entities: set[str] = set()
     timelines: set[str] = set()
     n_chunks = 0
+    problems = check_blueprint(reader, kind)
+    name = None
     for entry in recordings:
         store = reader.stream(store=entry).collect()
+        problems += check_properties(store)
+        name = first(columns(store).get("/__properties", {}).get("RecordingInfo:name"))
         for chunk in store.stream().to_chunks():
             n_chunks += 1
             if chunk.is_empty:
@@ -144,7 +235,6 @@ def check_file(path: Path, kind: str) -> tuple[bool, str]:
     # /__properties holds recording metadata, not logged data.
     data_entities = {e for e in entities if not e.startswith("/__")}
     missing = [r for r in REQUIRED[kind] if not present(r, data_entities)]
-    problems = []
     if missing:
         problems.append("missing entities " + ", ".join(missing))
     for timeline in [REQUIRED_TIMELINE, *EXTRA_TIMELINES.get(kind, [])]:
@@ -152,7 +242,7 @@ def check_file(path: Path, kind: str) -> tuple[bool, str]:
             problems.append(f"no '{timeline}' timeline (timelines: {sorted(timelines)})")
 
     detail = (
-        f"{n_chunks} chunks, {len(data_entities)} entities, "
+        f"{name!r}: {n_chunks} chunks, {len(data_entities)} entities, "
         f"{len(recordings)} recording(s), timelines {sorted(timelines)}"
     )
     if problems:

@@ -569,3 +569,25 @@ fn disconnected_start_and_goal_is_no_path_exit_1() {
     assert_eq!(v["status"], "no_path");
     assert!(v.get("route").is_none());
 }
+
+#[test]
+fn compare_takes_method_configurations() {
+    let dir = tempfile::tempdir().unwrap();
+    let rrd = dir.path().join("compare.rrd");
+    let (code, out, err) = gullpath(
+        &[
+            "compare",
+            "maps/scenario3.toml",
+            "--planners",
+            "isoa,isoa@0.2,exact,astar",
+            "--rrd",
+            rrd.to_str().unwrap(),
+        ],
+        &root(),
+    );
+    assert_eq!(code, 0, "{err}");
+    for name in ["| isoa |", "| isoa@0.2 |", "| exact |", "| astar |"] {
+        assert!(out.contains(name), "{name} not in\n{out}");
+    }
+    assert!(std::fs::metadata(&rrd).unwrap().len() > 10_000);
+}

@@ -70,7 +70,15 @@ pub(super) fn run(args: &ApproxArgs) -> Result<(), Failure> {
     let stream = rec.stream().clone();
     let rec_err = |e: rerun::RecordingStreamError| bad(format!("cannot record: {e}"));
     if args.rrd.is_some() {
-        record::send_blueprint(&stream).map_err(rec_err)?;
+        super::query::run_info(
+            format!("approx ε {} {}", args.eps, resolved.scenario.name),
+            &resolved,
+            None,
+        )
+        .with("epsilon_m", &args.eps)
+        .send(&stream)
+        .map_err(rec_err)?;
+        record::send_blueprint(&stream, record::Kind::Approx, None).map_err(rec_err)?;
         record::log_map(&stream, &map).map_err(rec_err)?;
         record::log_contours(&stream, &obstacles).map_err(rec_err)?;
     }

@@ -169,7 +169,24 @@ pub(super) fn execute(
     if let Some(path) = rrd {
         let rec = Recording::create(path)?;
         let write = |rec: &rerun::RecordingStream| -> rerun::RecordingStreamResult<()> {
-            record::PlanRecorder::new(rec).start(map, &prepared, load_ms, Some(query))?;
+            let name = format!(
+                "{spec} {}seed{seed} {} {}",
+                if replanned.is_some() { "replan " } else { "" },
+                resolved.scenario.name,
+                super::query::query_label(resolved, Some(query))
+            );
+            super::query::run_info(name, resolved, Some(query))
+                .with("planner", spec)
+                .with("epsilon_m", prepared.epsilon)
+                .with("seed", seed)
+                .send(rec)?;
+            record::PlanRecorder::new(rec).start(
+                map,
+                &prepared,
+                load_ms,
+                Some(query),
+                record::Kind::Baseline(baseline.name()),
+            )?;
             record::log_baseline(rec, &run)?;
             if let Some((d, _, polys)) = &replanned {
                 record::log_baseline_replan(rec, d, polys)?;

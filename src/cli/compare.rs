@@ -39,6 +39,8 @@ pub(super) struct CompareArgs {
 /// One planner's answer.
 struct Answer {
     name: String,
+    /// The method's own prepared map, when its ε is not the scenario's.
+    own_model: Option<Box<crate::pipeline::Prepared>>,
     rgb: [u8; 3],
     path: Option<Vec<Point>>,
     visited: Visited,
@@ -96,6 +98,10 @@ pub(super) fn run(args: &CompareArgs) -> Result<(), Failure> {
             Some(m) => m.as_ref(),
         };
         let a = spec.answer(model, &map, certify_on, query, args.seed, &options);
+        let own_model = match own {
+            Some(Model::Method(p)) => Some(p),
+            _ => None,
+        };
         if let Some(e @ crate::pipeline::PlanError::Route(_)) = a.plan_error {
             return Err(super::plan_failure(
                 e,
@@ -103,6 +109,7 @@ pub(super) fn run(args: &CompareArgs) -> Result<(), Failure> {
             ));
         }
         answers.push(Answer {
+            own_model,
             name: spec.to_string(),
             rgb: crate::palette::planner_colour(spec),
             length: a.length,
@@ -119,8 +126,31 @@ pub(super) fn run(args: &CompareArgs) -> Result<(), Failure> {
     let rec = Recording::create(&args.rrd)?;
     let stream = rec.stream().clone();
     let rec_err = |e: rerun::RecordingStreamError| output_failed(&args.rrd, e);
+    let planners: Vec<record::ComparePlanner> = answers
+        .iter()
+        .map(|a| record::ComparePlanner {
+            name: &a.name,
+            own_cspace: a.own_model.is_some(),
+        })
+        .collect();
     let names: Vec<&str> = answers.iter().map(|a| a.name.as_str()).collect();
-    record::send_compare_blueprint(&stream, &names).map_err(rec_err)?;
+    super::query::run_info(
+        format!(
+            "compare {} {} q{}",
+            names.join(","),
+            resolved.scenario.name,
+            args.query
+        ),
+        &resolved,
+        Some(query),
+    )
+    .with("planners", names.join(","))
+    .with("epsilon_m", eps)
+    .with("seed", args.seed)
+    .with("corridors", args.corridors)
+    .send(&stream)
+    .map_err(rec_err)?;
+    record::send_compare_blueprint(&stream, &planners).map_err(rec_err)?;
     record::log_map(&stream, &map).map_err(rec_err)?;
     record::log_polygons(&stream, &prepared).map_err(rec_err)?;
     record::log_query(&stream, start, goal).map_err(rec_err)?;
@@ -139,6 +169,7 @@ pub(super) fn run(args: &CompareArgs) -> Result<(), Failure> {
                 path: a.path.as_deref(),
                 visited: &a.visited,
                 summary: line(a),
+                cspace: a.own_model.as_deref().map(|p| &p.cspace),
             },
         )
         .map_err(rec_err)?;

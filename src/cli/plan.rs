@@ -7,7 +7,7 @@ use clap::Args;
 
 use super::baseline::PlannerArg;
 use super::method_args::MethodArgs;
-use super::query::{check_query, parse_point, select_query};
+use super::query::{check_query, parse_point, query_label, run_info, select_query};
 use super::{Failure, MapArgs, Resolved, bad, output_failed, plan_failure};
 use crate::baselines::{Baseline, Limits};
 use crate::geometry::Point;
@@ -228,11 +228,21 @@ fn execute(
     let recording = outputs.rrd.map(Recording::create).transpose()?;
     let rec_err =
         |e: rerun::RecordingStreamError| output_failed(outputs.rrd.unwrap_or(Path::new("")), e);
+    if let Some(rec) = &recording {
+        method_info(resolved, query, config, added.is_some())
+            .send(rec.stream())
+            .map_err(rec_err)?;
+    }
     let mut recorder = recording
         .as_ref()
         .map(|rec| PlanRecorder::new(rec.stream()));
     if let Some(rec) = &recorder {
-        rec.start(&map, &prepared, load_ms, query)
+        let kind = if added.is_some() {
+            record::Kind::Replan
+        } else {
+            record::Kind::Plan
+        };
+        rec.start(&map, &prepared, load_ms, query, kind)
             .map_err(rec_err)?;
     }
 
@@ -354,6 +364,33 @@ fn execute(
         Answer::NoPath(_) => Err(plan_failure(PlanError::NoPath { route_ms: 0.0 }, eps)),
         _ => Ok(()),
     }
+}
+
+/// A method run's recording name (ε, optimiser and seed first: what tells runs apart) and
+/// properties.
+fn method_info(
+    resolved: &Resolved,
+    query: Option<Query>,
+    config: &MethodConfig,
+    replan: bool,
+) -> record::RunInfo {
+    let eps = config.epsilon_m();
+    let optimizer = config.optimizer.name();
+    let name = format!(
+        "{}ε={eps} {optimizer} seed{} {} {}",
+        if replan { "replan " } else { "" },
+        config.seed,
+        resolved.scenario.name,
+        query_label(resolved, query)
+    );
+    run_info(name, resolved, query)
+        .with("planner", "maklink")
+        .with("epsilon_m", eps)
+        .with("optimizer", optimizer)
+        .with("optimizer_parameters", format!("{:?}", config.optimizer))
+        .with("seed", config.seed)
+        .with("corridors", config.corridors)
+        .with("max_curvature", config.smooth.max_curvature)
 }
 
 /// The JSON report of a method run.

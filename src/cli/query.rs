@@ -77,3 +77,41 @@ pub(super) fn parse_point(s: &str) -> Result<Point, String> {
     };
     Ok(Point::new(num(x)?, num(y)?))
 }
+
+/// A query as a recording's name says it: `q{i}` for the scenario's query `i`, else its ends.
+pub(super) fn query_label(resolved: &Resolved, q: Option<Query>) -> String {
+    match q {
+        None => "no query".into(),
+        Some(q) => match resolved.scenario.queries.iter().position(|s| *s == q) {
+            Some(i) => format!("q{i}"),
+            None => format!(
+                "({}, {})→({}, {})",
+                q.start.x, q.start.y, q.goal.x, q.goal.y
+            ),
+        },
+    }
+}
+
+/// The properties every recording of a run carries: scenario, query, robot radius.
+pub(super) fn run_info(
+    name: String,
+    resolved: &Resolved,
+    q: Option<Query>,
+) -> crate::record::RunInfo {
+    let query = match q {
+        None => "none".to_string(),
+        Some(p) => format!(
+            "{}: ({}, {}) → ({}, {})",
+            query_label(resolved, q),
+            p.start.x,
+            p.start.y,
+            p.goal.x,
+            p.goal.y
+        ),
+    };
+    crate::record::RunInfo::new(name)
+        .with("scenario", &resolved.scenario.name)
+        .with("query", query)
+        .with("robot_radius_m", resolved.robot_radius)
+        .with("version", env!("CARGO_PKG_VERSION"))
+}

@@ -3,7 +3,7 @@
 
 use rerun::RecordingStream;
 
-use super::{closed_strip, entity, log_text, path_strip, set_stage, strips, xy32};
+use super::{closed_strip, entity, log_text, path_strip, polygon_strips, set_stage, strips, xy32};
 use crate::geometry::Point;
 use crate::geometry::Polygon;
 use crate::palette::*;
@@ -139,6 +139,9 @@ pub struct PlannerRun<'a> {
     pub visited: &'a crate::baselines::Visited,
     /// A line for the log and the summary table.
     pub summary: String,
+    /// The method's own configuration space when its ε is not the scenario's, logged at
+    /// `…/cspace/{k}` (the scenario's is `world/cspace`).
+    pub cspace: Option<&'a crate::approx::Cspace>,
 }
 
 /// The entity under which `compare` logs a planner: `world/planners/{name}` with `@` and `.`
@@ -157,7 +160,8 @@ pub fn planner_entity(name: &str) -> String {
     format!("world/planners/{part}")
 }
 
-/// A planner's run for `compare`: `…/path` in its colour (on top), `…/visited` translucent.
+/// A planner's run for `compare`: `…/path` in its colour (on top), `…/visited` translucent,
+/// and a method configuration's own `…/cspace/{k}`.
 pub fn log_planner_run(
     rec: &RecordingStream,
     run: &PlannerRun,
@@ -165,6 +169,14 @@ pub fn log_planner_run(
     let base = planner_entity(run.name);
     let rgb = run.rgb;
     log_visited(rec, &format!("{base}/visited"), run.visited, rgb, 0.6)?;
+    if let Some(cs) = run.cspace {
+        for (k, o) in cs.obstacles.iter().enumerate() {
+            rec.log(
+                format!("{base}/cspace/{k}"),
+                &strips(polygon_strips(&o.polygon), CSPACE, 1.5),
+            )?;
+        }
+    }
     if let Some(path) = run.path {
         rec.log(
             format!("{base}/path"),

@@ -18,12 +18,16 @@ use crate::pipeline::Stage;
 
 mod baselines;
 mod blueprint;
+mod info;
 mod stages;
 
 pub use baselines::{
     PlannerRun, log_baseline, log_baseline_replan, log_planner_run, planner_entity,
 };
-pub use blueprint::{send_blueprint, send_compare_blueprint};
+pub use blueprint::{
+    ComparePlanner, Counts, Kind, TAB_ENV, Tab, send_blueprint, send_compare_blueprint, tabs,
+};
+pub use info::{BUILD, RunInfo, command_line};
 pub use stages::{
     PlanRecorder, log_approximations, log_comparison, log_contours, log_evaluation, log_map,
     log_no_path, log_optimized, log_polygons, log_prepared, log_query, log_replanned, log_routes,
@@ -71,6 +75,8 @@ pub mod entity {
     pub const START: &str = "world/start";
     pub const GOAL: &str = "world/goal";
     pub const LOG: &str = "log";
+    /// What produced the recording (a Markdown table of its properties, static).
+    pub const CONFIGURATION: &str = "configuration";
 }
 
 /// Timelines.
@@ -193,7 +199,6 @@ fn xy32(p: Point) -> [f32; 2] {
     [p.x as f32, p.y as f32]
 }
 
-/// The blueprint stored in every recording: the map view beside the log.
 fn path_strip(points: &[Point]) -> Vec<[f32; 2]> {
     points.iter().map(|&p| xy32(p)).collect()
 }

@@ -15,7 +15,8 @@ use crate::palette::*;
 use crate::pipeline::{Evaluation, Observer, Prepared, Replanned, Stage, StageEvent};
 use crate::route::Corridor;
 
-/// Stage 0: the y-flip of `world`, and the map image under the geometry.
+/// Stage 0: the y-flip of `world`, and the map image under the geometry. Both are static:
+/// every stage's view draws the map, whichever timeline the time panel is on.
 pub fn log_map(rec: &RecordingStream, map: &OccupancyMap) -> rerun::RecordingStreamResult<()> {
     set_stage(rec, Stage::Map);
     rec.log_static(
@@ -36,7 +37,7 @@ pub fn log_map(rec: &RecordingStream, map: &OccupancyMap) -> rerun::RecordingStr
         .iter()
         .map(|&occ| if occ { OBSTACLE_GREY } else { 255 })
         .collect();
-    rec.log(
+    rec.log_static(
         entity::MAP,
         &rerun::Image::from_l8(pixels, [map.width() as u32, map.height() as u32])
             .with_draw_order(-10.0),
@@ -100,7 +101,7 @@ pub fn log_polygons(
     )
 }
 
-/// The start and goal of a query.
+/// The start and goal of a query (static, like the map: every view draws them).
 pub fn log_query(
     rec: &RecordingStream,
     start: Point,
@@ -110,7 +111,7 @@ pub fn log_query(
         (entity::START, start, [0, 160, 0], "S"),
         (entity::GOAL, goal, [220, 0, 0], "T"),
     ] {
-        rec.log(
+        rec.log_static(
             path,
             &rerun::Points2D::new([[p.x as f32, p.y as f32]])
                 .with_colors([color(rgb)])
@@ -266,7 +267,7 @@ fn log_routes_text(
 
 /// Stage 4 when start and goal are not connected.
 pub fn log_no_path(rec: &RecordingStream) -> rerun::RecordingStreamResult<()> {
-    rec.set_time_sequence(timeline::ITERATION, 0);
+    on_every_timeline(rec);
     log_routes(rec, &[])?;
     log_routes_text(rec, &[], 0.0)?;
     rec.reset_time();
@@ -276,7 +277,7 @@ pub fn log_no_path(rec: &RecordingStream) -> rerun::RecordingStreamResult<()> {
 /// Stage 4's yardsticks: the Dijkstra corridor's exact optimum and the configuration-space
 /// optimum, with a log line comparing them.
 pub fn log_evaluation(rec: &RecordingStream, e: &Evaluation) -> rerun::RecordingStreamResult<()> {
-    rec.set_time_sequence(timeline::ITERATION, 0);
+    on_every_timeline(rec);
     set_stage(rec, Stage::Route);
     if let Some(o) = e.corridor_optima.first() {
         rec.log(
@@ -305,31 +306,46 @@ pub fn log_evaluation(rec: &RecordingStream, e: &Evaluation) -> rerun::Recording
     Ok(())
 }
 
+/// Puts what follows at 0 of the `iteration` and `arc_length_mm` timelines as well, so that
+/// it is drawn whichever of them the time panel is on (an entity logged only on `stage` is not
+/// drawn on another timeline).
+fn on_every_timeline(rec: &RecordingStream) {
+    rec.set_time_sequence(timeline::ITERATION, 0);
+    rec.set_time_sequence(timeline::ARC_LENGTH, 0);
+}
+
 /// Writes a plan recording as the pipeline runs: [`PlanRecorder::start`] logs the prepared map
 /// (stages 0–3), then, as the pipeline's [`Observer`], each stage of the query as it ends.
 /// The first logging error is kept and returned by [`PlanRecorder::finish`].
 pub struct PlanRecorder<'a> {
     rec: &'a RecordingStream,
     error: Option<rerun::RecordingStreamError>,
+    /// The optimiser's last iteration (where the trajectory goes on the `iteration` timeline).
+    last_iteration: i64,
 }
 
 impl<'a> PlanRecorder<'a> {
     pub fn new(rec: &'a RecordingStream) -> Self {
-        Self { rec, error: None }
+        Self {
+            rec,
+            error: None,
+            last_iteration: 0,
+        }
     }
 
-    /// The blueprint, then stages 0–3 of `prepared` and the query's start and goal, on
-    /// iteration 0 of the `iteration` timeline (so that they stay in view while it steps
-    /// through the optimiser).
+    /// The blueprint for a recording of `kind`, then stages 0–3 of `prepared` and the query's
+    /// start and goal, at 0 of the `iteration` and `arc_length_mm` timelines too (so that they
+    /// stay in view while either steps: through the optimiser, along the trajectory).
     pub fn start(
         &self,
         map: &OccupancyMap,
         prepared: &Prepared,
         load_ms: f64,
         query: Option<crate::map::Query>,
+        kind: super::Kind<'_>,
     ) -> rerun::RecordingStreamResult<()> {
-        super::send_blueprint(self.rec)?;
-        self.rec.set_time_sequence(timeline::ITERATION, 0);
+        super::send_blueprint(self.rec, kind, Some(&super::Counts::of(prepared)))?;
+        on_every_timeline(self.rec);
         log_prepared(self.rec, map, prepared, load_ms)?;
         if let Some(q) = query {
             log_query(self.rec, q.start, q.goal)?;
@@ -360,13 +376,21 @@ impl Observer for PlanRecorder<'_> {
             StageEvent::Routes { routes, ms } => {
                 log_routes(rec, routes).and_then(|()| log_routes_text(rec, routes, ms))
             }
-            StageEvent::Optimized { optimized, ms } => log_optimized(rec, optimized, ms),
+            StageEvent::Optimized { optimized, ms } => {
+                if let Some(best) = optimized.best_run() {
+                    self.last_iteration = best.best_per_iteration.len().saturating_sub(1) as i64;
+                }
+                log_optimized(rec, optimized, ms)
+            }
             StageEvent::Smoothed {
                 smoothed,
                 params,
                 smooth_ms,
                 certify_ms,
-            } => log_trajectory(rec, smoothed, params.max_curvature, (smooth_ms, certify_ms)),
+            } => {
+                rec.set_time_sequence(timeline::ITERATION, self.last_iteration);
+                log_trajectory(rec, smoothed, params.max_curvature, (smooth_ms, certify_ms))
+            }
         };
         if let Err(e) = result {
             self.error = Some(e);
@@ -424,6 +448,8 @@ pub fn log_optimized(
         return Ok(());
     };
     set_stage(rec, Stage::Optimize);
+    // The iterations are not on `arc_length_mm` (the final path is, below).
+    rec.disable_timeline(timeline::ARC_LENGTH);
     for (i, value) in best.best_per_iteration.iter().enumerate() {
         rec.set_time_sequence(timeline::ITERATION, i as i64);
         if let Some(agents) = best.population.get(i) {
@@ -445,7 +471,9 @@ pub fn log_optimized(
             &rerun::Scalars::single(best.corridor_optimum),
         )?;
     }
-    // The final path at the last iteration (and at stage 5 on the `stage` timeline).
+    // The final path at the last iteration (and at stage 5 on the `stage` timeline, at 0 on
+    // `arc_length_mm`).
+    rec.set_time_sequence(timeline::ARC_LENGTH, 0);
     rec.log(
         entity::OPTIMIZED,
         &strips(vec![path_strip(&best.points)], OPTIMIZED, 2.0),
@@ -485,7 +513,9 @@ pub fn log_optimized(
 
 /// Stage 6: the trajectory, its control points and polygons, Algorithm 3's bounding
 /// polylines, the pieces kept straight, the certifier's closest point, and the curvature
-/// against arc length (on the `arc_length_mm` timeline) under κ_max.
+/// against arc length (on the `arc_length_mm` timeline) under κ_max. The geometry is at 0 of
+/// `arc_length_mm` (and on the caller's `iteration`, if set), so it stays drawn while the time
+/// panel steps along the curvature plot.
 pub fn log_trajectory(
     rec: &RecordingStream,
     sm: &crate::pipeline::Smoothed,
@@ -494,6 +524,7 @@ pub fn log_trajectory(
 ) -> rerun::RecordingStreamResult<()> {
     let t = &sm.trajectory;
     set_stage(rec, Stage::Trajectory);
+    rec.set_time_sequence(timeline::ARC_LENGTH, 0);
     let dense = t.sample(crate::smooth::TRAJECTORY_SPACING);
     rec.log(
         entity::TRAJECTORY,
@@ -575,7 +606,8 @@ pub fn log_trajectory(
             certify_ms
         ),
     )?;
-    // Curvature against arc length, 32 samples per piece.
+    // Curvature against arc length, 32 samples per piece (not on `iteration`).
+    rec.disable_timeline(timeline::ITERATION);
     let mut s = 0.0;
     for p in &t.pieces {
         let n = 32;
