@@ -11,6 +11,9 @@ pub type Rgb = [u8; 3];
 /// Grey of obstacle pixels in the recorded map image.
 pub const OBSTACLE_GREY: u8 = 70;
 pub const CONTOUR: Rgb = [40, 40, 40];
+/// The traced contours in the recording, where they lie on the dark obstacle pixels of the
+/// map image (the figures' near-black would vanish there).
+pub const CONTOUR_RECORDING: Rgb = [255, 200, 0];
 pub const DP: Rgb = [170, 60, 200];
 pub const MDP: Rgb = [0, 170, 220];
 pub const CSPACE: Rgb = [240, 140, 20];

@@ -57,7 +57,7 @@ pub fn log_contours(
             .collect();
         rec.log(
             format!("{}/{k}", entity::CONTOURS),
-            &strips(rings, CONTOUR, 0.5),
+            &strips(rings, CONTOUR_RECORDING, 1.0),
         )?;
     }
     Ok(())
