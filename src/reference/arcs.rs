@@ -57,6 +57,10 @@ pub struct ArcNodes {
     pub class: Vec<usize>,
     /// The points of each class.
     pub by_class: Vec<Vec<usize>>,
+    /// Per class: its points in a wedge-query index (see [`ClassIndex`]).
+    pub index: Vec<ClassIndex>,
+    /// Polygon step φ, rad.
+    pub phi: f64,
     /// The clearance a segment of this graph must keep from the pixel squares, m.
     pub accept: f64,
     /// The clearance it must keep from the wall, m.
@@ -121,14 +125,46 @@ impl ArcNodes {
                 }
             }
         }
+        // The normal window of class j (mod π) is centred at ψ_j with half-width φ/2.
+        let index = (0..2 * m)
+            .map(|j| {
+                let psi = match side {
+                    Side::Enclosing => (j as f64 + 0.5) * phi,
+                    Side::Inscribed => j as f64 * phi,
+                };
+                ClassIndex::new(psi, &points, &by_class[j])
+            })
+            .collect();
         Self {
             side,
             points,
             cones,
             class,
             by_class,
+            index,
+            phi,
             accept,
             wall,
+        }
+    }
+
+    /// Calls `visit(v)` for every point `v` that may be tangent on one line with point `k`
+    /// (a superset of the `v` among [`ArcNodes::tangent_candidates`] for which
+    /// `tangent(v, d) && tangent(k, d)` holds, d = v − k): in k's class, the points in the
+    /// double wedge of k's line directions; in the two adjacent classes, those along the one
+    /// direction both windows share. Each point is visited at most once.
+    pub fn for_each_tangent_candidate(&self, k: usize, mut visit: impl FnMut(usize)) {
+        let c = self.by_class.len();
+        if c < 4 {
+            self.tangent_candidates(k).for_each(visit);
+            return;
+        }
+        let j = self.class[k];
+        let p = self.points[k];
+        let h = self.phi / 2.0;
+        // (class, window of the line's angle relative to that class's centre).
+        for (i, lo, hi) in [((j + c - 1) % c, h, h), (j, -h, h), ((j + 1) % c, -h, -h)] {
+            self.index[i].query(p, lo, hi, &mut visit);
         }
     }
 
@@ -159,6 +195,78 @@ impl ArcNodes {
 
     pub fn is_empty(&self) -> bool {
         self.points.is_empty()
+    }
+}
+
+/// The points of one class bucketed for double-wedge queries from an apex. In the frame
+/// (a, b) = (t·p, w·p) of the class, t the line direction at the window's centre and w = t
+/// turned by +90°, a line through the apex at angle θ from t is Δb = tan θ · Δa. The points are
+/// sorted by a into buckets, each sorted by b; a query bounds Δb per bucket by the bucket's Δa
+/// range and binary-searches it. It is a conservative prefilter: the caller keeps the exact
+/// tangency test.
+#[derive(Debug, Clone)]
+pub struct ClassIndex {
+    t: Point,
+    w: Point,
+    buckets: Vec<Bucket>,
+}
+
+#[derive(Debug, Clone)]
+struct Bucket {
+    a_lo: f64,
+    a_hi: f64,
+    /// (b, point index), sorted by b.
+    entries: Vec<(f64, usize)>,
+}
+
+/// Angular slack of the prefilter, rad (≫ the 1e-9 of [`ArcNodes::tangent`]).
+const WEDGE_SLACK: f64 = 1e-6;
+
+impl ClassIndex {
+    /// Indexes `members` (indices into `points`) for the class whose normal window is centred
+    /// at angle `psi`.
+    fn new(psi: f64, points: &[Point], members: &[usize]) -> Self {
+        let t = unit(psi + FRAC_PI_2);
+        let w = Point::new(-t.y, t.x);
+        let mut by_a: Vec<(f64, usize)> = members.iter().map(|&i| (t.dot(points[i]), i)).collect();
+        by_a.sort_by(|x, y| x.0.total_cmp(&y.0));
+        let size = ((by_a.len() as f64).sqrt().ceil() as usize).max(8);
+        let buckets = by_a
+            .chunks(size)
+            .map(|chunk| {
+                let mut entries: Vec<(f64, usize)> =
+                    chunk.iter().map(|&(_, i)| (w.dot(points[i]), i)).collect();
+                entries.sort_by(|x, y| x.0.total_cmp(&y.0));
+                Bucket {
+                    a_lo: chunk[0].0,
+                    a_hi: chunk[chunk.len() - 1].0,
+                    entries,
+                }
+            })
+            .collect();
+        Self { t, w, buckets }
+    }
+
+    /// Calls `visit` for (at least) the points v with v − p at an angle in [lo, hi] (mod π)
+    /// from the class's centre direction, to [`WEDGE_SLACK`].
+    fn query(&self, p: Point, lo: f64, hi: f64, visit: &mut impl FnMut(usize)) {
+        let (k0, k1) = ((lo - WEDGE_SLACK).tan(), (hi + WEDGE_SLACK).tan());
+        let (a, b) = (self.t.dot(p), self.w.dot(p));
+        for bucket in &self.buckets {
+            let (d0, d1) = (bucket.a_lo - a, bucket.a_hi - a);
+            let products = [k0 * d0, k0 * d1, k1 * d0, k1 * d1];
+            let slack = 1e-9 * (1.0 + d0.abs().max(d1.abs()));
+            let b_lo = b + products.iter().copied().fold(f64::INFINITY, f64::min) - slack;
+            let b_hi = b + products.iter().copied().fold(f64::NEG_INFINITY, f64::max) + slack;
+            let e = &bucket.entries;
+            let first = e.partition_point(|x| x.0 < b_lo);
+            for &(bv, i) in &e[first..] {
+                if bv > b_hi {
+                    break;
+                }
+                visit(i);
+            }
+        }
     }
 }
 
@@ -206,5 +314,49 @@ mod tests {
             .unwrap();
         assert!(up.tangent(k, Point::new(1.0, 0.0)));
         assert!(!up.tangent(k, Point::new(0.0, 1.0)));
+    }
+
+    /// The wedge index finds every tangent pair the scan over the three classes finds.
+    #[test]
+    fn the_wedge_index_misses_no_tangent_pair() {
+        // Pseudo-random pixels on a 40 × 30 map at 0.25 m/px.
+        let (w, h) = (40usize, 30usize);
+        let mut x = 7u64;
+        let occ = (0..w * h)
+            .map(|_| {
+                x = x
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                (x >> 33).is_multiple_of(9)
+            })
+            .collect();
+        let map = OccupancyMap::new(Path::new("noise"), w, h, 0.25, Point::ZERO, occ).unwrap();
+        for steps in [2, 3, 4, 7] {
+            for side in [Side::Enclosing, Side::Inscribed] {
+                let obs = PixelObstacles::new(&map, 1.0);
+                let nodes = ArcNodes::new(&obs, 0.3, steps, side);
+                assert!(nodes.len() > 50);
+                let mut pairs = 0;
+                for u in 0..nodes.len() {
+                    let pair = |v: usize| {
+                        let d = nodes.points[v] - nodes.points[u];
+                        v != u && nodes.tangent(v, d) && nodes.tangent(u, d)
+                    };
+                    let mut scan: Vec<usize> =
+                        nodes.tangent_candidates(u).filter(|&v| pair(v)).collect();
+                    let mut found = Vec::new();
+                    nodes.for_each_tangent_candidate(u, |v| {
+                        if pair(v) {
+                            found.push(v)
+                        }
+                    });
+                    scan.sort_unstable();
+                    found.sort_unstable();
+                    assert_eq!(scan, found, "steps {steps} {side:?} point {u}");
+                    pairs += found.len();
+                }
+                assert!(pairs > nodes.len(), "{pairs}");
+            }
+        }
     }
 }

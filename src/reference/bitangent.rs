@@ -142,7 +142,7 @@ pub fn shortest_path(
         if u == s {
             (0..n).for_each(&mut visit);
         } else {
-            nodes.tangent_candidates(u).for_each(&mut visit);
+            nodes.for_each_tangent_candidate(u, &mut visit);
         }
     }
     None

@@ -31,6 +31,8 @@ pub mod pixel_cspace;
 use arcs::{ArcNodes, MARGIN, Side};
 use pixel_cspace::PixelObstacles;
 
+use std::sync::OnceLock;
+
 use crate::geometry::Point;
 use crate::map::OccupancyMap;
 
@@ -40,8 +42,13 @@ pub struct ReferenceParams {
     /// Target relative bracket width (upper − lower) / upper for a path that is all arc; the
     /// number of polygon steps per quarter turn follows from it (see the module docs).
     pub rel_width: f64,
-    /// Overrides the steps per quarter turn derived from `rel_width`.
+    /// Overrides the steps per quarter turn derived from `rel_width` (one fixed level, no
+    /// adaptive refinement).
     pub steps: Option<usize>,
+    /// Steps per quarter turn of the first, coarse level; a query is answered there and only
+    /// refined to the full level when its bracket is wider than `rel_width`. `None` (or a
+    /// value ≥ the full level's) answers every query at the full level.
+    pub coarse_steps: Option<usize>,
 }
 
 impl Default for ReferenceParams {
@@ -49,17 +56,27 @@ impl Default for ReferenceParams {
         Self {
             rel_width: 0.002,
             steps: None,
+            coarse_steps: Some(4),
         }
     }
 }
 
 impl ReferenceParams {
-    /// Steps per quarter turn: m = ⌈(π/2)/√(24·w/5)⌉ (at least 1).
+    /// Steps per quarter turn of the full level: m = ⌈(π/2)/√(24·w/5)⌉ (at least 1).
     pub fn steps_per_quarter(&self) -> usize {
         self.steps.unwrap_or_else(|| {
             let phi = (24.0 * self.rel_width.max(1e-12) / 5.0).sqrt();
             ((std::f64::consts::FRAC_PI_2 / phi).ceil() as usize).clamp(1, 1024)
         })
+    }
+
+    /// The levels a query may use, coarse to fine (the last one is the full level).
+    pub fn levels(&self) -> Vec<usize> {
+        let full = self.steps_per_quarter();
+        match (self.steps, self.coarse_steps) {
+            (None, Some(c)) if c.max(1) < full => vec![c.max(1), full],
+            _ => vec![full],
+        }
     }
 }
 
@@ -106,8 +123,10 @@ pub struct ExactBracket {
     pub upper_m: f64,
     /// A collision-free polyline from start to goal (clearance ≥ R in the pixel model).
     pub points: Vec<Point>,
-    /// Candidate segments checked by the two searches (work done).
+    /// Candidate segments checked by the searches (work done, over every level tried).
     pub checked_edges: usize,
+    /// Polygon steps per quarter turn of the level that gave the bracket.
+    pub steps_per_quarter: usize,
 }
 
 impl ExactBracket {
@@ -128,19 +147,58 @@ impl ExactBracket {
 /// lengths (≪ the 1e-4 m that matters).
 const LENGTH_SLACK: f64 = 1e-9;
 
-/// The per-map part: the pixel obstacle boundary, indexed, and the free corners of both
-/// approximations.
+/// One segmentation of the arcs: the free corners of both approximations.
 #[derive(Debug, Clone)]
-pub struct ExactReference {
-    obstacles: PixelObstacles,
+struct Level {
+    steps: usize,
     upper: ArcNodes,
     lower: ArcNodes,
+}
+
+impl Level {
+    fn new(obstacles: &PixelObstacles, r: f64, steps: usize) -> Self {
+        Self {
+            steps,
+            upper: ArcNodes::new(obstacles, r, steps, Side::Enclosing),
+            lower: ArcNodes::new(obstacles, r, steps, Side::Inscribed),
+        }
+    }
+}
+
+/// The per-map part: the pixel obstacle boundary, indexed, and the free corners of both
+/// approximations at each level (the first built at once, finer ones when a query needs them).
+#[derive(Debug)]
+pub struct ExactReference {
+    obstacles: PixelObstacles,
+    levels: Vec<(usize, OnceLock<Level>)>,
     robot_radius: f64,
-    steps: usize,
+    rel_width: f64,
+}
+
+impl Clone for ExactReference {
+    fn clone(&self) -> Self {
+        Self {
+            obstacles: self.obstacles.clone(),
+            levels: self
+                .levels
+                .iter()
+                .map(|(m, l)| {
+                    let cell = OnceLock::new();
+                    if let Some(l) = l.get() {
+                        let _ = cell.set(l.clone());
+                    }
+                    (*m, cell)
+                })
+                .collect(),
+            robot_radius: self.robot_radius,
+            rel_width: self.rel_width,
+        }
+    }
 }
 
 impl ExactReference {
-    /// Builds both approximations for a disc of `robot_radius` with the default 0.2 % target.
+    /// Builds both approximations for a disc of `robot_radius` with the default 0.2 % target
+    /// (coarse level of 4 steps per quarter turn, refined to 17 where a query needs it).
     pub fn new(map: &OccupancyMap, robot_radius: f64) -> Result<Self, ReferenceError> {
         Self::with_params(map, robot_radius, &ReferenceParams::default())
     }
@@ -161,35 +219,48 @@ impl ExactReference {
                 height: map.height_m(),
             });
         }
-        let steps = params.steps_per_quarter();
-        let phi = std::f64::consts::FRAC_PI_2 / steps as f64;
+        let steps = params.levels();
+        // The coarsest level reaches farthest.
+        let phi = std::f64::consts::FRAC_PI_2 / steps[0] as f64;
         let reach = (r + MARGIN) / (phi / 2.0).cos() + MARGIN;
         let obstacles = PixelObstacles::new(map, reach);
-        let upper = ArcNodes::new(&obstacles, r, steps, Side::Enclosing);
-        let lower = ArcNodes::new(&obstacles, r, steps, Side::Inscribed);
+        let levels: Vec<(usize, OnceLock<Level>)> =
+            steps.iter().map(|&m| (m, OnceLock::new())).collect();
+        let _ = levels[0].1.set(Level::new(&obstacles, r, steps[0]));
         Ok(Self {
             obstacles,
-            upper,
-            lower,
+            levels,
             robot_radius: r,
-            steps,
+            rel_width: params.rel_width,
         })
+    }
+
+    fn level(&self, i: usize) -> &Level {
+        let (m, cell) = &self.levels[i];
+        cell.get_or_init(|| Level::new(&self.obstacles, self.robot_radius, *m))
     }
 
     pub fn robot_radius(&self) -> f64 {
         self.robot_radius
     }
 
-    /// Polygon steps per quarter turn.
+    /// Polygon steps per quarter turn of the full (finest) level.
     pub fn steps_per_quarter(&self) -> usize {
-        self.steps
+        self.levels[self.levels.len() - 1].0
     }
 
-    /// (corners of the enclosing, of the inscribed approximation, crack edges, convex corners).
+    /// The pixel obstacles (crack edges, convex corners, exact clearances).
+    pub fn obstacles(&self) -> &PixelObstacles {
+        &self.obstacles
+    }
+
+    /// (corners of the enclosing, of the inscribed approximation at the first level, crack
+    /// edges, convex corners).
     pub fn sizes(&self) -> (usize, usize, usize, usize) {
+        let l = self.level(0);
         (
-            self.upper.len(),
-            self.lower.len(),
+            l.upper.len(),
+            l.lower.len(),
             self.obstacles.edge_count(),
             self.obstacles.corners().len(),
         )
@@ -216,28 +287,44 @@ impl ExactReference {
                 });
             }
         }
-        let low = bitangent::shortest_path(&self.obstacles, &self.lower, start, goal)
-            .ok_or(QueryError::Disconnected)?;
-        let lower_m = (low.length - LENGTH_SLACK).max(0.0);
-        let near_limit = [start, goal]
-            .iter()
-            .any(|&p| map.clearance(p, r + 1.0) < self.upper.accept);
-        let up = bitangent::shortest_path(&self.obstacles, &self.upper, start, goal).ok_or(
-            QueryError::UpperUnavailable {
+        let mut checked = 0usize;
+        let last = self.levels.len() - 1;
+        for i in 0..=last {
+            let level = self.level(i);
+            let low = bitangent::shortest_path(&self.obstacles, &level.lower, start, goal)
+                .ok_or(QueryError::Disconnected)?;
+            checked += low.checked_edges;
+            let lower_m = (low.length - LENGTH_SLACK).max(0.0);
+            let Some(up) = bitangent::shortest_path(&self.obstacles, &level.upper, start, goal)
+            else {
+                if i < last {
+                    continue;
+                }
+                let near_limit = [start, goal]
+                    .iter()
+                    .any(|&p| map.clearance(p, r + 1.0) < level.upper.accept);
+                return Err(QueryError::UpperUnavailable {
+                    lower_m,
+                    reason: if near_limit {
+                        "start or goal closer than R + 5e-8 m to an obstacle"
+                    } else {
+                        "the enclosing approximation closes every way (a passage within its margin)"
+                    },
+                });
+            };
+            checked += up.checked_edges;
+            let bracket = ExactBracket {
                 lower_m,
-                reason: if near_limit {
-                    "start or goal closer than R + 5e-8 m to an obstacle"
-                } else {
-                    "the enclosing approximation closes every way (a passage within its margin)"
-                },
-            },
-        )?;
-        Ok(ExactBracket {
-            lower_m,
-            upper_m: up.length,
-            points: up.points,
-            checked_edges: low.checked_edges + up.checked_edges,
-        })
+                upper_m: up.length,
+                points: up.points,
+                checked_edges: checked,
+                steps_per_quarter: level.steps,
+            };
+            if i == last || bracket.rel_width() <= self.rel_width {
+                return Ok(bracket);
+            }
+        }
+        unreachable!("the last level always returns")
     }
 }
 
@@ -289,7 +376,7 @@ mod tests {
             let b = reference.query(s, g).unwrap();
             assert!(b.lower_m <= exact && exact <= b.upper_m, "{b:?} vs {exact}");
             // The width bound of the module docs (here the arcs are only 1.38 m of 14.1 m).
-            let phi = std::f64::consts::FRAC_PI_2 / reference.steps_per_quarter() as f64;
+            let phi = std::f64::consts::FRAC_PI_2 / b.steps_per_quarter as f64;
             assert!(b.rel_width() <= 5.0 * phi * phi / 24.0, "{b:?}");
             assert!(certified(&map, &b, 1.0));
         }
