@@ -26,9 +26,34 @@ fn reference(c: &mut Criterion) {
     }
 }
 
+/// Tightening of the method's optimized path on scenarios 1–3 (budget of issue 13: ≤ 0.3 ms
+/// median per query).
+fn tighten(c: &mut Criterion) {
+    use gullpath::pipeline::{MethodConfig, NoObserver, plan, prepare};
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("maps");
+    let mut group = c.benchmark_group("tighten");
+    for k in 1..=3 {
+        let s = Scenario::load(&dir.join(format!("scenario{k}.toml"))).expect("scenario loads");
+        let map = s.load_map(&s.load_options()).expect("map loads");
+        let r = s.robot_radius;
+        let reference = ExactReference::new(&map, r).unwrap();
+        let prepared = prepare(&map, s.epsilon.resolve(r), r).unwrap();
+        let mut config = MethodConfig::new(r);
+        config.epsilon = s.epsilon;
+        for (qi, &q) in s.queries.iter().enumerate() {
+            let run = plan(&prepared, &map, q, &config, &mut NoObserver).unwrap();
+            let path = run.best().points.clone();
+            group.bench_function(format!("scenario{k}_q{qi}"), |b| {
+                b.iter(|| gullpath::reference::tighten(&reference, &path).unwrap())
+            });
+        }
+    }
+    group.finish();
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(10);
-    targets = reference
+    targets = reference, tighten
 }
 criterion_main!(benches);

@@ -218,3 +218,74 @@ mod properties {
         }
     }
 }
+
+/// Tightening (issue 13 item 3) of the method's optimized path on the generated queries and
+/// scenarios 1–3: never longer than the input, never below the exact lower bound, certified
+/// collision-free (sampling certifier with the distance field, and the exact segment
+/// clearance), and equal to the exact upper bound (to 0.5 %) wherever the method's route is in
+/// the optimum's homotopy class. On 2 of the 26 queries it is not (map_s2 q3: +32 %, map_s3
+/// q1: +6 %; the mDP configuration space at ε = 2R closes the optimum's passage, issue 13
+/// item 2), and tightening keeps the class by design, so 24/26 = 92 % are within 0.5 %:
+/// asserted ≥ 90 %.
+#[test]
+fn tightening_is_certified_and_close_to_the_exact_upper() {
+    use gullpath::map::DistanceField;
+    use gullpath::pipeline::{MethodConfig, NoObserver, certify_polyline, plan, prepare};
+    use gullpath::reference::tighten;
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("maps");
+    let files: Vec<_> = (1..=3)
+        .map(|k| root.join(format!("generated/map_s{k}.toml")))
+        .chain((1..=3).map(|k| root.join(format!("scenario{k}.toml"))))
+        .collect();
+    let mut ratios = Vec::new();
+    let mut failures = Vec::new();
+    for file in &files {
+        let s = Scenario::load(file).expect("scenario loads");
+        let map = s.load_map(&s.load_options()).expect("map loads");
+        let r = s.robot_radius;
+        let eps = s.epsilon.resolve(r);
+        let field = DistanceField::new(&map);
+        let reference = ExactReference::new(&map, r).expect("reference builds");
+        let prepared = prepare(&map, eps, r).expect("prepares");
+        let mut config = MethodConfig::new(r);
+        config.epsilon = s.epsilon;
+        for (qi, &q) in s.queries.iter().enumerate() {
+            let run = plan(&prepared, &map, q, &config, &mut NoObserver).expect("plans");
+            let input = run.best().points.clone();
+            let input_len: f64 = input.windows(2).map(|w| w[0].distance(w[1])).sum();
+            let b = reference.query(q.start, q.goal).expect("bracket");
+            let t = tighten(&reference, &input).expect("tightens");
+            let length: f64 = t.points.windows(2).map(|w| w[0].distance(w[1])).sum();
+            let certified = certify_polyline(&t.points, &map, &field, r).certified;
+            let exact = t
+                .points
+                .windows(2)
+                .map(|w| map.segment_clearance(w[0], w[1], r + 1.0))
+                .fold(f64::INFINITY, f64::min);
+            let ratio = t.length_m / b.upper_m;
+            let tag = format!(
+                "{} q{qi}: input {input_len:.4}, tightened {:.4}, bracket [{:.4}, {:.4}], \
+                 ratio {ratio:.5}, clearance {exact:.9}",
+                s.name, t.length_m, b.lower_m, b.upper_m
+            );
+            eprintln!("{tag}");
+            let ok = t.length_m <= input_len + 1e-9
+                && t.length_m >= b.lower_m - 1e-9
+                && (length - t.length_m).abs() < 1e-9
+                && (t.points[0], *t.points.last().unwrap()) == (q.start, q.goal)
+                && certified
+                && exact >= r;
+            if !ok {
+                failures.push(tag);
+            }
+            ratios.push(ratio);
+        }
+    }
+    let n = ratios.len();
+    let close = ratios.iter().filter(|&&x| x <= 1.005).count();
+    let mean = ratios.iter().sum::<f64>() / n as f64;
+    let worst = ratios.iter().copied().fold(0.0, f64::max);
+    eprintln!("tightened / upper: mean {mean:.5}, worst {worst:.5}, {close}/{n} within 0.5 %");
+    assert!(failures.is_empty(), "{failures:#?}");
+    assert!(close as f64 >= 0.90 * n as f64, "{close}/{n}");
+}

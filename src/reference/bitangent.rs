@@ -14,7 +14,7 @@
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
-use super::arcs::ArcNodes;
+use super::arcs::{ArcNodes, Side};
 use super::pixel_cspace::PixelObstacles;
 use crate::geometry::Point;
 
@@ -69,6 +69,30 @@ pub fn shortest_path(
     start: Point,
     goal: Point,
 ) -> Option<GraphPath> {
+    search(obstacles, nodes, start, goal, None)
+}
+
+/// [`shortest_path`] with bends only at the points `subset` (`mask[k]` true exactly for the
+/// `k` in it): a path of the restricted graph, so an upper bound when `nodes` is enclosing.
+pub fn shortest_path_among(
+    obstacles: &PixelObstacles,
+    nodes: &ArcNodes,
+    start: Point,
+    goal: Point,
+    subset: &[usize],
+    mask: &[bool],
+) -> Option<GraphPath> {
+    debug_assert_eq!(mask.len(), nodes.len());
+    search(obstacles, nodes, start, goal, Some((subset, mask)))
+}
+
+fn search(
+    obstacles: &PixelObstacles,
+    nodes: &ArcNodes,
+    start: Point,
+    goal: Point,
+    subset: Option<(&[usize], &[bool])>,
+) -> Option<GraphPath> {
     let n = nodes.len();
     let (s, t) = (n, n + 1);
     let pos = |k: usize| -> Point {
@@ -87,6 +111,15 @@ pub fn shortest_path(
         node: s,
         parent: NONE,
     });
+    // A small subset is scanned by class directly (cheaper than the map-wide wedge index).
+    let local = subset.map(|(list, _)| {
+        let mut by_class = vec![Vec::new(); nodes.by_class.len()];
+        for &k in list {
+            by_class[nodes.class[k]].push(k);
+        }
+        by_class
+    });
+    let taut = nodes.side == Side::Enclosing;
     let mut checked = 0usize;
     while let Some(e) = heap.pop() {
         if !closed_g[e.node].is_nan() {
@@ -117,7 +150,23 @@ pub fn shortest_path(
         }
         let u = e.node;
         let p = pos(u);
+        // Upper side: only taut continuations (the turn at u goes round u's obstacle, whose
+        // outward normal `out` then points to the outside of the turn). Pruning edges only
+        // removes paths, and every path left is checked, so the result stays collision-free.
+        let taut = (taut && u < n).then(|| {
+            let (c0, c1) = nodes.cones[u];
+            (p - pos(e.parent), c0 + c1)
+        });
         let mut push = |v: usize, q: Point| {
+            if let Some((d_in, out)) = taut {
+                let d_out = q - p;
+                let turn = d_in.perp_dot(d_out);
+                if turn * d_out.perp_dot(out) > 0.0
+                    && turn.abs() > 1e-9 * d_in.length() * d_out.length()
+                {
+                    return;
+                }
+            }
             let g = e.g + p.distance(q);
             heap.push(Entry {
                 key: g + q.distance(goal),
@@ -130,7 +179,7 @@ pub fn shortest_path(
             push(t, goal);
         }
         let mut visit = |v: usize| {
-            if v == u || !closed_g[v].is_nan() {
+            if v == u || !closed_g[v].is_nan() || subset.is_some_and(|(_, m)| !m[v]) {
                 return;
             }
             let q = nodes.points[v];
@@ -139,10 +188,17 @@ pub fn shortest_path(
                 push(v, q);
             }
         };
-        if u == s {
-            (0..n).for_each(&mut visit);
-        } else {
-            nodes.for_each_tangent_candidate(u, &mut visit);
+        match (u == s, &local) {
+            (true, Some(_)) => subset.unwrap().0.iter().copied().for_each(&mut visit),
+            (true, None) => (0..n).for_each(&mut visit),
+            (false, Some(local)) => {
+                let c = local.len();
+                let j = nodes.class[u];
+                for i in [(j + c - 1) % c, j, (j + 1) % c].into_iter().take(c.min(3)) {
+                    local[i].iter().copied().for_each(&mut visit);
+                }
+            }
+            (false, None) => nodes.for_each_tangent_candidate(u, &mut visit),
         }
     }
     None

@@ -27,9 +27,11 @@
 pub mod arcs;
 pub mod bitangent;
 pub mod pixel_cspace;
+pub mod tighten;
 
 use arcs::{ArcNodes, MARGIN, Side};
 use pixel_cspace::PixelObstacles;
+pub use tighten::{Tightened, tighten};
 
 use std::sync::OnceLock;
 
@@ -171,6 +173,8 @@ impl Level {
 pub struct ExactReference {
     obstacles: PixelObstacles,
     levels: Vec<(usize, OnceLock<Level>)>,
+    /// The first level's enclosing corners on a grid, for [`tighten`].
+    tube_grid: tighten::NodeGrid,
     robot_radius: f64,
     rel_width: f64,
 }
@@ -190,6 +194,7 @@ impl Clone for ExactReference {
                     (*m, cell)
                 })
                 .collect(),
+            tube_grid: self.tube_grid.clone(),
             robot_radius: self.robot_radius,
             rel_width: self.rel_width,
         }
@@ -226,10 +231,14 @@ impl ExactReference {
         let obstacles = PixelObstacles::new(map, reach);
         let levels: Vec<(usize, OnceLock<Level>)> =
             steps.iter().map(|&m| (m, OnceLock::new())).collect();
-        let _ = levels[0].1.set(Level::new(&obstacles, r, steps[0]));
+        let first = Level::new(&obstacles, r, steps[0]);
+        let bounds = map.bounds();
+        let tube_grid = tighten::NodeGrid::new(&first.upper.points, bounds.min, bounds.max, 1.0);
+        let _ = levels[0].1.set(first);
         Ok(Self {
             obstacles,
             levels,
+            tube_grid,
             robot_radius: r,
             rel_width: params.rel_width,
         })
@@ -247,6 +256,15 @@ impl ExactReference {
     /// Polygon steps per quarter turn of the full (finest) level.
     pub fn steps_per_quarter(&self) -> usize {
         self.levels[self.levels.len() - 1].0
+    }
+
+    /// The enclosing corners [`tighten`] bends at (the first level's).
+    pub(crate) fn tube_nodes(&self) -> &ArcNodes {
+        &self.level(0).upper
+    }
+
+    pub(crate) fn tube_grid(&self) -> &tighten::NodeGrid {
+        &self.tube_grid
     }
 
     /// The pixel obstacles (crack edges, convex corners, exact clearances).
