@@ -46,19 +46,28 @@ impl PixelObstacles {
     pub fn new(map: &OccupancyMap, reach: f64) -> Self {
         let (w, h) = (map.width(), map.height());
         let occ = map.occupancy();
-        let at = |r: isize, c: isize| -> bool {
-            r >= 0
-                && c >= 0
-                && (r as usize) < h
-                && (c as usize) < w
-                && occ[r as usize * w + c as usize]
-        };
+        // The occupancy padded by one free pixel on every side: pixel (r, c) of the map is
+        // padded[(r + 1) * pw + c + 1]; no bounds checks below.
+        let pw = w + 2;
+        let mut padded = vec![false; pw * (h + 2)];
+        for r in 0..h {
+            padded[(r + 1) * pw + 1..(r + 1) * pw + 1 + w]
+                .copy_from_slice(&occ[r * w..(r + 1) * w]);
+        }
+        // Row line ry (0..=h) lies between padded rows ry and ry + 1; column line cx (0..=w)
+        // between padded columns cx and cx + 1.
         let mut edges = Vec::new();
-        // Horizontal cracks on row line `ry` (between pixel rows ry − 1 and ry).
+        // Horizontal cracks on row line `ry`, and vertical ones on every column line, both
+        // swept row by row (a run per column line for the vertical ones).
+        let mut vertical_run: Vec<Option<usize>> = vec![None; w + 1];
         for ry in 0..=h {
+            let (above, below) = (
+                &padded[ry * pw..(ry + 1) * pw],
+                &padded[(ry + 1) * pw..(ry + 2) * pw],
+            );
             let mut run: Option<usize> = None;
             for c in 0..=w {
-                let crack = c < w && at(ry as isize - 1, c as isize) != at(ry as isize, c as isize);
+                let crack = c < w && above[c + 1] != below[c + 1];
                 match (crack, run) {
                     (true, None) => run = Some(c),
                     (false, Some(c0)) => {
@@ -68,17 +77,14 @@ impl PixelObstacles {
                     _ => {}
                 }
             }
-        }
-        // Vertical cracks on column line `cx` (between pixel columns cx − 1 and cx).
-        for cx in 0..=w {
-            let mut run: Option<usize> = None;
-            for r in 0..=h {
-                let crack = r < h && at(r as isize, cx as isize - 1) != at(r as isize, cx as isize);
-                match (crack, run) {
-                    (true, None) => run = Some(r),
+            // Pixel row ry (below the row line), if any: its vertical cracks.
+            for (cx, slot) in vertical_run.iter_mut().enumerate() {
+                let crack = ry < h && below[cx] != below[cx + 1];
+                match (crack, *slot) {
+                    (true, None) => *slot = Some(ry),
                     (false, Some(r0)) => {
-                        edges.push((map.corner(cx, r0), map.corner(cx, r)));
-                        run = None;
+                        edges.push((map.corner(cx, r0), map.corner(cx, ry)));
+                        *slot = None;
                     }
                     _ => {}
                 }
@@ -86,9 +92,15 @@ impl PixelObstacles {
         }
         let mut corners = Vec::new();
         for ry in 0..=h {
+            let (above, below) = (
+                &padded[ry * pw..(ry + 1) * pw],
+                &padded[(ry + 1) * pw..(ry + 2) * pw],
+            );
             for cx in 0..=w {
-                let (r, c) = (ry as isize, cx as isize);
-                let (tl, tr, bl, br) = (at(r - 1, c - 1), at(r - 1, c), at(r, c - 1), at(r, c));
+                let (tl, tr, bl, br) = (above[cx], above[cx + 1], below[cx], below[cx + 1]);
+                if tl == tr && bl == br && tl == bl {
+                    continue;
+                }
                 let p = map.corner(cx, ry);
                 // A pixel's corner is convex when both pixels beside it at that corner are free.
                 for (own, side_a, side_b, quadrant) in [
@@ -173,6 +185,19 @@ impl PixelObstacles {
         let (lo, hi) = (a.min(b) - Point::splat(r), a.max(b) + Point::splat(r));
         let d = b - a;
         let len = d.length();
+        // A cheap exact rejection first: a point inside an occupied square has clearance 0.
+        // Samples every max(r, 2 px) catch a segment crossing any obstacle at least that thick
+        // (most blocked candidates cross a blob); the rest is decided by the exact test below.
+        let spacing = r.max(2.0 * self.map.resolution());
+        let samples = (len / spacing) as usize;
+        for i in 1..=samples {
+            let p = a + d * (i as f64 / (samples + 1) as f64);
+            if let Some((row, col)) = self.map.pixel_at(p)
+                && self.map.is_occupied(row as isize, col as isize)
+            {
+                return false;
+            }
+        }
         let blocked = self.grid.any_near(a, b, |k| {
             let (p, q) = self.edges[k];
             // Axis-parallel edges: a cheap box test first, then the distance to the line.
