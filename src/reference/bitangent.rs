@@ -175,7 +175,9 @@ fn search(
                 parent: u,
             });
         };
-        if closed_g[t].is_nan() {
+        // The last bend of a taut path is tangent to the segment to the goal, like every
+        // other bend (so this prunes no shortest path of either approximation).
+        if closed_g[t].is_nan() && (u == s || nodes.tangent(u, goal - p)) {
             push(t, goal);
         }
         let mut visit = |v: usize| {
