@@ -23,6 +23,19 @@
 //! far below it; what the bound cannot cover is a passage whose width lies between the two
 //! approximations' (open for the inscribed, closed for the enclosing one): then the upper path
 //! takes a detour, and the width says so.
+//!
+//! **Adaptive levels.** Since real paths are mostly straight, a query is first answered with a
+//! coarse segmentation (4 steps per quarter turn, built with the map: ~3k corners per side on
+//! the generated maps instead of ~10k) and only refined to the full m when that bracket is
+//! wider than the target (the full level is then built once, on first use). Both levels'
+//! brackets are certified; the coarse one is looser (on the 15 generated queries ≤ 0.044 %
+//! wide against ≤ 0.0024 % at m = 17, its upper ≤ 0.04 % longer).
+//!
+//! **Search.** Bitangent candidates come from a per-class wedge index ([`arcs::ClassIndex`]),
+//! a conservative prefilter before the same exact tangency test; a segment is rejected
+//! cheaply when a sample of it lies in an occupied pixel, else tested exactly. The upper search
+//! also drops non-taut turns (only removes paths; every path left is checked). [`tighten()`]
+//! reuses the first level's enclosing corners.
 
 pub mod arcs;
 pub mod bitangent;
@@ -173,7 +186,7 @@ impl Level {
 pub struct ExactReference {
     obstacles: PixelObstacles,
     levels: Vec<(usize, OnceLock<Level>)>,
-    /// The first level's enclosing corners on a grid, for [`tighten`].
+    /// The first level's enclosing corners on a grid, for [`tighten()`].
     tube_grid: tighten::NodeGrid,
     robot_radius: f64,
     rel_width: f64,
@@ -258,7 +271,7 @@ impl ExactReference {
         self.levels[self.levels.len() - 1].0
     }
 
-    /// The enclosing corners [`tighten`] bends at (the first level's).
+    /// The enclosing corners [`tighten()`] bends at (the first level's).
     pub(crate) fn tube_nodes(&self) -> &ArcNodes {
         &self.level(0).upper
     }
