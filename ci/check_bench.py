@@ -5,11 +5,10 @@ Usage: check_bench.py RESULTS.json [--same OTHER.json ...]
 
 - Every summary row is recomputed from the raw runs (count, found, certified, success rate,
   min / mean / sample standard deviation of length, mean and median planning time, gap to
-  the reference) and must match.
+  the reference: the exact optimum's certified upper bound in the pixel model) and must match.
 - Every run of the paper's method (isoa, soa, exact, also at another ε: isoa@0.2) before
-  obstacles are added must be certified; at the scenario's ε it must never be shorter than
-  the visibility-graph optimum of that configuration space (to 1e-6 relative): that optimum
-  is a lower bound for any path in it.
+  obstacles are added must be certified, and no certified run of any planner may be shorter
+  than the exact lower bound of its map (to 1e-9 relative): no path can beat the truth.
 - Every run that claims certification must report a clearance of at least the robot radius.
 - With --same, the other results (a rerun, or merged shards) must hold the same runs with
   bit-identical lengths.
@@ -44,21 +43,22 @@ def key(r: dict) -> tuple:
 
 def check(results: dict) -> None:
     radius = {s["name"]: s["robot_radius"] for s in results["scenarios"]}
-    refs = {(r["scenario"], r["map"], r["query"]): r.get("visibility_optimum_m") for r in results["references"]}
+    # Gaps are against the exact optimum's upper bound in the pixel model (the c-space optimum
+    # only where there is no exact bracket); no certified path may be below the exact lower bound.
+    refs = {(r["scenario"], r["map"], r["query"]): r.get("exact_upper_m", r.get("visibility_optimum_m")) for r in results["references"]}
+    lower = {(r["scenario"], r["map"], r["query"]): r.get("exact_lower_m") for r in results["references"]}
     ref_map = {"plan": "original", "replan": "updated", "scratch": "updated"}
     groups: dict[tuple, list[dict]] = {}
     for run in results["runs"]:
         groups.setdefault(key(run), []).append(run)
         if run["certified"] and run["min_clearance_m"] < radius[run["scenario"]]:
             fail(f"{key(run)} run {run['run']}: certified with clearance {run['min_clearance_m']}")
+        low = lower.get((run["scenario"], ref_map[run["phase"]], run["query"]))
+        if run["certified"] and low is not None and run["length_m"] < low * (1 - 1e-9):
+            fail(f"{key(run)} run {run['run']}: {run['length_m']} m below the exact lower bound {low} m")
         if run["phase"] == "plan" and run["planner"].split("@")[0] in METHOD:
             if not run["certified"]:
                 fail(f"{key(run)} run {run['run']}: the method's path is not certified ({run.get('failure')})")
-            ref = refs.get((run["scenario"], "original", run["query"]))
-            # The reference is the optimum at the scenario's ε; `isoa@0.2` plans in another space.
-            same_space = "@" not in run["planner"]
-            if same_space and ref is not None and run["length_m"] < ref * (1 - 1e-6):
-                fail(f"{key(run)} run {run['run']}: {run['length_m']} m below the optimum {ref} m")
     rows = {key(r): r for r in results["rows"]}
     if set(rows) != set(groups):
         fail(f"rows {sorted(set(rows) ^ set(groups))} do not match the runs")
@@ -91,7 +91,7 @@ def check(results: dict) -> None:
             fail(f"{k}: median time {row['plan_ms_median']} != {statistics.median(times)}")
         if not close(row["plan_ms_mean"], statistics.fmean(times), 1e-9):
             fail(f"{k}: mean time")
-    print(f"ok   {len(results['runs'])} runs, {len(rows)} rows recomputed; the method certified and never below its optimum")
+    print(f"ok   {len(results['runs'])} runs, {len(rows)} rows recomputed; the method certified, no path below the exact lower bound")
 
 
 def lengths(results: dict) -> list:

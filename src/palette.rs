@@ -29,9 +29,13 @@ pub const ALTERNATIVE: Rgb = [120, 200, 120];
 pub const ALTERNATIVE_FIGURE: Rgb = [130, 90, 160];
 pub const CORRIDOR_OPTIMUM: Rgb = [150, 40, 160];
 pub const REFERENCE: Rgb = [230, 120, 0];
+/// The exact yardstick's certified path.
+pub const EXACT: Rgb = [0, 0, 0];
 pub const POPULATION: Rgb = [150, 150, 150];
 pub const BEST: Rgb = [220, 30, 60];
 pub const OPTIMIZED: Rgb = [200, 0, 40];
+/// Stage 5b's taut path.
+pub const TIGHTENED: Rgb = [255, 120, 0];
 /// Another optimiser's path on the same corridor.
 pub const COMPARE: Rgb = [120, 60, 0];
 pub const TRAJECTORY: Rgb = [0, 150, 60];

@@ -58,6 +58,9 @@ pub struct PlanReport {
     /// Stage 6: the Bezier trajectory, certified against the map.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub trajectory: Option<TrajectoryReport>,
+    /// Stage 5b: the optimised path made taut against the pixel model (design.md §5).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub tightened: Option<TightenedReport>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub reference: Option<ReferenceReport>,
     /// After obstacles were added (`gullpath replan`).
@@ -133,6 +136,13 @@ impl RouteReport {
             corridor_optimum_m: optimum.map(|o| o.length),
         }
     }
+}
+
+/// Stage 5b: the taut path.
+#[derive(Debug, Serialize)]
+pub struct TightenedReport {
+    pub points: Vec<[f64; 2]>,
+    pub length_m: f64,
 }
 
 /// Stage 5 (design.md §5 `optimized`, extended).
@@ -454,6 +464,7 @@ impl PlanReport {
             planner: "maklink",
             baseline: None,
             trajectory: None,
+            tightened: None,
             reference: None,
             replan: None,
             timing_ms: timing,
@@ -518,6 +529,13 @@ impl PlanReport {
     ) {
         self.add_routes(&run.routes, evaluation);
         self.add_optimized(&run.optimized);
+        if let Some(t) = &run.tightened {
+            self.stages.push("tighten");
+            self.tightened = Some(TightenedReport {
+                points: ring(&t.points),
+                length_m: t.length_m,
+            });
+        }
         self.add_trajectory(&run.smoothed, params);
         if let Some(e) = evaluation {
             self.add_reference(e.cspace_optimum.as_ref(), e.exact.as_ref());
@@ -657,7 +675,10 @@ impl PlanReport {
                 gap_to_exact_percent: None,
             });
         }
-        self.add_reference(evaluation.cspace_optimum.as_ref(), evaluation.exact.as_ref());
+        self.add_reference(
+            evaluation.cspace_optimum.as_ref(),
+            evaluation.exact.as_ref(),
+        );
     }
 
     /// Adds D* Lite's repair (`replan --planner dstar-lite`).

@@ -9,7 +9,7 @@ use gullpath::geometry::{
     Containment, EPS, Point, Polygon, region_within, ring_edges, ring_is_simple,
 };
 use gullpath::map::{LoadOptions, OccupancyMap, load_map};
-use gullpath::pipeline::prepare;
+use gullpath::pipeline::{PrepareOptions, prepare, prepare_with};
 
 fn map(k: usize) -> OccupancyMap {
     let path = format!("{}/maps/generated/map_s{k}.png", env!("CARGO_MANIFEST_DIR"));
@@ -113,13 +113,21 @@ fn configuration_space_keeps_the_radius_from_every_obstacle_square() {
     }
 }
 
+/// The paper's pipeline (one ε for every obstacle): what Tables 1–2 sweep.
+fn paper() -> PrepareOptions {
+    PrepareOptions {
+        paper: true,
+        ..PrepareOptions::default()
+    }
+}
+
 #[test]
 fn vertices_fall_and_redundant_area_rises_with_epsilon() {
     for k in 1..=3 {
         let m = map(k);
         let rows: Vec<(usize, f64)> = [0.2, 0.5, 1.0, 2.0, 3.0]
             .iter()
-            .map(|&eps| totals(&prepare(&m, eps, 0.5).unwrap().approx))
+            .map(|&eps| totals(&prepare_with(&m, eps, 0.5, &paper()).unwrap().approx))
             .collect();
         for w in rows.windows(2) {
             assert!(w[1].0 < w[0].0, "map {k}: vertex counts {rows:?}");

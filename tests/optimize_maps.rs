@@ -12,7 +12,7 @@ use gullpath::map::Query;
 use gullpath::map::{OccupancyMap, Scenario};
 use gullpath::optimize::seagull::SeagullParams;
 use gullpath::optimize::{Optimizer, optimize_corridors};
-use gullpath::pipeline::{evaluate, prepare};
+use gullpath::pipeline::{PrepareOptions, evaluate, prepare, prepare_with};
 use gullpath::route::homotopy_routes;
 
 /// `gullpath plan`'s default number of corridors.
@@ -52,7 +52,12 @@ fn isoa_meets_the_exact_optima_on_the_generated_maps() {
     for k in 1..=3 {
         let (s, map) = scenario(k);
         let r = s.robot_radius;
-        let prepared = prepare(&map, s.epsilon.resolve(r), r).unwrap();
+        // The paper's configuration space (no refinement): the optimiser's own test.
+        let paper = PrepareOptions {
+            paper: true,
+            ..PrepareOptions::default()
+        };
+        let prepared = prepare_with(&map, s.epsilon.resolve(r), r, &paper).unwrap();
         for (qi, q) in s.queries.iter().enumerate() {
             queries += 1;
             let routes = homotopy_routes(&prepared.maklink, q.start, q.goal, CORRIDORS).unwrap();

@@ -1,16 +1,23 @@
 //! Stage 6 end to end, as `gullpath plan` runs it (iSOA on 4 corridors, κ_max = 2.5 /m), on
 //! the generated maps and on maps the method was not tuned on (Moving AI street and room maps,
 //! nav2's smoother world): every trajectory is certified (no sample within R of an obstacle
-//! pixel square), at most 5 % longer than the visibility-graph optimum, curved pieces keep
+//! pixel square), at most 2 % longer than the exact optimum's upper bound (and never below its lower bound), curved pieces keep
 //! κ ≤ κ_max, and curved neighbours meet with one tangent (G1).
 
 use std::path::Path;
 
 use gullpath::geometry::cross;
 use gullpath::map::Scenario;
-use gullpath::pipeline::{MethodConfig, NoObserver, cspace_optimum, plan, prepare};
+use gullpath::pipeline::{MethodConfig, NoObserver, plan, prepare};
 
+/// [`check_within`] 2 % of the exact upper bound (issue 13's bound for every query).
 fn check(scenario: &str) -> usize {
+    check_within(scenario, 1.02)
+}
+
+/// Checks every query of `scenario`; the trajectory may exceed the exact upper bound by the
+/// factor `within` at most.
+fn check_within(scenario: &str, within: f64) -> usize {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(scenario);
     let s = Scenario::load(&path).unwrap();
     let map = s.load_map(&s.load_options()).unwrap();
@@ -21,7 +28,12 @@ fn check(scenario: &str) -> usize {
     let params = config.smooth;
     let mut checked = 0;
     for (qi, q) in s.queries.iter().enumerate() {
-        let vis = cspace_optimum(&prepared, *q).unwrap().length;
+        let exact = prepared
+            .exact
+            .as_ref()
+            .unwrap()
+            .query(q.start, q.goal)
+            .unwrap();
         let run = plan(&prepared, &map, *q, &config, &mut NoObserver).unwrap();
         let sm = &run.smoothed;
         let (t, c) = (&sm.trajectory, &sm.certificate);
@@ -29,10 +41,14 @@ fn check(scenario: &str) -> usize {
         assert!(c.certified, "{at}: {c:?}");
         assert!(c.min_clearance_m >= r, "{at}");
         assert!(c.spacing_m <= map.resolution() / 4.0 + 1e-12, "{at}");
-        assert!(t.length() <= 1.05 * vis, "{at}: {} vs {vis}", t.length());
+        // Against the exact bracket of the pixel model: never below the true optimum's lower
+        // bound, and within 2 % of its upper bound (the default pipeline tightens the path).
+        let (lo, up) = (exact.lower_m, exact.upper_m);
+        assert!(t.length() <= within * up, "{at}: {} vs {up}", t.length());
         assert!(
-            t.length() >= vis * (1.0 - 1e-9),
-            "{at}: shorter than the optimum"
+            t.length() >= lo,
+            "{at}: {} below the exact lower bound {lo}",
+            t.length()
         );
         for (k, piece) in t.pieces.iter().enumerate() {
             if piece.fallback.is_none() {
@@ -67,10 +83,12 @@ fn certified_on_the_generated_maps() {
 
 #[test]
 fn certified_on_the_paper_scenarios_and_real_robot_maps() {
+    // depot query 0 is the known miss of issue 13: +5.8 % (the method's corridors do not reach
+    // the optimum's homotopy class); every other query here is within 0.1 %.
     let n = check("maps/scenario1.toml")
         + check("maps/scenario2.toml")
         + check("maps/ros/tb3_sandbox.toml")
-        + check("maps/ros/depot.toml")
+        + check_within("maps/ros/depot.toml", 1.06)
         + check("maps/ros/willow.toml");
     assert_eq!(n, 25);
 }

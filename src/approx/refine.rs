@@ -19,7 +19,9 @@
 //! it. Blobs that only widen an obstacle (the redundant area along its side) are kept: they are
 //! the paper's trade-off of vertices against area.
 
-use super::{ApproxError, ApproxObstacle, Cspace, InflateError, InflateParams, approximate_obstacle, inflate};
+use super::{
+    ApproxError, ApproxObstacle, Cspace, InflateError, InflateParams, approximate_obstacle, inflate,
+};
 use crate::geometry::{Point, Polygon, distance_segment_polygon};
 use crate::map::{DistanceField, OccupancyMap, TracedObstacle};
 
@@ -90,7 +92,11 @@ pub fn refine(
             out.swallowed = blocked.len();
         }
         for &p in &keep {
-            if let Some(k) = cspace.obstacles.iter().position(|o| contains(&o.polygon, p)) {
+            if let Some(k) = cspace
+                .obstacles
+                .iter()
+                .position(|o| contains(&o.polygon, p))
+            {
                 blocked.push((p, k));
             }
         }
@@ -458,7 +464,14 @@ mod tests {
         let gap = Point::new(4.65, 3.5);
         let closed = cspace.obstacles.iter().any(|o| contains(&o.polygon, gap));
         let out = refine(
-            &map, &field, &obstacles, &mut approx, &mut cspace, eps, &params, &[],
+            &map,
+            &field,
+            &obstacles,
+            &mut approx,
+            &mut cspace,
+            eps,
+            &params,
+            &[],
         )
         .unwrap();
         assert!(closed, "the test needs ε = 1 to close the gap");
@@ -467,7 +480,14 @@ mod tests {
         assert!(cspace.obstacles.iter().all(|o| !contains(&o.polygon, gap)));
         // Refining again changes nothing.
         let again = refine(
-            &map, &field, &obstacles, &mut approx, &mut cspace, eps, &params, &[],
+            &map,
+            &field,
+            &obstacles,
+            &mut approx,
+            &mut cspace,
+            eps,
+            &params,
+            &[],
         )
         .unwrap();
         assert_eq!(again.rounds, 0);
@@ -476,7 +496,8 @@ mod tests {
     #[test]
     fn scanlines_follow_holes() {
         let outer = crate::geometry::Rect::new(Point::ZERO, Point::new(4.0, 4.0)).ring();
-        let mut hole = crate::geometry::Rect::new(Point::new(1.0, 1.0), Point::new(3.0, 3.0)).ring();
+        let mut hole =
+            crate::geometry::Rect::new(Point::new(1.0, 1.0), Point::new(3.0, 3.0)).ring();
         hole.reverse();
         let p = Polygon::new(outer, vec![hole]);
         assert_eq!(scanline(&p, 2.0), vec![(0.0, 1.0), (3.0, 4.0)]);

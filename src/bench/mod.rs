@@ -185,8 +185,15 @@ pub struct ReferenceRecord {
     pub query: usize,
     pub start: [f64; 2],
     pub goal: [f64; 2],
+    /// The optimum inside the method's configuration space (the grown mDP polygons), m.
     #[serde(skip_serializing_if = "Option::is_none", default)]
     pub visibility_optimum_m: Option<f64>,
+    /// The certified bracket of the true optimum in the pixel model (design.md §1), m: every
+    /// gap of the bench is against `exact_upper_m`.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub exact_lower_m: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub exact_upper_m: Option<f64>,
 }
 
 /// A scenario as run.

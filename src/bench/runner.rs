@@ -227,6 +227,8 @@ pub(super) fn run(
                             Query { start: a, goal: b },
                         )
                         .map(|p| p.length),
+                        exact_lower_m: exact(prepared, a, b).map(|e| e.lower_m),
+                        exact_upper_m: exact(prepared, a, b).map(|e| e.upper_m),
                     })
                     .collect::<Vec<_>>()
             })
@@ -344,6 +346,11 @@ fn record(
     }
 }
 
+/// The exact bracket of the query a → b on `prepared`'s map, if it has an exact model.
+fn exact(prepared: &Prepared, a: Point, b: Point) -> Option<crate::reference::ExactBracket> {
+    prepared.exact.as_ref()?.query(a, b).ok()
+}
+
 /// The method's configuration for scenario `s` (the spec sets the optimiser and ε).
 fn options(s: &BenchScenario, config: &BenchConfig) -> PlanOptions {
     let mut method = MethodConfig::new(s.robot_radius);
@@ -451,6 +458,7 @@ fn run_method_replan(
         updated: Some(UpdatedMap {
             map: &check.map,
             field: check.field(),
+            exact: check.model(None).exact.as_ref(),
         }),
     };
     let replanned = match replan(d.original.model(epsilon), s.map.bounds(), &request, method) {

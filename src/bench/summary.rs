@@ -25,9 +25,13 @@ pub struct SummaryRow {
     pub length_mean_m: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none", default)]
     pub length_std_m: Option<f64>,
-    /// The visibility-graph optimum in the method's configuration space, m.
+    /// The yardstick, m: the exact optimum's certified upper bound in the pixel model (or, when
+    /// there is none, the configuration-space optimum).
     #[serde(skip_serializing_if = "Option::is_none", default)]
     pub reference_m: Option<f64>,
+    /// The optimum inside the method's configuration space, m (its own optimum, not the truth).
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub cspace_optimum_m: Option<f64>,
     /// (mean length / reference − 1) · 100.
     #[serde(skip_serializing_if = "Option::is_none", default)]
     pub gap_mean_percent: Option<f64>,
@@ -112,14 +116,15 @@ fn row(
     runs: &[&RunRecord],
 ) -> SummaryRow {
     let lengths: Vec<f64> = runs.iter().filter_map(|r| r.length_m).collect();
-    let reference = results
+    let yardstick = results
         .references
         .iter()
-        .find(|r| r.scenario == scenario && r.map == phase.certified_on() && r.query == query)
-        .and_then(|r| r.visibility_optimum_m);
+        .find(|r| r.scenario == scenario && r.map == phase.certified_on() && r.query == query);
+    let cspace_optimum = yardstick.and_then(|r| r.visibility_optimum_m);
+    let reference = yardstick.and_then(|r| r.exact_upper_m.or(r.visibility_optimum_m));
     let stats = mean_std(&lengths);
     let min = lengths.iter().copied().reduce(f64::min);
-    let gap = |l: f64| reference.map(|r| (l / r - 1.0) * 100.0);
+    let gap = |l: f64| reference.map(|r| crate::pipeline::gap_percent(l, r));
     let prep_name = planner_preparation(planner);
     let prepare_ms_median = prep_name
         .and_then(|name| {
@@ -145,6 +150,7 @@ fn row(
         length_mean_m: stats.map(|s| s.0),
         length_std_m: stats.map(|s| s.1),
         reference_m: reference,
+        cspace_optimum_m: cspace_optimum,
         gap_mean_percent: stats.and_then(|s| gap(s.0)),
         gap_min_percent: min.and_then(gap),
         min_clearance_m: runs

@@ -89,7 +89,7 @@ pub(super) fn execute(
     // The configuration space is built for the c-space reference (and the distance field of
     // the certifier) only.
     let prepared = prepare(map, resolved.epsilon.resolve(r), r)?;
-    let (exact, exact_build_ms) = exact_reference(which, map, r);
+    let (exact, exact_build_ms) = exact_reference(which, &prepared, map, r);
     let evaluation = evaluate(which, &prepared, exact.as_ref(), query, &[]);
     let spec = spec(baseline, limits.cell);
     let options = PlanOptions {
@@ -129,7 +129,12 @@ pub(super) fn execute(
         plan: Some(run.plan_ms),
         certify: Some(answer.certify_ms),
         reference: Some(
-            p.contours + p.approx + p.inflate + evaluation.ms + exact_build_ms + evaluation.exact_ms,
+            p.contours
+                + p.approx
+                + p.inflate
+                + evaluation.ms
+                + exact_build_ms
+                + evaluation.exact_ms,
         ),
         total: load_ms + run.prepare_ms + run.plan_ms,
         ..Timing::default()
@@ -218,7 +223,13 @@ pub(super) fn execute(
         );
     }
     if json.is_none_or(|p| p.as_os_str() != "-") {
-        print_summary(&resolved.scenario.name, &report, &run, checked.as_ref(), rrd);
+        print_summary(
+            &resolved.scenario.name,
+            &report,
+            &run,
+            checked.as_ref(),
+            rrd,
+        );
     }
     if let Some((d, certified, _)) = &replanned {
         if d.replanned.path.is_none() {

@@ -25,6 +25,10 @@ pub(super) struct MethodArgs {
     /// Heading at the goal, radians; default: along the path.
     #[arg(long, allow_hyphen_values = true)]
     pub goal_heading: Option<f64>,
+    /// The paper's pipeline as published: ε as given (default the robot diameter) for every
+    /// obstacle, no refinement of the mDP polygons, no tightening against the pixels.
+    #[arg(long)]
+    pub paper: bool,
 }
 
 impl MethodArgs {
@@ -37,6 +41,7 @@ impl MethodArgs {
         c.smooth.max_curvature = self.max_curvature;
         c.smooth.start_heading = self.start_heading;
         c.smooth.goal_heading = self.goal_heading;
+        c.paper |= self.paper;
         check(&c)?;
         Ok(c)
     }
@@ -59,14 +64,16 @@ pub(super) enum ReferenceArg {
     Off,
 }
 
-/// The exact reference of `map` for radius `r` when `which` asks for it, and its build time
-/// (ms). `None` for R = 0 (the exact model needs a disc).
+/// The exact reference of `map` for radius `r` when `which` asks for it and the prepared
+/// map has none of its own (`--paper`), and its build time (ms). `None` for R = 0 (the exact
+/// model needs a disc).
 pub(super) fn exact_reference(
     which: ReferenceArg,
+    prepared: &crate::pipeline::Prepared,
     map: &crate::map::OccupancyMap,
     r: f64,
 ) -> (Option<crate::reference::ExactReference>, f64) {
-    if which != ReferenceArg::Exact {
+    if which != ReferenceArg::Exact || prepared.exact.is_some() {
         return (None, 0.0);
     }
     let t = std::time::Instant::now();
@@ -87,8 +94,8 @@ pub(super) fn evaluate(
         ReferenceArg::Off => crate::pipeline::evaluate_corridors(prepared, routes),
         _ => crate::pipeline::evaluate(prepared, query, routes),
     };
-    match exact {
-        Some(x) => e.with_exact(x, query),
-        None => e,
+    match exact.or(prepared.exact.as_ref()) {
+        Some(x) if which == ReferenceArg::Exact => e.with_exact(x, query),
+        _ => e,
     }
 }

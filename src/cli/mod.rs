@@ -220,6 +220,7 @@ impl Resolved {
     fn method_config(&self) -> crate::pipeline::MethodConfig {
         let mut c = crate::pipeline::MethodConfig::new(self.robot_radius);
         c.epsilon = self.epsilon;
+        c.paper = self.scenario.paper;
         c
     }
 

@@ -230,9 +230,13 @@ fn execute(
     }
     let config = &settings.method;
     let eps = config.epsilon_m();
-    let prepared = pipeline::prepare(&map, eps, r)?;
+    let options = pipeline::PrepareOptions {
+        paper: config.paper,
+        keep_free: query.iter().flat_map(|q| [q.start, q.goal]).collect(),
+    };
+    let prepared = pipeline::prepare_with(&map, eps, r, &options)?;
     let (exact, exact_build_ms) = match query {
-        Some(_) => exact_reference(settings.reference, &map, r),
+        Some(_) => exact_reference(settings.reference, &prepared, &map, r),
         None => (None, 0.0),
     };
     let recording = outputs.rrd.map(Recording::create).transpose()?;
@@ -266,8 +270,13 @@ fn execute(
             };
             match pipeline::plan(&prepared, &map, q, config, observer) {
                 Ok(run) => {
-                    let mut evaluation =
-                        evaluate(settings.reference, &prepared, exact.as_ref(), q, &run.routes);
+                    let mut evaluation = evaluate(
+                        settings.reference,
+                        &prepared,
+                        exact.as_ref(),
+                        q,
+                        &run.routes,
+                    );
                     evaluation.exact_ms += exact_build_ms;
                     Answer::Run(Box::new(run), evaluation)
                 }

@@ -108,6 +108,13 @@ pub(super) fn print(report: &PlanReport, rrd: Option<&Path>) {
             format!("+{:.3} % vs exact", o.gap_to_corridor_optimum_percent),
         );
     }
+    if let Some(tt) = &report.tightened {
+        row(
+            "tighten",
+            Some(t.tighten.unwrap_or(0.0)),
+            format!("{:.2} m", tt.length_m),
+        );
+    }
     if let Some(tr) = &report.trajectory {
         row(
             "smooth",
@@ -130,12 +137,15 @@ pub(super) fn print(report: &PlanReport, rrd: Option<&Path>) {
     println!("{:<12} {:>10.2}", "total", t.total);
     print_reference(report);
     if let (Some(c), Some(o)) = (&report.route, &report.optimized) {
-        let lengths = [
-            ("route", c.length_m),
-            ("optimized", o.length_m),
-        ]
-        .into_iter()
-        .chain(report.trajectory.as_ref().map(|tr| ("trajectory", tr.length_m)));
+        let lengths = [("route", c.length_m), ("optimized", o.length_m)]
+            .into_iter()
+            .chain(report.tightened.as_ref().map(|t| ("tightened", t.length_m)))
+            .chain(
+                report
+                    .trajectory
+                    .as_ref()
+                    .map(|tr| ("trajectory", tr.length_m)),
+            );
         print_lengths(report, lengths);
         if let Some(tr) = &report.trajectory {
             print_clearance(&tr.certificate);
@@ -165,7 +175,10 @@ pub(super) fn print_reference(report: &PlanReport) {
         ),
         _ => {
             if let Some(why) = &r.exact_unavailable {
-                println!("{:<12} {ms:>10.2} {:>12}   (no exact bracket: {why})", "reference", "-");
+                println!(
+                    "{:<12} {ms:>10.2} {:>12}   (no exact bracket: {why})",
+                    "reference", "-"
+                );
             }
         }
     }

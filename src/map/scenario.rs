@@ -98,6 +98,9 @@ pub struct Scenario {
     pub queries: Vec<Query>,
     /// Polygons (counter-clockwise or not) that appear after the first plan (Scenario 3).
     pub added_obstacles: Vec<Vec<Point>>,
+    /// Run the paper's pipeline as published (`paper = true`): one ε for every obstacle, no
+    /// refinement, no tightening.
+    pub paper: bool,
 }
 
 #[derive(Debug, Deserialize)]
@@ -110,6 +113,8 @@ struct ScenarioFile {
     epsilon: Option<EpsilonField>,
     threshold: Option<u8>,
     unknown: Option<UnknownCells>,
+    #[serde(default)]
+    paper: bool,
     #[serde(default)]
     query: Vec<QueryFile>,
     #[serde(default)]
@@ -154,6 +159,7 @@ impl Scenario {
             unknown: None,
             queries: vec![],
             added_obstacles: vec![],
+            paper: false,
         }
     }
 
@@ -295,6 +301,7 @@ impl Scenario {
             unknown: file.unknown,
             queries,
             added_obstacles,
+            paper: file.paper,
         })
     }
 

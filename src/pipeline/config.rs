@@ -22,6 +22,9 @@ pub struct MethodConfig {
     pub seed: u64,
     /// Stage 6: κ_max and the optional headings.
     pub smooth: SmoothParams,
+    /// The paper's pipeline as published: no refinement of the mDP polygons (stage 2b), no
+    /// tightening against the pixels (stage 5b).
+    pub paper: bool,
 }
 
 /// Why a configuration cannot run. Each message names the setting as the command line does
@@ -69,6 +72,7 @@ impl MethodConfig {
             optimizer: Optimizer::Isoa(SeagullParams::isoa()),
             seed: Self::DEFAULT_SEED,
             smooth: SmoothParams::new(SmoothParams::DEFAULT_MAX_CURVATURE),
+            paper: false,
         }
     }
 

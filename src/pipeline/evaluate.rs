@@ -7,8 +7,8 @@ use std::time::Instant;
 
 use crate::baselines::{ShortestPath, VisibilityGraph};
 use crate::map::Query;
-use crate::reference::{ExactBracket, ExactReference, QueryError};
 use crate::optimize::CorridorOptimum;
+use crate::reference::{ExactBracket, ExactReference, QueryError};
 use crate::route::Corridor;
 
 use super::Prepared;

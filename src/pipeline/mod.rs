@@ -51,6 +51,9 @@ pub struct Timing {
     /// Stage 5: the optimiser on every corridor.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub optimize: Option<f64>,
+    /// Stage 5b: the optimised path made taut against the pixel model.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub tighten: Option<f64>,
     /// Stage 6: the Bezier smoother.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub smooth: Option<f64>,
@@ -85,6 +88,9 @@ impl Timing {
             index: Some(prepared.index),
             route: q.map(|q| q.route),
             optimize: q.map(|q| q.optimize),
+            tighten: q
+                .map(|q| q.tighten)
+                .filter(|_| query.is_some_and(|q| q.tighten > 0.0)),
             smooth: q.map(|q| q.smooth),
             certify: q.map(|q| q.certify),
             prepare: None,

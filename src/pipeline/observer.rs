@@ -22,6 +22,9 @@ pub enum Stage {
     Replan = 7,
     /// A replan run: the new routes.
     Rerouted = 8,
+    /// Stage 5b: the optimised path made taut against the pixels (between stages 5 and 6 in
+    /// the pipeline; numbered 9 so that design.md §6's numbers stay as they are).
+    Tighten = 9,
 }
 
 impl Stage {
@@ -39,6 +42,11 @@ pub enum StageEvent<'a> {
     /// Stage 5: the optimiser on every corridor (with its per-iteration history when the
     /// observer asked for it, see [`Observer::wants_history`]).
     Optimized { optimized: &'a Optimized, ms: f64 },
+    /// Stage 5b: the optimised path made taut against the exact model.
+    Tightened {
+        tightened: &'a crate::reference::Tightened,
+        ms: f64,
+    },
     /// Stage 6: the certified trajectory.
     Smoothed {
         smoothed: &'a Smoothed,

@@ -25,13 +25,15 @@ pub struct Smoothed {
 pub struct QueryTiming {
     pub route: f64,
     pub optimize: f64,
+    /// Stage 5b (0 with `paper`).
+    pub tighten: f64,
     pub smooth: f64,
     pub certify: f64,
 }
 
 impl QueryTiming {
     pub fn total(&self) -> f64 {
-        self.route + self.optimize + self.smooth + self.certify
+        self.route + self.optimize + self.tighten + self.smooth + self.certify
     }
 }
 
@@ -42,7 +44,9 @@ pub struct MethodRun {
     /// The corridors of distinct homotopy classes, the Dijkstra route first (never empty).
     pub routes: Vec<Corridor>,
     pub optimized: Optimized,
-    /// The certified (or not) trajectory of the shortest optimised path.
+    /// Stage 5b: the optimised path made taut against the pixel model (`None` with `paper`).
+    pub tightened: Option<crate::reference::Tightened>,
+    /// The certified (or not) trajectory of the shortest optimised (then tightened) path.
     pub smoothed: Smoothed,
     pub timing: QueryTiming,
 }
@@ -128,14 +132,30 @@ pub fn plan(
     });
 
     let best = &optimized.runs[optimized.best];
-    let (smoothed, smooth, certify) = smooth_certified(
-        map,
-        Some(&prepared.field),
-        r,
-        &best.points,
-        &config.smooth,
-        |a, b| prepared.free.segment_is_free(a, b),
-    );
+    let t = Instant::now();
+    let tightened = match (&prepared.exact, config.paper) {
+        (Some(exact), false) => crate::reference::tighten(exact, &best.points),
+        _ => None,
+    };
+    let tighten = ms(t);
+    if let Some(tt) = &tightened {
+        observer.observe(StageEvent::Tightened {
+            tightened: tt,
+            ms: tighten,
+        });
+    }
+    // The tightened path leaves the method's configuration space (it uses the redundant
+    // area), so its smoothing is checked against the pixels themselves.
+    let res = map.resolution();
+    let field = Some(&prepared.field);
+    let (smoothed, smooth, certify) = match &tightened {
+        Some(tt) => smooth_certified(map, field, r, &tt.points, &config.smooth, |a, b| {
+            map.segment_clearance(a, b, r + res) >= r + crate::geometry::tol::SAME_POINT
+        }),
+        None => smooth_certified(map, field, r, &best.points, &config.smooth, |a, b| {
+            prepared.free.segment_is_free(a, b)
+        }),
+    };
     observer.observe(StageEvent::Smoothed {
         smoothed: &smoothed,
         params: &config.smooth,
@@ -146,10 +166,12 @@ pub fn plan(
         query,
         routes,
         optimized,
+        tightened,
         smoothed,
         timing: QueryTiming {
             route,
             optimize,
+            tighten,
             smooth,
             certify,
         },

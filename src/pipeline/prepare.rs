@@ -8,8 +8,8 @@ use std::time::Instant;
 use crate::approx::{
     ApproxError, ApproxObstacle, Cspace, InflateError, InflateParams, RefineError, Refinement,
 };
-use crate::geometry::Point;
 use crate::geometry::FreeSpaceIndex;
+use crate::geometry::Point;
 use crate::maklink::{Maklink, MaklinkError};
 use crate::map::{DistanceField, OccupancyMap, TracedObstacle};
 
@@ -28,6 +28,10 @@ pub struct Prepared {
     pub free: FreeSpaceIndex,
     /// The map's distance field (the certifier's lower bounds; same verdict, faster).
     pub field: DistanceField,
+    /// The exact free space of the pixel model (design.md §1) that stage 5b tightens the
+    /// optimised path against, and the evaluation's exact bracket reuses (`None` with `paper`
+    /// or R = 0).
+    pub exact: Option<crate::reference::ExactReference>,
     /// The mDP tolerance used, m (the map's; refined obstacles have their own, see
     /// `refinement`).
     pub epsilon: f64,
@@ -55,7 +59,7 @@ pub struct PrepareTiming {
     /// Stage 2b, the refinement (0 with `paper`).
     pub refine: f64,
     pub maklink: f64,
-    /// The free-space index and the distance field.
+    /// The free-space index, the distance field and the exact model.
     pub index: f64,
 }
 
@@ -136,6 +140,11 @@ pub fn prepare_with(
     let maklink = crate::maklink::decompose(&cspace)?;
     let t4 = Instant::now();
     let free = FreeSpaceIndex::new(&cspace.free, &cspace.workspace);
+    let exact = if options.paper || robot_radius <= 0.0 {
+        None
+    } else {
+        crate::reference::ExactReference::new(map, robot_radius).ok()
+    };
     let t5 = Instant::now();
     let ms = |a: Instant, b: Instant| (b - a).as_secs_f64() * 1e3;
     Ok(Prepared {
@@ -145,6 +154,7 @@ pub fn prepare_with(
         maklink,
         free,
         field,
+        exact,
         epsilon,
         refinement,
         timing: PrepareTiming {

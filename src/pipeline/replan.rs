@@ -53,6 +53,8 @@ pub struct ReplanTiming {
 pub struct UpdatedMap<'a> {
     pub map: &'a OccupancyMap,
     pub field: &'a DistanceField,
+    /// Its exact model, to tighten the new path against (stage 5b; `None`: not tightened).
+    pub exact: Option<&'a crate::reference::ExactReference>,
 }
 
 /// What to replan.
@@ -152,19 +154,37 @@ pub fn replan(
         );
         timing.optimize = ms(t);
         let best = &o.runs[o.best];
+        let tightened = match (updated.exact, config.paper) {
+            (Some(exact), false) => crate::reference::tighten(exact, &best.points),
+            _ => None,
+        };
         // The smoother keeps out of the configuration space and out of the added obstacles
-        // grown by R.
-        let (s, smooth, certify) = smooth_certified(
-            updated.map,
-            Some(updated.field),
-            r,
-            &best.points,
-            &config.smooth,
-            |a, b| {
-                prepared.free.segment_is_free(a, b)
-                    && polys.iter().all(|p| distance_segment_polygon(a, b, p) >= r)
-            },
-        );
+        // grown by R; a tightened path is checked against the updated pixels themselves.
+        let res = updated.map.resolution();
+        let (s, smooth, certify) = match &tightened {
+            Some(t) => smooth_certified(
+                updated.map,
+                Some(updated.field),
+                r,
+                &t.points,
+                &config.smooth,
+                |a, b| {
+                    updated.map.segment_clearance(a, b, r + res)
+                        >= r + crate::geometry::tol::SAME_POINT
+                },
+            ),
+            None => smooth_certified(
+                updated.map,
+                Some(updated.field),
+                r,
+                &best.points,
+                &config.smooth,
+                |a, b| {
+                    prepared.free.segment_is_free(a, b)
+                        && polys.iter().all(|p| distance_segment_polygon(a, b, p) >= r)
+                },
+            ),
+        };
         timing.smooth = smooth;
         timing.certify = certify;
         optimized = Some(o);

@@ -250,7 +250,7 @@ pub fn tabs(kind: Kind<'_>, counts: Option<&Counts>) -> Vec<Tab> {
     out.push(stage_tab(
         "4",
         "4 route & corridors".into(),
-        &[cspace.clone(), tree(entity::ROUTE), inc(entity::REFERENCE)],
+        &[cspace.clone(), tree(entity::ROUTE), tree(entity::REFERENCE)],
     ));
     out.push(Tab {
         plot: Some(Plot {
@@ -266,6 +266,7 @@ pub fn tabs(kind: Kind<'_>, counts: Option<&Counts>) -> Vec<Tab> {
                 inc(entity::ROUTE),
                 tree("world/optimize"),
                 inc(entity::OPTIMIZED),
+                inc(entity::TIGHTENED),
             ],
         )
     });
@@ -278,7 +279,11 @@ pub fn tabs(kind: Kind<'_>, counts: Option<&Counts>) -> Vec<Tab> {
         ..stage_tab(
             "6",
             "6 trajectory (arc_length_mm)".into(),
-            &[cspace.clone(), tree(entity::TRAJECTORY)],
+            &[
+                cspace.clone(),
+                inc(entity::TIGHTENED),
+                tree(entity::TRAJECTORY),
+            ],
         )
     });
     if kind == Kind::Replan {
@@ -520,9 +525,11 @@ mod tests {
         entity::ROUTE_ALTERNATIVES,
         entity::ROUTE_OPTIMUM,
         entity::REFERENCE,
+        entity::EXACT_REFERENCE,
         entity::OPTIMIZE_POPULATION,
         entity::OPTIMIZE_BEST,
         entity::OPTIMIZED,
+        entity::TIGHTENED,
         "world/optimize/compare/soa",
         "plots/optimize/compare/soa",
         entity::PLOT_BEST_LENGTH,

@@ -55,6 +55,10 @@ pub mod entity {
     pub const OPTIMIZE_POPULATION: &str = "world/optimize/population";
     pub const OPTIMIZE_BEST: &str = "world/optimize/best";
     pub const OPTIMIZED: &str = "world/optimized";
+    /// Stage 5b: the optimised path made taut against the pixel model.
+    pub const TIGHTENED: &str = "world/tightened";
+    /// Stage 4's exact yardstick: a certified path of the exact bracket's upper length.
+    pub const EXACT_REFERENCE: &str = "world/reference/exact";
     /// Another optimiser's final path on the same corridor, for comparison.
     pub const OPTIMIZE_COMPARE: &str = "world/optimize/compare";
     /// Another optimiser's convergence curve on the same corridor.

@@ -265,6 +265,26 @@ fn log_routes_text(
     log_text(rec, &text)
 }
 
+/// Stage 5b: the optimised path made taut against the pixel model.
+pub fn log_tightened(
+    rec: &RecordingStream,
+    t: &crate::reference::Tightened,
+    ms: f64,
+) -> rerun::RecordingStreamResult<()> {
+    set_stage(rec, Stage::Tighten);
+    rec.log(
+        entity::TIGHTENED,
+        &strips(vec![path_strip(&t.points)], TIGHTENED, 2.0),
+    )?;
+    log_text(
+        rec,
+        &format!(
+            "stage 5b tighten: {:.3} m, taut against the occupied pixel squares in the optimised path's sleeve ({ms:.3} ms)",
+            t.length_m
+        ),
+    )
+}
+
 /// Stage 4 when start and goal are not connected.
 pub fn log_no_path(rec: &RecordingStream) -> rerun::RecordingStreamResult<()> {
     on_every_timeline(rec);
@@ -283,6 +303,19 @@ pub fn log_evaluation(rec: &RecordingStream, e: &Evaluation) -> rerun::Recording
         rec.log(
             entity::ROUTE_OPTIMUM,
             &strips(vec![path_strip(&o.points)], CORRIDOR_OPTIMUM, 1.5),
+        )?;
+    }
+    if let Some(b) = e.bracket() {
+        rec.log(
+            entity::EXACT_REFERENCE,
+            &strips(vec![path_strip(&b.points)], EXACT, 1.0),
+        )?;
+        log_text(
+            rec,
+            &format!(
+                "stage 4 exact reference (pixel model): the true optimum is in [{:.3}, {:.3}] m",
+                b.lower_m, b.upper_m
+            ),
         )?;
     }
     if let Some(r) = &e.cspace_optimum {
@@ -381,6 +414,10 @@ impl Observer for PlanRecorder<'_> {
                     self.last_iteration = best.best_per_iteration.len().saturating_sub(1) as i64;
                 }
                 log_optimized(rec, optimized, ms)
+            }
+            StageEvent::Tightened { tightened, ms } => {
+                rec.set_time_sequence(timeline::ITERATION, self.last_iteration);
+                log_tightened(rec, tightened, ms)
             }
             StageEvent::Smoothed {
                 smoothed,
