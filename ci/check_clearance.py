@@ -13,7 +13,8 @@ Checks, for `trajectory` in PLAN_JSON:
   - every point keeps a Euclidean distance >= robot_radius from every occupied pixel square
     and from the border (reported: the minimum, and the number of violations);
   - the points run from start to goal, at most 0.1 m apart;
-  - length_m <= 1.05 x reference.visibility_optimum_m (the paper's method only: --max-ratio
+  - length_m <= 1.05 x reference.exact_upper_m (else visibility_optimum_m), and never below
+    reference.exact_lower_m (the paper's method only: --max-ratio
     sets it, e.g. higher for baselines);
   - max_curvature <= max_curvature_limit, or pieces are declared in `fallbacks` (Bezier
     trajectories; a baseline's polyline has no curvature bound).
@@ -172,9 +173,15 @@ def main(argv: list[str]) -> int:
             min_clear, worst = d, (x, y)
     if violations:
         errs.append(f"{violations} points closer than R = {r} m (min {min_clear:.5f} m at {worst})")
-    ref = (doc.get("reference") or {}).get("visibility_optimum_m")
+    # The yardstick is the exact optimum's upper bound in the pixel model when the JSON has it
+    # (the c-space optimum otherwise); a path below the exact lower bound is impossible.
+    reference = doc.get("reference") or {}
+    ref = reference.get("exact_upper_m", reference.get("visibility_optimum_m"))
     if ref is None or t["length_m"] > a.max_ratio * ref:
         errs.append(f"length {t['length_m']:.3f} m > {a.max_ratio} x reference {ref}")
+    low = reference.get("exact_lower_m")
+    if low is not None and t["length_m"] < low * (1 - 1e-9):
+        errs.append(f"length {t['length_m']:.6f} m is below the exact lower bound {low} m")
     smoothed = t.get("smoothed", True)
     if smoothed and t["max_curvature"] > t["max_curvature_limit"] + 1e-9:
         errs.append(f"max curvature {t['max_curvature']} > limit {t['max_curvature_limit']}")

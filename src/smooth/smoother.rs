@@ -155,13 +155,16 @@ const ARM_GRID: [f64; 10] = [0.5, 0.45, 0.4, 0.35, 0.3, 0.25, 0.2, 0.15, 0.1, 0.
 /// ```
 /// use gullpath::geometry::Point;
 /// use gullpath::smooth::{SmoothParams, smooth};
-/// // A right-angle turn in open space: one curved corner, curvature within the bound.
+/// // A right-angle turn in open space: two curved pieces that pass through the corner
+/// // waypoint with one tangent there, curvature within the bound, a little longer than the
+/// // polyline (Algorithm 3 interpolates the waypoints).
 /// let path = [Point::new(0.0, 0.0), Point::new(5.0, 0.0), Point::new(5.0, 5.0)];
 /// let params = SmoothParams::new(2.5);
 /// let t = smooth(&path, &params, |_, _| true);
-/// assert!(t.max_curvature() <= 2.5 + 1e-9);
-/// assert!(t.length() < 10.0 && t.length() > 5.0 * 2f64.sqrt());
+/// assert_eq!(t.pieces.len(), 2);
 /// assert!(t.fallbacks().is_empty());
+/// assert!(t.max_curvature() <= 2.5 + 1e-9);
+/// assert!(t.length() > 10.0 && t.length() < 10.5, "{}", t.length());
 /// ```
 pub fn smooth(
     path: &[Point],
