@@ -121,6 +121,8 @@ def expected_kind(path: Path, expect: str) -> str:
         return "approx"
     if path.name.startswith("compare"):
         return "compare"
+    if path.name.startswith("replan"):
+        return "replan"
     return "baseline" if path.name.startswith("base_") else "plan"
 
 
