@@ -51,9 +51,55 @@ fn tighten(c: &mut Criterion) {
     group.finish();
 }
 
+/// Stage 2b on scenarios 1–3 beside the paper's whole per-map preparation (contours, mDP,
+/// c-space, Maklink, free-space index, distance field; no exact reference): issue 13's budget
+/// is refinement ≤ 30 % of it.
+fn refinement(c: &mut Criterion) {
+    use criterion::BatchSize;
+    use gullpath::approx::{InflateParams, refine};
+    use gullpath::pipeline::{PrepareOptions, prepare_with};
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("maps");
+    let mut group = c.benchmark_group("refine");
+    for k in 1..=3 {
+        let s = Scenario::load(&dir.join(format!("scenario{k}.toml"))).expect("scenario loads");
+        let map = s.load_map(&s.load_options()).expect("map loads");
+        let (r, eps) = (s.robot_radius, s.epsilon.resolve(s.robot_radius));
+        let paper = PrepareOptions {
+            paper: true,
+            ..PrepareOptions::default()
+        };
+        group.bench_function(format!("scenario{k}_paper_prepare"), |b| {
+            b.iter(|| prepare_with(&map, eps, r, &paper).unwrap())
+        });
+        let base = prepare_with(&map, eps, r, &paper).unwrap();
+        let params = InflateParams::new(r);
+        group.bench_function(format!("scenario{k}_refine"), |b| {
+            b.iter_batched(
+                || (base.approx.clone(), base.cspace.clone()),
+                |(mut approx, mut cspace)| {
+                    let obstacles = &base.obstacles;
+                    refine(
+                        &map,
+                        &base.field,
+                        obstacles,
+                        &mut approx,
+                        &mut cspace,
+                        eps,
+                        &params,
+                        &[],
+                    )
+                    .unwrap()
+                },
+                BatchSize::LargeInput,
+            )
+        });
+    }
+    group.finish();
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(10);
-    targets = reference, tighten
+    targets = reference, tighten, refinement
 }
 criterion_main!(benches);

@@ -157,13 +157,27 @@ impl Grid {
         let (w, h, res, origin) = (map.width(), map.height(), map.resolution(), map.origin());
         let stride = w + 2;
         let mut free = vec![false; stride * (h + 2)];
+        let bounds = map.bounds();
+        // With d the distance to the nearest occupied centre, the nearest occupied square is
+        // between d − res/√2 (half a diagonal) and d − res/2 away: that centre's own square is
+        // hypot(max(|dx| − ½, 0), max(|dy| − ½, 0)) ≤ hypot(dx, dy) − ½ pixels away. Only the
+        // thin band between the two needs the exact clearance; the field is compared squared,
+        // in pixels².
+        let t = threshold / res;
+        let surely_free = (t + std::f64::consts::FRAC_1_SQRT_2).powi(2);
+        let never_free = (t + 0.5 - 1e-9).max(0.0).powi(2);
         for row in 0..h {
+            let y = origin.y + (h - row) as f64 * res - res / 2.0;
+            let wall_y = (y - bounds.min.y).min(bounds.max.y - y);
             for col in 0..w {
-                let p = Point::new(
-                    origin.x + (col as f64 + 0.5) * res,
-                    origin.y + (h - row) as f64 * res - res / 2.0,
-                );
-                free[(row + 1) * stride + col + 1] = is_clear(map, field, row, col, p, threshold);
+                let x = origin.x + (col as f64 + 0.5) * res;
+                if wall_y.min(x - bounds.min.x).min(bounds.max.x - x) < threshold {
+                    continue;
+                }
+                let d2 = field.squared_centre_distance(row, col);
+                free[(row + 1) * stride + col + 1] = d2 >= surely_free
+                    || (d2 >= never_free
+                        && map.clearance(Point::new(x, y), threshold + res) >= threshold);
             }
         }
         let s = stride as isize;
@@ -235,13 +249,20 @@ impl Grid {
         if cover.iter().all(|&c| c == NONE) {
             return Vec::new();
         }
-        let kept = |i: usize| self.free[i] && cover[i] == NONE;
+        let kept: Vec<bool> = self
+            .free
+            .iter()
+            .zip(cover)
+            .map(|(&f, &c)| f && c == NONE)
+            .collect();
         let comp = self.components(&kept);
         let mut stack = Vec::new();
         // Each blob of swallowed centres, put back on its own (`blob_id` marks its cells).
         let mut blob_id = vec![NONE; n];
         let mut out = Vec::new();
         let mut blob = Vec::new();
+        // The 2 × 2 windows (by their top-left cell) already counted for the current blob.
+        let mut seen = vec![NONE; n];
         let mut id = 0u32;
         for s in 0..n {
             if cover[s] == NONE || blob_id[s] != NONE {
@@ -250,26 +271,30 @@ impl Grid {
             blob.clear();
             blob_id[s] = id;
             stack.push(s);
+            // The kept components the blob touches: the first, and whether there is another.
+            let (mut first, mut several) = (NONE, false);
             while let Some(i) = stack.pop() {
                 blob.push(i);
                 for j in self.neighbours(i) {
-                    if cover[j] != NONE && blob_id[j] == NONE {
-                        blob_id[j] = id;
-                        stack.push(j);
+                    if cover[j] != NONE {
+                        if blob_id[j] == NONE {
+                            blob_id[j] = id;
+                            stack.push(j);
+                        }
+                    } else if kept[j] {
+                        if first == NONE {
+                            first = comp[j];
+                        } else {
+                            several |= comp[j] != first;
+                        }
                     }
                 }
             }
-            let mut touched: Vec<u32> = blob
-                .iter()
-                .flat_map(|&i| self.neighbours(i))
-                .filter(|&j| kept(j))
-                .map(|j| comp[j])
-                .collect();
-            touched.sort_unstable();
-            touched.dedup();
             let this = id;
-            let in_blob = |i: usize| blob_id[i] == this;
-            if touched.len() != 1 || self.euler_change(&blob, &kept, &in_blob) != 0 {
+            if first == NONE
+                || several
+                || self.euler_change(&blob, &kept, &blob_id, &mut seen, this) != 0
+            {
                 // One point per covering obstacle of the blob.
                 let mut obstacles: Vec<u32> = blob.iter().map(|&i| cover[i]).collect();
                 obstacles.sort_unstable();
@@ -287,7 +312,7 @@ impl Grid {
     /// The 8-connected components of the `kept` cells, as a component id per padded cell
     /// (`NONE` elsewhere): runs of kept cells per row, joined with the runs of the row above
     /// that touch them (union–find).
-    fn components(&self, kept: &impl Fn(usize) -> bool) -> Vec<u32> {
+    fn components(&self, kept: &[bool]) -> Vec<u32> {
         let stride = self.w + 2;
         let mut run_of = vec![NONE; self.free.len()];
         let mut parent: Vec<u32> = Vec::new();
@@ -306,12 +331,12 @@ impl Grid {
             let base = row * stride;
             let mut col = 1;
             while col <= self.w {
-                if !kept(base + col) {
+                if !kept[base + col] {
                     col += 1;
                     continue;
                 }
                 let start = col;
-                while col <= self.w && kept(base + col) {
+                while col <= self.w && kept[base + col] {
                     col += 1;
                 }
                 let id = parent.len() as u32;
@@ -336,32 +361,37 @@ impl Grid {
             }
             std::mem::swap(&mut above, &mut this);
         }
+        // Each run's root once, then every cell by table lookup.
+        let roots: Vec<u32> = (0..parent.len() as u32)
+            .map(|x| find(&mut parent, x))
+            .collect();
         for c in run_of.iter_mut().filter(|c| **c != NONE) {
-            *c = find(&mut parent, *c);
+            *c = roots[*c as usize];
         }
         run_of
     }
 
     /// 4 × the change of the Euler number (8-connected foreground: (n1 − n3 − 2·nD)/4 over the
-    /// 2 × 2 windows) when the `blob` cells join the `kept` ones.
+    /// 2 × 2 windows) when the `blob` cells join the `kept` ones. `seen` marks the windows
+    /// already counted for blob `id` (each window once, without sorting).
     fn euler_change(
         &self,
         blob: &[usize],
-        kept: &impl Fn(usize) -> bool,
-        in_blob: &impl Fn(usize) -> bool,
+        kept: &[bool],
+        blob_id: &[u32],
+        seen: &mut [u32],
+        id: u32,
     ) -> i64 {
-        // Padded coordinates: row and column 0 and the last ones are the pad (never kept).
-        let stride = (self.w + 2) as isize;
-        let cell = |r: isize, c: isize, with_blob: bool| -> bool {
-            let i = (r * stride + c) as usize;
-            kept(i) || (with_blob && in_blob(i))
-        };
-        let window = |r: isize, c: isize, with_blob: bool| -> i64 {
+        // Padded indices: row and column 0 and the last ones are the pad (never kept).
+        let stride = self.w + 2;
+        let cell =
+            |i: usize, with_blob: bool| -> bool { kept[i] || (with_blob && blob_id[i] == id) };
+        let window = |i: usize, with_blob: bool| -> i64 {
             let q = [
-                cell(r, c, with_blob),
-                cell(r, c + 1, with_blob),
-                cell(r + 1, c, with_blob),
-                cell(r + 1, c + 1, with_blob),
+                cell(i, with_blob),
+                cell(i + 1, with_blob),
+                cell(i + stride, with_blob),
+                cell(i + stride + 1, with_blob),
             ];
             match q.iter().filter(|&&b| b).count() {
                 1 => 1,
@@ -370,50 +400,17 @@ impl Grid {
                 _ => 0,
             }
         };
-        let mut windows: Vec<(isize, isize)> = blob
-            .iter()
-            .flat_map(|&i| {
-                let (r, c) = (i as isize / stride, i as isize % stride);
-                [(r - 1, c - 1), (r - 1, c), (r, c - 1), (r, c)]
-            })
-            .collect();
-        windows.sort_unstable();
-        windows.dedup();
-        windows
-            .iter()
-            .map(|&(r, c)| window(r, c, true) - window(r, c, false))
-            .sum()
+        let mut change = 0;
+        for &i in blob {
+            for w in [i - stride - 1, i - stride, i - 1, i] {
+                if seen[w] != id {
+                    seen[w] = id;
+                    change += window(w, true) - window(w, false);
+                }
+            }
+        }
+        change
     }
-}
-
-/// Whether the centre `p` of pixel (row, col) has clearance ≥ `threshold` to the occupied
-/// squares and the wall: the distance field decides when it can (its bounds are exact-safe),
-/// the exact clearance otherwise.
-fn is_clear(
-    map: &OccupancyMap,
-    field: &DistanceField,
-    row: usize,
-    col: usize,
-    p: Point,
-    threshold: f64,
-) -> bool {
-    let b = map.bounds();
-    let wall = (p.x - b.min.x)
-        .min(b.max.x - p.x)
-        .min(p.y - b.min.y)
-        .min(b.max.y - p.y);
-    if wall < threshold {
-        return false;
-    }
-    let half_diagonal = map.resolution() * std::f64::consts::FRAC_1_SQRT_2;
-    let centre = field.centre_distance(row, col);
-    if centre - half_diagonal >= threshold {
-        return true;
-    }
-    if centre + half_diagonal < threshold {
-        return false;
-    }
-    map.clearance(p, threshold + map.resolution()) >= threshold
 }
 
 /// The x intervals where the horizontal line at `y` is inside `poly` (even-odd over the

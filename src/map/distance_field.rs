@@ -113,6 +113,12 @@ impl DistanceField {
         }
     }
 
+    /// The squared distance from the centre of pixel (row, col) to the nearest occupied
+    /// centre, in pixels² (∞ when nothing is occupied).
+    pub fn squared_centre_distance(&self, row: usize, col: usize) -> f64 {
+        self.squared[row * self.width + col]
+    }
+
     /// Distance from the centre of pixel (row, col) to the nearest occupied centre, m.
     pub fn centre_distance(&self, row: usize, col: usize) -> f64 {
         self.squared[row * self.width + col].sqrt() * self.resolution
