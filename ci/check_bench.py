@@ -6,7 +6,7 @@ Usage: check_bench.py RESULTS.json [--same OTHER.json ...]
 - Every summary row is recomputed from the raw runs (count, found, certified, success rate,
   min / mean / sample standard deviation of length, mean and median planning time, gap to
   the reference: the exact optimum's certified upper bound in the pixel model) and must match.
-- Every run of the paper's method (isoa, soa, exact, also at another ε: isoa@0.2) before
+- Every run of the method (isoa, paper, soa, exact, also at another ε: isoa@0.2) before
   obstacles are added must be certified, and no certified run of any planner may be shorter
   than the exact lower bound of its map (to 1e-9 relative): no path can beat the truth.
 - Every run that claims certification must report a clearance of at least the robot radius.
@@ -23,7 +23,7 @@ import math
 import statistics
 import sys
 
-METHOD = {"isoa", "soa", "exact"}
+METHOD = {"isoa", "paper", "soa", "exact"}
 
 
 def fail(msg: str) -> None:

@@ -65,7 +65,10 @@ pub fn baseline_colour(b: Baseline) -> Rgb {
 /// in a darker shade of the same colour.
 pub fn planner_colour(spec: &PlannerSpec) -> Rgb {
     let (rgb, variant) = match *spec {
-        PlannerSpec::Method { optimizer, epsilon } => (
+        PlannerSpec::Method { paper: true, .. } => ([120, 120, 120], false),
+        PlannerSpec::Method {
+            optimizer, epsilon, ..
+        } => (
             match optimizer {
                 MethodOptimizer::Isoa => OPTIMIZED,
                 MethodOptimizer::Soa => [150, 90, 20],

@@ -6,7 +6,9 @@
 //! Planners are named as on the command line: the paper's method with one of
 //! its optimisers (`isoa`, `soa`, `exact`; `isoa@0.2` with the mDP tolerance ε = 0.2 m instead
 //! of the scenario's), or a baseline, grid baselines with their cell side (`astar@0.1` =
-//! 8-connected A* on 0.1 m cells; `astar` = 1 m cells, the paper's grid).
+//! 8-connected A* on 0.1 m cells; `astar` = 1 m cells, the paper's grid). `paper` is the
+//! method exactly as the paper has it (iSOA, ε = robot diameter, no refinement, no
+//! tightening: `plan --paper`), beside the default `isoa`.
 
 use std::fmt;
 use std::str::FromStr;
@@ -21,10 +23,12 @@ use crate::pipeline::{MethodConfig, MethodRun, NoObserver, PrepareError, Prepare
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum PlannerSpec {
     /// Maklink corridors, the named optimiser, Bezier smoothing, certification; with its own
-    /// mDP tolerance ε (m), or the scenario's.
+    /// mDP tolerance ε (m), or the scenario's; `paper`: the paper's pipeline (no stage 2b
+    /// or 5b).
     Method {
         optimizer: MethodOptimizer,
         epsilon: Option<f64>,
+        paper: bool,
     },
     /// A grid baseline on cells of `cell` metres.
     Grid { baseline: Baseline, cell: f64 },
@@ -69,7 +73,7 @@ pub const DEFAULT_CELL: f64 = 1.0;
 /// paper's ε = robot diameter), the grid baselines on the paper's 1 m grid, A* also on 0.1 m
 /// cells, D* Lite also on 0.1 m cells (on 1 m cells the start is often blocked, and then
 /// there is no repair to time), and the sampling planners.
-pub const DEFAULT_PLANNERS: &str = "isoa,soa,exact,isoa@0.2,exact@0.2,astar,astar@0.1,bidir-astar,dstar-lite,dstar-lite@0.1,bfs,rrt,bitstar";
+pub const DEFAULT_PLANNERS: &str = "isoa,paper,soa,exact,isoa@0.2,exact@0.2,astar,astar@0.1,bidir-astar,dstar-lite,dstar-lite@0.1,bfs,rrt,bitstar";
 
 impl PlannerSpec {
     /// Whether this is the paper's method.
@@ -81,7 +85,7 @@ impl PlannerSpec {
     /// or nothing.
     pub fn preparation(&self) -> Preparation {
         match *self {
-            PlannerSpec::Method { epsilon, .. } => Preparation::Maklink { epsilon },
+            PlannerSpec::Method { epsilon, paper, .. } => Preparation::Maklink { epsilon, paper },
             PlannerSpec::Grid { cell, .. } => Preparation::Grid { cell },
             PlannerSpec::Sampling(_) => Preparation::None,
         }
@@ -111,6 +115,7 @@ pub enum Preparation {
     /// decomposition.
     Maklink {
         epsilon: Option<f64>,
+        paper: bool,
     },
     /// An 8-connected grid of this cell side, blocked within R of the obstacles.
     Grid {
@@ -122,8 +127,11 @@ pub enum Preparation {
 impl fmt::Display for Preparation {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Preparation::Maklink { epsilon: None } => write!(f, "maklink"),
-            Preparation::Maklink { epsilon: Some(e) } => write!(f, "maklink@{e}"),
+            Preparation::Maklink { paper: true, .. } => write!(f, "maklink-paper"),
+            Preparation::Maklink { epsilon: None, .. } => write!(f, "maklink"),
+            Preparation::Maklink {
+                epsilon: Some(e), ..
+            } => write!(f, "maklink@{e}"),
             Preparation::Grid { cell } => write!(f, "grid@{cell}"),
             Preparation::None => write!(f, "none"),
         }
@@ -133,7 +141,10 @@ impl fmt::Display for Preparation {
 impl fmt::Display for PlannerSpec {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            PlannerSpec::Method { optimizer, epsilon } => {
+            PlannerSpec::Method { paper: true, .. } => write!(f, "paper"),
+            PlannerSpec::Method {
+                optimizer, epsilon, ..
+            } => {
                 let name = optimizer.name();
                 match epsilon {
                     Some(e) => write!(f, "{name}@{e}"),
@@ -167,6 +178,18 @@ impl FromStr for PlannerSpec {
             }
             None => (s, None),
         };
+        if name == "paper" {
+            return match cell {
+                None => Ok(PlannerSpec::Method {
+                    optimizer: MethodOptimizer::Isoa,
+                    epsilon: None,
+                    paper: true,
+                }),
+                Some(_) => Err(format!(
+                    "planner {s:?}: the paper's method has its own ε (the robot diameter)"
+                )),
+            };
+        }
         let method = match name {
             "isoa" => Some(MethodOptimizer::Isoa),
             "soa" => Some(MethodOptimizer::Soa),
@@ -177,6 +200,7 @@ impl FromStr for PlannerSpec {
             return Ok(PlannerSpec::Method {
                 optimizer,
                 epsilon: cell,
+                paper: false,
             });
         }
         let baseline = Baseline::ALL
@@ -184,7 +208,7 @@ impl FromStr for PlannerSpec {
             .find(|b| b.name() == name)
         .ok_or_else(|| {
             format!(
-                "unknown planner {name:?} (isoa, soa, exact, astar, bidir-astar, dstar-lite, bfs, rrt, bitstar; grid ones as NAME@CELL)"
+                "unknown planner {name:?} (isoa, paper, soa, exact, astar, bidir-astar, dstar-lite, bfs, rrt, bitstar; grid ones as NAME@CELL)"
             )
         })?;
         if baseline.on_grid() {
@@ -277,10 +301,19 @@ impl PlannerSpec {
     /// (its own, or `options`'s).
     pub fn method_config(&self, options: &PlanOptions) -> MethodConfig {
         let mut c = options.method;
-        if let PlannerSpec::Method { optimizer, epsilon } = *self {
+        if let PlannerSpec::Method {
+            optimizer,
+            epsilon,
+            paper,
+        } = *self
+        {
             c.optimizer = optimizer.optimizer();
             if let Some(e) = epsilon {
                 c.epsilon = crate::map::Epsilon::Metres(e);
+            }
+            if paper {
+                c.paper = true;
+                c.epsilon = crate::map::Epsilon::Auto;
             }
         }
         c
@@ -296,7 +329,16 @@ impl PlannerSpec {
         Ok(match *self {
             PlannerSpec::Method { .. } => {
                 let c = self.method_config(options);
-                Model::Method(Box::new(crate::pipeline::prepare(map, c.epsilon_m(), r)?))
+                let prepare = crate::pipeline::PrepareOptions {
+                    paper: c.paper,
+                    ..Default::default()
+                };
+                Model::Method(Box::new(crate::pipeline::prepare_with(
+                    map,
+                    c.epsilon_m(),
+                    r,
+                    &prepare,
+                )?))
             }
             PlannerSpec::Grid { cell, .. } => Model::Grid(Grid::from_map(map, cell, r)),
             PlannerSpec::Sampling(_) => Model::Continuous,
@@ -433,7 +475,7 @@ mod tests {
     #[test]
     fn names_round_trip() {
         let list = PlannerSpec::parse_list(DEFAULT_PLANNERS).unwrap();
-        assert_eq!(list.len(), 13);
+        assert_eq!(list.len(), 14);
         let text: Vec<String> = list.iter().map(|p| p.to_string()).collect();
         assert_eq!(text.join(","), DEFAULT_PLANNERS);
         assert_eq!(
@@ -451,15 +493,26 @@ mod tests {
             "isoa@0.2".parse::<PlannerSpec>().unwrap(),
             PlannerSpec::Method {
                 optimizer: MethodOptimizer::Isoa,
-                epsilon: Some(0.2)
+                epsilon: Some(0.2),
+                paper: false,
             }
         );
+        let paper = "paper".parse::<PlannerSpec>().unwrap();
+        assert_eq!(paper.to_string(), "paper");
+        assert!(matches!(paper, PlannerSpec::Method { paper: true, .. }));
     }
 
     #[test]
     fn bad_names_are_rejected() {
         for bad in [
-            "", "dijkstra", "isoa@0", "rrt@0.5", "astar@x", "astar@0", "astar@-1",
+            "",
+            "dijkstra",
+            "isoa@0",
+            "paper@0.2",
+            "rrt@0.5",
+            "astar@x",
+            "astar@0",
+            "astar@-1",
         ] {
             assert!(PlannerSpec::parse_list(bad).is_err(), "{bad}");
         }

@@ -13,14 +13,16 @@ use super::{
 use crate::baselines::{Baseline, Grid, Limits, planner};
 use crate::geometry::{Point, Polygon};
 use crate::map::{DistanceField, Epsilon, OccupancyMap, Query};
-use crate::pipeline::{MethodConfig, Prepared, ReplanRequest, UpdatedMap, prepare, replan};
+use crate::pipeline::{MethodConfig, Prepared, ReplanRequest, UpdatedMap, replan};
 use crate::planner::{CertifyOn, ModelRef, PlanOptions};
 
 /// One map prepared for every planner: the method's model at each ε (`None` = the
-/// scenario's, always built: the references use it) and each grid.
+/// scenario's, always built: the references use it), the paper's when asked for, and each
+/// grid.
 struct MapData {
     map: OccupancyMap,
-    models: Vec<(Option<f64>, Prepared)>,
+    /// Keyed by (ε, the paper's pipeline).
+    models: Vec<((Option<f64>, bool), Prepared)>,
     grids: Vec<(f64, Grid)>,
 }
 
@@ -34,17 +36,18 @@ impl MapData {
             scenario: s.name.clone(),
             message: e.to_string(),
         };
-        let mut epsilons = vec![None];
+        let mut keys = vec![(None, false)];
         for p in preps {
-            if let Preparation::Maklink { epsilon: Some(e) } = *p {
-                epsilons.push(Some(e));
+            if let Preparation::Maklink { epsilon, paper } = *p {
+                if !keys.contains(&(epsilon, paper)) {
+                    keys.push((epsilon, paper));
+                }
             }
         }
         let mut models = Vec::new();
-        for eps in epsilons {
-            let prepared =
-                prepare(&map, eps.unwrap_or(s.epsilon), s.robot_radius).map_err(|e| err(&e))?;
-            models.push((eps, prepared));
+        for (eps, paper) in keys {
+            let prepared = prepare_model(&map, s, eps, paper).map_err(|e| err(&e))?;
+            models.push(((eps, paper), prepared));
         }
         let grids = preps
             .iter()
@@ -60,7 +63,7 @@ impl MapData {
 
     /// The certifier's distance field of this map (part of every method preparation).
     fn field(&self) -> &DistanceField {
-        &self.model(None).field
+        &self.model(None, false).field
     }
 
     /// The map and its field, to certify a path on.
@@ -71,11 +74,12 @@ impl MapData {
         }
     }
 
-    /// The method's model at `epsilon` (built for every ε a planner asks for).
-    fn model(&self, epsilon: Option<f64>) -> &Prepared {
+    /// The method's model at `epsilon`, the paper's or not (built for every one a planner
+    /// asks for).
+    fn model(&self, epsilon: Option<f64>, paper: bool) -> &Prepared {
         self.models
             .iter()
-            .find(|(e, _)| *e == epsilon)
+            .find(|(k, _)| *k == (epsilon, paper))
             .or(self.models.first())
             .map(|(_, m)| m)
             .expect("the scenario's model is always built")
@@ -212,7 +216,7 @@ pub(super) fn run(
                 variants.push(MapVariant::Updated);
             }
             variants.into_iter().flat_map(move |v| {
-                let prepared = d.map(v).model(None);
+                let prepared = d.map(v).model(None, false);
                 s.queries
                     .iter()
                     .enumerate()
@@ -292,11 +296,11 @@ fn time_preparation(
             .map(|_| {
                 let t = Instant::now();
                 match preparation {
-                    Preparation::Maklink { epsilon } => {
+                    Preparation::Maklink { epsilon, paper } => {
                         // Contours, mDP, inflation, the decomposition, the free-space index
                         // and the certifier's distance field; the map as loaded.
-                        let eps = epsilon.unwrap_or(s.epsilon);
-                        std::hint::black_box(prepare(&d.map, eps, s.robot_radius).is_ok());
+                        let m = prepare_model(&d.map, s, epsilon, paper);
+                        std::hint::black_box(m.is_ok());
                     }
                     Preparation::Grid { cell } => {
                         std::hint::black_box(Grid::from_map(&d.map, cell, s.robot_radius));
@@ -378,10 +382,11 @@ fn run_query(
     let check = d.map(phase.certified_on());
     let options = options(s, config);
     match (*planner, phase) {
-        (PlannerSpec::Method { epsilon, .. }, Phase::Replan) => {
+        (PlannerSpec::Method { epsilon, paper, .. }, Phase::Replan) => {
             let mut method = planner.method_config(&options);
             method.seed = seed;
-            run_method_replan(s, d, Query { start, goal }, epsilon, &method)
+            let model = d.original.model(epsilon, paper);
+            run_method_replan(s, d, Query { start, goal }, model, &method)
         }
         (PlannerSpec::Grid { baseline, cell }, Phase::Replan) => {
             let limits = Limits {
@@ -412,7 +417,9 @@ fn run_query(
         }
         (spec, _) => {
             let model = match spec {
-                PlannerSpec::Method { epsilon, .. } => ModelRef::Method(md.model(epsilon)),
+                PlannerSpec::Method { epsilon, paper, .. } => {
+                    ModelRef::Method(md.model(epsilon, paper))
+                }
                 PlannerSpec::Grid { cell, .. } => match md.grid(cell) {
                     Some(g) => ModelRef::Grid(g),
                     None => {
@@ -439,6 +446,27 @@ fn run_query(
     }
 }
 
+/// The method's per-map preparation at `epsilon` (or the scenario's), the paper's pipeline
+/// (ε = the robot diameter, no refinement) when `paper`.
+fn prepare_model(
+    map: &OccupancyMap,
+    s: &BenchScenario,
+    epsilon: Option<f64>,
+    paper: bool,
+) -> Result<Prepared, crate::pipeline::PrepareError> {
+    let r = s.robot_radius;
+    let options = crate::pipeline::PrepareOptions {
+        paper,
+        ..Default::default()
+    };
+    let eps = if paper {
+        2.0 * r
+    } else {
+        epsilon.unwrap_or(s.epsilon)
+    };
+    crate::pipeline::prepare_with(map, eps, r, &options)
+}
+
 /// The method after the obstacles appear (paper §6.2, Scenario 3): the Maklink local update,
 /// the routes again, the optimiser, and the smoother checked against the configuration space
 /// minus the added obstacles grown by R; certified on the updated map. The full rebuild that
@@ -447,7 +475,7 @@ fn run_method_replan(
     s: &BenchScenario,
     d: &ScenarioData,
     query: Query,
-    epsilon: Option<f64>,
+    model: &Prepared,
     method: &MethodConfig,
 ) -> RunRecord {
     let check = d.map(MapVariant::Updated);
@@ -458,10 +486,10 @@ fn run_method_replan(
         updated: Some(UpdatedMap {
             map: &check.map,
             field: check.field(),
-            exact: check.model(None).exact.as_ref(),
+            exact: check.model(None, false).exact.as_ref(),
         }),
     };
-    let replanned = match replan(d.original.model(epsilon), s.map.bounds(), &request, method) {
+    let replanned = match replan(model, s.map.bounds(), &request, method) {
         Ok(x) => x,
         Err(e) => return record(None, 0.0, 0, Some(e.to_string())),
     };

@@ -81,7 +81,14 @@ pub(super) fn run(args: &CompareArgs) -> Result<(), Failure> {
     for spec in &planners {
         // The method at the scenario's ε shares the prepared map; every other planner prepares
         // its own model (timed as its preparation; a grid's inside the baseline's run).
-        let shared = matches!(spec, PlannerSpec::Method { epsilon: None, .. });
+        let shared = matches!(
+            spec,
+            PlannerSpec::Method {
+                epsilon: None,
+                paper: false,
+                ..
+            }
+        );
         let t = std::time::Instant::now();
         let own = if shared {
             None

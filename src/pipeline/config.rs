@@ -54,6 +54,13 @@ impl MethodConfig {
     /// `examples/corridor_count.rs`: on the generated maps' 15 queries the best of the first
     /// 1 / 2 / 4 corridors is within 19.1 / 1.4 / 0.0 % of the visibility-graph optimum.
     pub const DEFAULT_CORRIDORS: usize = 4;
+    /// Homotopy classes searched per corridor optimised (not with `paper`): the `corridors`
+    /// kept are the Dijkstra route's class and the classes with the shortest exact corridor
+    /// optimum (the funnel, microseconds each) among `CANDIDATES_PER_CORRIDOR × corridors`
+    /// found in order of midpoint-route length. The midpoint route ranks classes poorly where
+    /// the lines are long: on Scenario 3 after the obstacles appear, the optimum's class is the
+    /// 6th by midpoint length, 1st by funnel length.
+    pub const CANDIDATES_PER_CORRIDOR: usize = 2;
     /// Most corridors one run may ask for (the homotopy search is polynomial in k, not cheap).
     pub const MAX_CORRIDORS: usize = 100;
     /// The seed of the default run.

@@ -25,7 +25,8 @@ pub use evaluate::{
 };
 pub use observer::{NoObserver, Observer, Stage, StageEvent};
 pub use plan::{
-    MethodRun, PlanError, QueryTiming, Smoothed, certify_polyline, plan, smooth_certified,
+    MethodRun, PlanError, QueryTiming, Smoothed, certify_polyline, corridors, plan,
+    smooth_certified,
 };
 pub use prepare::{PrepareError, PrepareOptions, PrepareTiming, Prepared, prepare, prepare_with};
 pub use replan::{ReplanError, ReplanRequest, ReplanTiming, Replanned, UpdatedMap, replan};

@@ -105,9 +105,8 @@ pub fn plan(
         }
         .into());
     }
-    let Query { start, goal } = query;
     let t = Instant::now();
-    let routes = crate::route::homotopy_routes(&prepared.maklink, start, goal, config.corridors)?;
+    let routes = corridors(&prepared.maklink, query, config)?;
     let route = ms(t);
     if routes.is_empty() {
         return Err(PlanError::NoPath { route_ms: route });
@@ -176,6 +175,39 @@ pub fn plan(
             certify,
         },
     })
+}
+
+/// Stage 4: the corridors to optimise — the paper's k shortest homotopy classes by midpoint
+/// route, or by default the Dijkstra route's class and the `corridors − 1` others with the
+/// shortest corridor optimum among twice as many classes
+/// ([`MethodConfig::CANDIDATES_PER_CORRIDOR`]). The Dijkstra route stays first.
+pub fn corridors(
+    maklink: &crate::maklink::Maklink,
+    query: Query,
+    config: &MethodConfig,
+) -> Result<Vec<Corridor>, RouteError> {
+    let k = config.corridors;
+    if config.paper {
+        return crate::route::homotopy_routes(maklink, query.start, query.goal, k);
+    }
+    let searched = k.saturating_mul(MethodConfig::CANDIDATES_PER_CORRIDOR);
+    let mut found = crate::route::homotopy_routes(maklink, query.start, query.goal, searched)?;
+    if found.len() <= k {
+        return Ok(found);
+    }
+    let rest = found.split_off(1);
+    let mut ranked: Vec<(f64, Corridor)> = rest
+        .into_iter()
+        .map(|c| {
+            (
+                crate::optimize::funnel::corridor_optimum(maklink, &c).length,
+                c,
+            )
+        })
+        .collect();
+    ranked.sort_by(|a, b| a.0.total_cmp(&b.0));
+    found.extend(ranked.into_iter().take(k - 1).map(|(_, c)| c));
+    Ok(found)
 }
 
 /// Stage 6: smooths `path` with the free-space test `is_free(a, b)` for the smoother's safety

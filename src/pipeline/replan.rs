@@ -136,8 +136,7 @@ pub fn replan(
 
     let t = Instant::now();
     let routes = match request.query {
-        Some(q) => crate::route::homotopy_routes(&maklink, q.start, q.goal, config.corridors)
-            .map_err(PlanError::from)?,
+        Some(q) => super::plan::corridors(&maklink, q, config).map_err(PlanError::from)?,
         None => Vec::new(),
     };
     timing.route = ms(t);
