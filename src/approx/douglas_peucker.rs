@@ -8,10 +8,25 @@ use crate::geometry::{
     EPS, Point, SegmentIntersection, cross, farthest_pair, segment_intersection,
 };
 
+/// The DP tolerance: one ε for the whole ring (the paper's), or one per contour point (stage
+/// 2b refines a ring only near where it closed a passage). A chain is kept as one edge when
+/// no point deviates by more than its own tolerance; otherwise it is split at the point that
+/// exceeds its tolerance most (with one ε: the farthest point, as the paper has it).
+#[derive(Debug, Clone, Copy)]
+pub enum Tolerance<'a> {
+    Uniform(f64),
+    PerPoint(&'a [f64]),
+}
+
 /// Indices (ascending, starting at the first split point) of the contour points the closed
 /// Douglas–Peucker simplification keeps. At least two for any ring of two or more points;
 /// exactly two means the whole ring lies within ε of one line.
 pub fn douglas_peucker_closed(ring: &[Point], epsilon: f64) -> Vec<usize> {
+    douglas_peucker_closed_with(ring, Tolerance::Uniform(epsilon))
+}
+
+/// [`douglas_peucker_closed`] with a per-point tolerance (`PerPoint` has one per ring point).
+pub fn douglas_peucker_closed_with(ring: &[Point], epsilon: Tolerance<'_>) -> Vec<usize> {
     let n = ring.len();
     let Some((i, j)) = farthest_pair(ring) else {
         return (0..n).collect();
@@ -28,8 +43,13 @@ pub fn douglas_peucker_closed(ring: &[Point], epsilon: f64) -> Vec<usize> {
 /// crossing edge is split at its farthest contour point, as DP would at a smaller ε (the
 /// topology-preserving variant of Saalfeld 1999). Ends with the plain result if no split helps.
 pub fn douglas_peucker_closed_simple(ring: &[Point], epsilon: f64) -> Vec<usize> {
+    douglas_peucker_closed_simple_with(ring, Tolerance::Uniform(epsilon))
+}
+
+/// [`douglas_peucker_closed_simple`] with a per-point tolerance.
+pub fn douglas_peucker_closed_simple_with(ring: &[Point], epsilon: Tolerance<'_>) -> Vec<usize> {
     let n = ring.len();
-    let mut kept = douglas_peucker_closed(ring, epsilon);
+    let mut kept = douglas_peucker_closed_with(ring, epsilon);
     for _ in 0..n {
         let m = kept.len();
         if m < 3 {
@@ -90,7 +110,12 @@ fn line_distance(p: Point, a: Point, b: Point) -> f64 {
 
 /// The contour's DP polygon: the kept points in ring order.
 pub fn douglas_peucker_ring(ring: &[Point], epsilon: f64) -> Vec<Point> {
-    douglas_peucker_closed(ring, epsilon)
+    douglas_peucker_ring_with(ring, Tolerance::Uniform(epsilon))
+}
+
+/// [`douglas_peucker_ring`] with a per-point tolerance.
+pub fn douglas_peucker_ring_with(ring: &[Point], epsilon: Tolerance<'_>) -> Vec<Point> {
+    douglas_peucker_closed_with(ring, epsilon)
         .into_iter()
         .map(|k| ring[k])
         .collect()
@@ -98,7 +123,13 @@ pub fn douglas_peucker_ring(ring: &[Point], epsilon: f64) -> Vec<Point> {
 
 /// Pushes the interior points kept on the chain `from..to` (indices modulo the ring length,
 /// `to > from`), in order, excluding both end points.
-fn simplify_chain(ring: &[Point], from: usize, to: usize, epsilon: f64, kept: &mut Vec<usize>) {
+fn simplify_chain(
+    ring: &[Point],
+    from: usize,
+    to: usize,
+    epsilon: Tolerance<'_>,
+    kept: &mut Vec<usize>,
+) {
     let n = ring.len();
     // Explicit stack: contours of large obstacles can be thousands of points long.
     let mut stack = vec![(from, to)];
@@ -117,13 +148,20 @@ fn simplify_chain(ring: &[Point], from: usize, to: usize, epsilon: f64, kept: &m
                 } else {
                     ring[k % n].distance(pa)
                 };
-                (k, d)
+                match epsilon {
+                    Tolerance::Uniform(_) => (k, d),
+                    Tolerance::PerPoint(t) => (k, d - t[k % n]),
+                }
             })
             .fold(
-                (a, -1.0),
+                (a, f64::NEG_INFINITY),
                 |best, cur| if cur.1 > best.1 { cur } else { best },
             );
-        if dmax > epsilon {
+        let split = match epsilon {
+            Tolerance::Uniform(e) => dmax > e,
+            Tolerance::PerPoint(_) => dmax > 0.0,
+        };
+        if split {
             found.push(far);
             stack.push((a, far));
             stack.push((far, b));

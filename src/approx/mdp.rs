@@ -25,7 +25,7 @@
 //! so their edges shift into the hole and the free region only shrinks. A hole whose shrunken
 //! polygon is not valid is filled (dropped), which keeps the result conservative.
 
-use super::douglas_peucker::douglas_peucker_closed_simple;
+use super::douglas_peucker::{Tolerance, douglas_peucker_closed_simple_with};
 use crate::geometry::{
     Containment, EPS, Point, cross, distance_point_segment, farthest_pair, line_intersection,
     point_in_ring, region_within, remove_collinear, ring_edges, ring_is_simple, segments_cross,
@@ -76,7 +76,12 @@ pub struct MdpRing {
 /// `epsilon` > 0 is the DP tolerance in metres. The result is simple and contains the region
 /// of `contour`.
 pub fn mdp_outer(contour: &[Point], epsilon: f64) -> MdpRing {
-    let dp = douglas_peucker_closed_simple(contour, epsilon);
+    mdp_outer_with(contour, Tolerance::Uniform(epsilon))
+}
+
+/// [`mdp_outer`] with a per-point DP tolerance (stage 2b's local refinement).
+pub fn mdp_outer_with(contour: &[Point], epsilon: Tolerance<'_>) -> MdpRing {
+    let dp = douglas_peucker_closed_simple_with(contour, epsilon);
     if dp.len() < 3 {
         return MdpRing {
             ring: oriented_box(contour),
@@ -98,7 +103,12 @@ pub fn mdp_outer(contour: &[Point], epsilon: f64) -> MdpRing {
 /// hole, so the free region only shrinks. `None` when no valid shrunken hole is found (then the
 /// hole is filled).
 pub fn mdp_hole(contour: &[Point], epsilon: f64) -> Option<MdpRing> {
-    let dp = douglas_peucker_closed_simple(contour, epsilon);
+    mdp_hole_with(contour, Tolerance::Uniform(epsilon))
+}
+
+/// [`mdp_hole`] with a per-point DP tolerance.
+pub fn mdp_hole_with(contour: &[Point], epsilon: Tolerance<'_>) -> Option<MdpRing> {
+    let dp = douglas_peucker_closed_simple_with(contour, epsilon);
     if dp.len() < 3 {
         return None;
     }

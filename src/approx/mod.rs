@@ -12,10 +12,11 @@ pub mod refine;
 pub mod sweep;
 
 pub use douglas_peucker::{
-    douglas_peucker_closed, douglas_peucker_closed_simple, douglas_peucker_ring,
+    Tolerance, douglas_peucker_closed, douglas_peucker_closed_simple, douglas_peucker_ring,
+    douglas_peucker_ring_with,
 };
 pub use inflate::{Cspace, CspaceObstacle, InflateError, InflateParams, inflate};
-pub use mdp::{Construction, MdpRing, mdp_hole, mdp_outer};
+pub use mdp::{Construction, MdpRing, mdp_hole, mdp_hole_with, mdp_outer, mdp_outer_with};
 pub use refine::{RefineError, RefinedObstacle, Refinement, refine};
 
 use crate::geometry::{Point, Polygon, Rect, clip_ring_to_rect, signed_area};
@@ -78,19 +79,83 @@ pub fn approximate_obstacle(
     map: &Rect,
 ) -> Result<ApproxObstacle, ApproxError> {
     check_epsilon(epsilon)?;
-    let outer = mdp_outer(&obstacle.outer, epsilon);
-    let dp = douglas_peucker_ring(&obstacle.outer, epsilon);
+    Ok(approximate_rings(
+        obstacle,
+        Tolerance::Uniform(epsilon),
+        |_| Tolerance::Uniform(epsilon),
+        map,
+    ))
+}
+
+/// Per-point DP tolerances of one traced obstacle (m): one per point of its outer ring and of
+/// each hole. Stage 2b lowers them only near where the obstacle's grown polygon closed a
+/// passage, so the rest of the outline keeps the map's ε (and its few vertices).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PointTolerances {
+    pub outer: Vec<f64>,
+    pub holes: Vec<Vec<f64>>,
+}
+
+impl PointTolerances {
+    /// ε at every point of `obstacle`.
+    pub fn uniform(obstacle: &TracedObstacle, epsilon: f64) -> PointTolerances {
+        PointTolerances {
+            outer: vec![epsilon; obstacle.outer.len()],
+            holes: obstacle.holes.iter().map(|h| vec![epsilon; h.len()]).collect(),
+        }
+    }
+
+    /// The smallest tolerance of any point.
+    pub fn finest(&self) -> f64 {
+        self.outer
+            .iter()
+            .chain(self.holes.iter().flatten())
+            .copied()
+            .fold(f64::INFINITY, f64::min)
+    }
+}
+
+/// [`approximate_obstacle`] with a tolerance per contour point (all of them > 0).
+pub fn approximate_obstacle_with(
+    obstacle: &TracedObstacle,
+    tolerances: &PointTolerances,
+    map: &Rect,
+) -> Result<ApproxObstacle, ApproxError> {
+    if let Some(&bad) = tolerances
+        .outer
+        .iter()
+        .chain(tolerances.holes.iter().flatten())
+        .find(|e| !(e.is_finite() && **e > 0.0))
+    {
+        return Err(ApproxError::BadEpsilon(bad));
+    }
+    Ok(approximate_rings(
+        obstacle,
+        Tolerance::PerPoint(&tolerances.outer),
+        |h| Tolerance::PerPoint(&tolerances.holes[h]),
+        map,
+    ))
+}
+
+fn approximate_rings<'a>(
+    obstacle: &TracedObstacle,
+    outer_tolerance: Tolerance<'a>,
+    hole_tolerance: impl Fn(usize) -> Tolerance<'a>,
+    map: &Rect,
+) -> ApproxObstacle {
+    let outer = mdp_outer_with(&obstacle.outer, outer_tolerance);
+    let dp = douglas_peucker_ring_with(&obstacle.outer, outer_tolerance);
     let mut holes = Vec::new();
     let mut filled_holes = 0;
-    for hole in &obstacle.holes {
-        match mdp_hole(hole, epsilon) {
+    for (h, hole) in obstacle.holes.iter().enumerate() {
+        match mdp_hole_with(hole, hole_tolerance(h)) {
             Some(h) => holes.push(h.ring),
             None => filled_holes += 1,
         }
     }
     let mdp_area = signed_area(&clip_ring_to_rect(&outer.ring, map))
         + holes.iter().map(|h| signed_area(h)).sum::<f64>();
-    Ok(ApproxObstacle {
+    ApproxObstacle {
         dp,
         mdp: Polygon::new(outer.ring, holes),
         construction: outer.construction,
@@ -98,7 +163,7 @@ pub fn approximate_obstacle(
         filled_holes,
         obstacle_area: obstacle.area,
         mdp_area,
-    })
+    }
 }
 
 /// [`approximate_obstacle`] for every obstacle, in order.

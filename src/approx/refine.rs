@@ -5,22 +5,26 @@
 //! pixel model, or swallow a start that is free. Giving away free space is the method's
 //! trade-off; changing the free space's topology is not. The test works on the pixel centres:
 //!
-//! - *free* centres: true clearance to the occupied squares and the wall ≥ T = R + res/2 + the
-//!   inflation's corner excess R·(1/cos(α/2) − 1) (+ margins). Every passage at least one pixel
-//!   wider than 2R has such centres along it (its centre line has clearance ≥ R + res/2);
+//! - *free* centres: true clearance to the occupied squares and the wall ≥ T = R + f + the
+//!   inflation's corner excess R·(1/cos(α/2) − 1) (+ margins), f = 0.05 px the finest DP
+//!   tolerance. A passage whose centre line passes a pixel centre with that clearance is
+//!   found: every passage at least one pixel wider than 2R + 2f, and most narrower ones;
 //! - *swallowed* centres: free ones inside a configuration-space obstacle;
 //! - each 8-connected blob of swallowed centres is put back in turn: if that changes the
 //!   number of components of the kept free centres, or their Euler number (components − holes,
 //!   counted on 2 × 2 windows, Gray 1971), the blob closed a passage (or filled a pocket), and
-//!   the obstacles whose grown mDP polygon covers it are approximated again at half their ε.
+//!   the obstacles whose grown mDP polygon covers it get the fine tolerance f on the stretch of
+//!   outline near it (per contour point; the rest keeps the map's ε and its few vertices).
 //!
-//! Rounds repeat until no blob changes the topology or ε reaches the floor res/2. Query points
-//! with clearance ≥ R (`keep_free`) are checked the same way: one inside an obstacle refines
-//! it. Blobs that only widen an obstacle (the redundant area along its side) are kept: they are
+//! Rounds repeat until no blob changes the topology (the stretch doubles each time an obstacle
+//! blocks again). Query points with clearance ≥ R (`keep_free`) are checked the same way: one
+//! inside an obstacle refines it there. Blobs that only widen an obstacle (the redundant area
+//! along its side) are kept: they are
 //! the paper's trade-off of vertices against area.
 
 use super::{
-    ApproxError, ApproxObstacle, Cspace, InflateError, InflateParams, approximate_obstacle, inflate,
+    ApproxError, ApproxObstacle, Cspace, InflateError, InflateParams, PointTolerances,
+    approximate_obstacle_with, inflate,
 };
 use crate::geometry::{Point, Polygon, distance_segment_polygon};
 use crate::map::{DistanceField, OccupancyMap, TracedObstacle};
@@ -30,21 +34,24 @@ use crate::map::{DistanceField, OccupancyMap, TracedObstacle};
 pub struct Refinement {
     /// Rounds of re-approximation (0: nothing was swallowed).
     pub rounds: usize,
-    /// The obstacles approximated again, with their final ε.
+    /// The obstacles approximated again, with their finest ε.
     pub obstacles: Vec<RefinedObstacle>,
-    /// Swallowed centres still covered at the ε floor (0 when the topology is kept).
+    /// Swallowed centres still covered when nothing more can be refined (0 when the topology
+    /// is kept).
     pub unresolved: usize,
     /// Pixel centres found swallowed in the first round.
     pub swallowed: usize,
 }
 
-/// One obstacle approximated at a finer ε than the map's.
+/// One obstacle whose outline was approximated more finely near a closed passage.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct RefinedObstacle {
     /// Index into the traced obstacles.
     pub obstacle: usize,
-    /// Its ε, m.
+    /// Its finest ε, m (the map's ε elsewhere on its outline).
     pub epsilon: f64,
+    /// Contour points whose tolerance was lowered (of the obstacle's `contour_points`).
+    pub refined_points: usize,
 }
 
 /// Why refining failed.
@@ -56,12 +63,19 @@ pub enum RefineError {
     Inflate(#[from] InflateError),
 }
 
-/// Most rounds: ε halves each round, so 8 rounds take ε from 2 m to below 1 cm.
-const MAX_ROUNDS: usize = 8;
+/// Most rounds; each doubles the stretch of outline refined around a blocking point.
+const MAX_ROUNDS: usize = 3;
+/// The tolerance near a closed passage, in pixels: the outline is followed to within this
+/// (and the inflation's corner excess), so any passage whose centre line keeps R plus that
+/// much clearance stays open.
+const FINE_PX: f64 = 0.05;
 
 /// Refines `approx` (and `cspace`, grown with `params`) in place until no blob of swallowed
 /// free pixel centres changes the free space's topology (module docs), and none of
-/// `keep_free` (clearance ≥ R) lies inside a configuration-space obstacle.
+/// `keep_free` (clearance ≥ R) lies inside a configuration-space obstacle. Each blocking
+/// point lowers the DP tolerance to [`FINE_PX`] pixels on the stretch of its obstacles'
+/// outlines within reach of it (R + 2ε + a pixel, doubled each time the same obstacle blocks
+/// again), so the rest of each outline keeps the map's ε.
 #[allow(clippy::too_many_arguments)]
 pub fn refine(
     map: &OccupancyMap,
@@ -75,15 +89,18 @@ pub fn refine(
 ) -> Result<Refinement, RefineError> {
     let r = params.robot_radius;
     let res = map.resolution();
-    let floor = res / 2.0;
+    let fine = res * FINE_PX;
     let excess = r * (1.0 / (params.max_join_angle / 2.0).cos() - 1.0) + params.margin;
-    let grid = Grid::new(map, field, r + floor + excess + 1e-6);
+    let grid = Grid::new(map, field, r + fine + excess + 1e-6);
     let keep: Vec<Point> = keep_free
         .iter()
         .copied()
         .filter(|&p| map.bounds().contains(p) && map.clearance(p, r + res) >= r)
         .collect();
-    let mut eps = vec![epsilon; approx.len()];
+    let mut tolerances: Vec<Option<PointTolerances>> = vec![None; approx.len()];
+    // How many times each obstacle was refined (its reach doubles each time).
+    let mut times = vec![0u32; approx.len()];
+    let base_reach = r + excess + 2.0 * epsilon + res;
     let mut out = Refinement::default();
     for round in 0..=MAX_ROUNDS {
         let cover = grid.cover(cspace);
@@ -100,39 +117,69 @@ pub fn refine(
                 blocked.push((p, k));
             }
         }
-        // The obstacles whose grown mDP polygon covers a blocking point, and can still be
-        // made finer.
-        let mut culprits = vec![false; approx.len()];
+        if round == MAX_ROUNDS {
+            out.unresolved = blocked.len();
+            break;
+        }
+        // Lower the tolerance near each blocking point on the obstacles whose grown mDP
+        // polygon covers it.
+        let mut changed = vec![false; approx.len()];
         let mut unresolved = 0;
         for &(p, k) in &blocked {
             let mut found = false;
             for &m in &cspace.obstacles[k].members {
-                if eps[m] > floor
-                    && distance_segment_polygon(p, p, &approx[m].mdp) < r + excess + 1e-6
-                {
-                    culprits[m] = true;
-                    found = true;
+                if distance_segment_polygon(p, p, &approx[m].mdp) >= r + excess + 1e-6 {
+                    continue;
+                }
+                let reach = base_reach * f64::from(1u32 << times[m].min(20));
+                let tol = tolerances[m]
+                    .get_or_insert_with(|| PointTolerances::uniform(&obstacles[m], epsilon));
+                let o = &obstacles[m];
+                let rings = std::iter::once((&o.outer, &mut tol.outer))
+                    .chain(o.holes.iter().zip(tol.holes.iter_mut()));
+                for (ring, t) in rings {
+                    for (q, e) in ring.iter().zip(t.iter_mut()) {
+                        if *e > fine && q.distance(p) <= reach {
+                            *e = fine;
+                            changed[m] = true;
+                            found = true;
+                        }
+                    }
                 }
             }
             unresolved += usize::from(!found);
         }
         out.unresolved = unresolved;
-        if !culprits.contains(&true) || round == MAX_ROUNDS {
+        if !changed.contains(&true) {
             break;
         }
         out.rounds = round + 1;
-        for (m, _) in culprits.iter().enumerate().filter(|(_, c)| **c) {
-            eps[m] = (eps[m] / 2.0).max(floor);
-            approx[m] = approximate_obstacle(&obstacles[m], eps[m], &map.bounds())?;
+        for m in (0..approx.len()).filter(|&m| changed[m]) {
+            times[m] += 1;
+            if let Some(tol) = &tolerances[m] {
+                approx[m] = approximate_obstacle_with(&obstacles[m], tol, &map.bounds())?;
+            }
         }
         let mdp: Vec<Polygon> = approx.iter().map(|a| a.mdp.clone()).collect();
         *cspace = inflate(&mdp, map.bounds(), params)?;
     }
-    out.obstacles = eps
+    out.obstacles = tolerances
         .iter()
         .enumerate()
-        .filter(|(_, e)| **e < epsilon)
-        .map(|(obstacle, &epsilon)| RefinedObstacle { obstacle, epsilon })
+        .filter_map(|(obstacle, t)| {
+            let t = t.as_ref()?;
+            let refined_points = t
+                .outer
+                .iter()
+                .chain(t.holes.iter().flatten())
+                .filter(|&&e| e < epsilon)
+                .count();
+            Some(RefinedObstacle {
+                obstacle,
+                epsilon: t.finest(),
+                refined_points,
+            })
+        })
         .collect();
     Ok(out)
 }
