@@ -113,6 +113,9 @@ impl Tally {
 /// assert!(!certify(&grazing, &map, 0.6).certified);
 /// ```
 pub fn certify(trajectory: &Trajectory, map: &OccupancyMap, robot_radius: f64) -> Certificate {
+    if let Some(p) = single_point(trajectory) {
+        return certify_point(p, map, robot_radius);
+    }
     let (samples, max_gap) = sample_pieces(trajectory, map.resolution() / 4.0);
     let mut cap = robot_radius + FIRST_REACH;
     let mut tally = Tally::new(trajectory.pieces.len());
@@ -131,6 +134,17 @@ pub fn certify(trajectory: &Trajectory, map: &OccupancyMap, robot_radius: f64) -
         tally = wider;
     }
     tally.certificate(&samples, max_gap, robot_radius)
+}
+
+/// The one point of a trajectory without pieces (a query whose start is its goal).
+fn single_point(trajectory: &Trajectory) -> Option<Point> {
+    match (
+        trajectory.pieces.is_empty(),
+        trajectory.waypoints.as_slice(),
+    ) {
+        (true, [p, ..]) => Some(*p),
+        _ => None,
+    }
 }
 
 /// Certifies the one-point path `[p]` (a query whose start is its goal): one sample, `p`, with
@@ -163,6 +177,9 @@ pub fn certify_with_field(
     field: &DistanceField,
     robot_radius: f64,
 ) -> Certificate {
+    if let Some(p) = single_point(trajectory) {
+        return certify_point(p, map, robot_radius);
+    }
     let (samples, max_gap) = sample_pieces(trajectory, map.resolution() / 4.0);
     let bounds = map.bounds();
     let lower: Vec<f64> = samples

@@ -78,6 +78,9 @@ pub enum OutputError {
         path: PathBuf,
         source: std::io::Error,
     },
+    /// Stdout could not be written (`> /dev/full`).
+    #[error("cannot write to stdout: {0}")]
+    Stdout(std::io::Error),
     /// The reader of stdout (or of a FIFO) went away: a normal, quiet end (exit 0).
     #[error("the reader of the output closed it")]
     Closed,
@@ -92,7 +95,10 @@ impl OutputError {
     /// Whether the claim refused the path (bad input, exit 2), as opposed to an I/O failure
     /// while writing or a closed reader.
     pub fn is_refusal(&self) -> bool {
-        !matches!(self, OutputError::Io { .. } | OutputError::Closed)
+        !matches!(
+            self,
+            OutputError::Io { .. } | OutputError::Stdout(_) | OutputError::Closed
+        )
     }
 }
 
@@ -328,7 +334,12 @@ impl OutputSet {
                 input: input.clone(),
             });
         }
-        if let Some((other_flag, other, _)) = self.outputs.iter().find(|(_, _, o)| o.same(id)) {
+        // Two outputs may share a character device (`--json /dev/null --rrd /dev/null`):
+        // each is written in full, and nothing is replaced.
+        let device = std::fs::metadata(path).is_ok_and(|m| m.file_type().is_char_device());
+        if let Some((other_flag, other, _)) =
+            self.outputs.iter().find(|(_, _, o)| !device && o.same(id))
+        {
             return Err(OutputError::SameAsOutput {
                 flag: flag.into(),
                 path: path.into(),
@@ -763,11 +774,7 @@ impl<W: Write> QuietPipe<W> {
             if is_broken_pipe(&e) {
                 OutputError::Closed
             } else {
-                OutputError::Io {
-                    flag: "stdout".into(),
-                    path: "-".into(),
-                    source: e,
-                }
+                OutputError::Stdout(e)
             }
         })
     }
@@ -782,7 +789,7 @@ impl<W: Write> QuietPipe<W> {
 }
 
 /// Writes `bytes` to stdout; EPIPE is [`OutputError::Closed`] (exit 0 quietly), any other error
-/// (`> /dev/full`: no space) is [`OutputError::Io`].
+/// (`> /dev/full`: no space) is [`OutputError::Stdout`].
 pub fn stdout_write(bytes: &[u8]) -> Result<(), OutputError> {
     QuietPipe(std::io::stdout().lock()).write_all(bytes)
 }

@@ -338,10 +338,8 @@ fn a_character_device_stays_a_device_after_being_written() {
     let t = set.claim(&null, "--json").unwrap();
     assert!(t.is_direct());
     t.write(b"{}").unwrap();
-    let mut s = set.claim(&null, "--rrd");
-    // The same device twice is two outputs to one file: refused.
-    assert!(matches!(s, Err(OutputError::SameAsOutput { .. })));
-    s = OutputSet::new(&[]).claim(&null, "--rrd");
+    // Two outputs may share a device: each is written in full, nothing is replaced.
+    let s = set.claim(&null, "--rrd");
     let mut stream = s.unwrap().stream().unwrap();
     std::io::Write::write_all(&mut stream, b"recording").unwrap();
     stream.commit().unwrap();

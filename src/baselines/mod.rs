@@ -18,7 +18,7 @@ pub mod visibility_graph;
 
 /// Start and goal closer than this (m) are the same point: the answer is the one-point path
 /// `[start]` of length 0, valid wherever the start itself is (every baseline).
-pub const SAME_POINT_M: f64 = 1e-7;
+pub const SAME_POINT_M: f64 = 1e-6;
 
 /// Whether `a` and `b` are the same point for a query: within [`SAME_POINT_M`], plus the
 /// rounding of subtracting their coordinates (so "1e-7 m apart" counts at any map position).

@@ -1,15 +1,15 @@
 //! `gullpath approx`: the ε sweep of Tables 1–2 (design.md §4).
 
 use std::fmt::Write as _;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use clap::Args;
 
+use super::outputs::{Claims, is_stdout};
 use super::{Failure, MapArgs, Resolved, bad, output_failed};
 use crate::approx::sweep::{EpsilonRange, Sweep, SweepRow, sweep};
 use crate::map::trace_contours;
 use crate::record::{self, Recording};
-use crate::report::write_atomic;
 
 #[derive(Debug, Args)]
 pub(super) struct ApproxArgs {
@@ -19,7 +19,7 @@ pub(super) struct ApproxArgs {
     #[arg(long)]
     eps: String,
     /// Sweep one obstacle only, by index (0 = the largest).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     obstacle: Option<usize>,
     /// Write the sweep as JSON here (`-` for stdout).
     #[arg(long)]
@@ -50,6 +50,10 @@ struct ObstacleInfo {
 }
 
 pub(super) fn run(args: &ApproxArgs) -> Result<(), Failure> {
+    let mut claims = Claims::new(&[&args.map.input]);
+    let json = claims.claim(args.json.as_deref(), "--json")?;
+    let csv_out = claims.claim(args.csv.as_deref(), "--csv")?;
+    let rrd = claims.claim(args.rrd.as_deref(), "--rrd")?;
     let range: EpsilonRange = args.eps.parse().map_err(|e| bad(format!("--eps: {e}")))?;
     let resolved = Resolved::from_args(&args.map)?;
     let (map, _) = resolved.load_map()?;
@@ -63,13 +67,15 @@ pub(super) fn run(args: &ApproxArgs) -> Result<(), Failure> {
             obstacles.len()
         )));
     }
-    let rec = match &args.rrd {
-        Some(path) => Recording::create(path)?,
+    let rec = match &rrd {
+        Some(target) => Recording::create(target)?,
         None => Recording::disabled(),
     };
     let stream = rec.stream().clone();
-    let rec_err = |e: rerun::RecordingStreamError| bad(format!("cannot record: {e}"));
-    if args.rrd.is_some() {
+    let rec_err = |e: rerun::RecordingStreamError| {
+        output_failed(args.rrd.as_deref().unwrap_or(Path::new("")), e)
+    };
+    if rrd.is_some() {
         super::query::run_info(
             format!("approx ε {} {}", args.eps, resolved.scenario.name),
             &resolved,
@@ -90,7 +96,7 @@ pub(super) fn run(args: &ApproxArgs) -> Result<(), Failure> {
         &range,
         &map.bounds(),
         |eps, approx| {
-            if args.rrd.is_none() || rec_failure.is_some() {
+            if rrd.is_none() || rec_failure.is_some() {
                 return;
             }
             stream.set_time_sequence(record::timeline::STAGE, 2);
@@ -134,19 +140,19 @@ pub(super) fn run(args: &ApproxArgs) -> Result<(), Failure> {
         obstacles: info,
         sweep: &result,
     };
-    let to_stdout = |p: &Option<PathBuf>| p.as_ref().is_some_and(|p| p.as_os_str() == "-");
-    if !to_stdout(&args.json) && !to_stdout(&args.csv) {
-        print!(
-            "{}",
-            table(&result, &resolved.scenario.name, obstacles.len())
-        );
+    // Files first (stdout, `-`, last), then the table unless stdout has an output.
+    let mut targets = [
+        json.as_ref()
+            .map(|t| (t, serde_json::to_vec_pretty(&report))),
+        csv_out.as_ref().map(|t| (t, Ok(csv(&result).into_bytes()))),
+    ];
+    targets.sort_by_key(|t| t.as_ref().is_some_and(|(t, _)| t.is_stdout()));
+    for (target, bytes) in targets.into_iter().flatten() {
+        let bytes = bytes.map_err(|e| output_failed(target.path(), e))?;
+        target.write(&bytes)?;
     }
-    if let Some(path) = &args.json {
-        let text = serde_json::to_vec_pretty(&report).map_err(|e| output_failed(path, e))?;
-        write_atomic(path, &text).map_err(|e| output_failed(path, e))?;
-    }
-    if let Some(path) = &args.csv {
-        write_atomic(path, csv(&result).as_bytes()).map_err(|e| output_failed(path, e))?;
+    if !is_stdout(json.as_ref()) && !is_stdout(csv_out.as_ref()) {
+        super::outputs::print(&table(&result, &resolved.scenario.name, obstacles.len()))?;
     }
     Ok(())
 }

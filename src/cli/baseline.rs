@@ -8,14 +8,17 @@ use std::time::Instant;
 use clap::ValueEnum;
 
 use super::method_args::{ReferenceArg, evaluate, exact_reference};
+use super::outputs::is_stdout;
+use super::plan::{Outputs, write_json};
 use super::{Failure, Resolved, bad, output_failed};
 use crate::baselines::{Baseline, BaselineRun, Limits, planner};
 use crate::geometry::Point;
 use crate::map::{OccupancyMap, Query};
+use crate::output::OutputTarget;
 use crate::pipeline::{Smoothed, Timing, prepare};
 use crate::planner::{CertifyOn, PlanOptions, PlannerSpec};
 use crate::record::{self, Recording};
-use crate::report::{PlanReport, write_atomic};
+use crate::report::PlanReport;
 use crate::smooth::Trajectory;
 
 /// `--planner`.
@@ -83,7 +86,8 @@ pub(super) fn execute(
     baseline: Baseline,
     (seed, limits): (u64, &Limits),
     added: Option<&[Vec<Point>]>,
-    (rrd, json, which): (Option<&Path>, Option<&Path>, ReferenceArg),
+    outputs: &Outputs,
+    which: ReferenceArg,
 ) -> Result<(), Failure> {
     let r = resolved.robot_radius;
     // The configuration space is built for the c-space reference (and the distance field of
@@ -169,12 +173,10 @@ pub(super) fn execute(
         }
         _ => None,
     };
-    if let Some(path) = json {
-        let text = serde_json::to_vec_pretty(&report).map_err(|e| output_failed(path, e))?;
-        write_atomic(path, &text).map_err(|e| output_failed(path, e))?;
-    }
-    if let Some(path) = rrd {
-        let rec = Recording::create(path)?;
+    let rrd = outputs.rrd.as_ref().map(OutputTarget::path);
+    if let Some(target) = &outputs.rrd {
+        let path = target.path();
+        let rec = Recording::create(target)?;
         let write = |rec: &rerun::RecordingStream| -> rerun::RecordingStreamResult<()> {
             let name = format!(
                 "{spec} {}seed{seed} {} {}",
@@ -203,10 +205,13 @@ pub(super) fn execute(
         write(rec.stream()).map_err(|e| output_failed(path, e))?;
         rec.finish()?;
     }
+    let mut out = String::new();
+    let to_stdout = is_stdout(outputs.json.as_ref());
     if let Some((d, _, _)) = &replanned
-        && json.is_none_or(|p| p.as_os_str() != "-")
+        && !to_stdout
     {
-        println!(
+        say!(
+            out,
             "replan: {} cells blocked; D* Lite repair {:.3} ms ({} expansions) against A* {:.3} ms and D* Lite {:.3} ms from scratch; new path {}",
             d.blocked_cells,
             d.replan_ms,
@@ -222,8 +227,9 @@ pub(super) fn execute(
                 ))
         );
     }
-    if json.is_none_or(|p| p.as_os_str() != "-") {
+    if !to_stdout {
         print_summary(
+            &mut out,
             &resolved.scenario.name,
             &report,
             &run,
@@ -231,6 +237,8 @@ pub(super) fn execute(
             rrd,
         );
     }
+    write_json(outputs.json.as_ref(), &report)?;
+    super::outputs::print(&out)?;
     if let Some((d, certified, _)) = &replanned {
         if d.replanned.path.is_none() {
             return Err(Failure::Planning(
@@ -258,6 +266,7 @@ pub(super) fn execute(
 }
 
 fn print_summary(
+    out: &mut String,
     name: &str,
     report: &PlanReport,
     run: &BaselineRun,
@@ -265,25 +274,28 @@ fn print_summary(
     rrd: Option<&Path>,
 ) {
     let t = &report.timing_ms;
-    println!(
+    say!(
+        out,
         "gullpath {} — scenario '{name}', planner {}",
         env!("CARGO_PKG_VERSION"),
         run.baseline.name()
     );
-    println!("{:<12} {:>10} {:>14}", "stage", "time (ms)", "result");
-    println!("{:<12} {:>10.2}", "load", t.load);
+    say!(out, "{:<12} {:>10} {:>14}", "stage", "time (ms)", "result");
+    say!(out, "{:<12} {:>10.2}", "load", t.load);
     let work = if run.baseline.on_grid() {
         "expansions"
     } else {
         "samples"
     };
-    println!(
+    say!(
+        out,
         "{:<12} {:>10.2} {:>14}",
         "prepare",
         run.prepare_ms,
         if run.baseline.on_grid() { "grid" } else { "-" }
     );
-    println!(
+    say!(
+        out,
         "{:<12} {:>10.2} {:>14}",
         "plan",
         run.plan_ms,
@@ -291,18 +303,21 @@ fn print_summary(
     );
     match (&run.path, checked) {
         (Some(_), Some(sm)) => {
-            super::summary::print_reference(report);
-            super::summary::print_lengths(report, std::iter::once(("path", run.length)));
-            super::summary::print_clearance(&sm.certificate);
+            super::summary::print_reference(out, report);
+            super::summary::print_lengths(out, report, std::iter::once(("path", run.length)));
+            super::summary::print_clearance(out, &sm.certificate);
         }
-        _ => println!("no path: {}", run.failure.as_deref().unwrap_or("")),
+        _ => say!(out, "no path: {}", run.failure.as_deref().unwrap_or("")),
     }
-    println!(
+    say!(
+        out,
         "{:<12} {:>10.2}   (load + prepare + plan)",
-        "total", t.total
+        "total",
+        t.total
     );
     if let Some(path) = rrd {
-        println!(
+        say!(
+            out,
             "recording: {} (open with `rerun {}`)",
             path.display(),
             path.display()

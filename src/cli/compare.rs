@@ -3,10 +3,12 @@
 //! blueprint that shows them side by side (design-extensions.md).
 
 use std::fmt::Write as _;
+use std::io::Write as _;
 use std::path::PathBuf;
 
 use clap::Args;
 
+use super::outputs::Claims;
 use super::query::{check_query, scenario_query};
 use super::{Failure, MapArgs, Resolved, bad, output_failed};
 use crate::baselines::{Limits, Visited};
@@ -20,7 +22,7 @@ pub(super) struct CompareArgs {
     #[command(flatten)]
     map: MapArgs,
     /// Which of the scenario's queries (0-based).
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, default_value_t = 0, allow_negative_numbers = true)]
     query: usize,
     /// Planners, comma-separated, as for `bench`.
     #[arg(long, default_value = DEFAULT_PLANNERS)]
@@ -53,6 +55,9 @@ struct Answer {
 }
 
 pub(super) fn run(args: &CompareArgs) -> Result<(), Failure> {
+    let rrd = Claims::new(&[&args.map.input])
+        .claim(Some(&args.rrd), "--rrd")?
+        .ok_or_else(|| bad("--rrd is required"))?;
     let planners =
         PlannerSpec::parse_list(&args.planners).map_err(|e| bad(format!("--planners: {e}")))?;
     let resolved = Resolved::from_args(&args.map)?;
@@ -123,7 +128,7 @@ pub(super) fn run(args: &CompareArgs) -> Result<(), Failure> {
         });
     }
 
-    let rec = Recording::create(&args.rrd)?;
+    let rec = Recording::create(&rrd)?;
     let stream = rec.stream().clone();
     let rec_err = |e: rerun::RecordingStreamError| output_failed(&args.rrd, e);
     let planners: Vec<record::ComparePlanner> = answers
@@ -182,8 +187,8 @@ pub(super) fn run(args: &CompareArgs) -> Result<(), Failure> {
         .map_err(rec_err)?;
     drop(stream);
     rec.finish()?;
-    print!("{summary}");
-    eprintln!("wrote {}", args.rrd.display());
+    super::outputs::print(&summary)?;
+    let _ = writeln!(std::io::stderr(), "wrote {}", args.rrd.display());
     Ok(())
 }
 

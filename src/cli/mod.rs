@@ -1,6 +1,15 @@
 //! The `gullpath` command line: raw clap arguments, validated into a run in one step.
 //! Errors are one line on stderr; exit 2 for bad input, 1 for a planning failure.
 
+/// `writeln!` into a command's stdout text (a `String`: it cannot fail), printed at the end
+/// through [`outputs::print`].
+macro_rules! say {
+    ($out:expr, $($arg:tt)*) => {{
+        use std::fmt::Write as _;
+        let _ = writeln!($out, $($arg)*);
+    }};
+}
+
 mod approx;
 mod baseline;
 mod bench;
@@ -8,17 +17,20 @@ mod compare;
 mod method_args;
 mod movingai;
 mod optimizer_args;
+mod outputs;
 mod plan;
 mod query;
 mod render;
 mod summary;
 
+use std::io::Write as _;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand};
 
-use crate::map::{Epsilon, LoadOptions, OccupancyMap, Scenario, UnknownCells};
+use crate::map::{Epsilon, InputLimits, LoadOptions, OccupancyMap, Scenario, UnknownCells};
+use crate::units::fmt_num;
 
 /// Graph-based robot path planning after "Graph-based robot optimal path planning with
 /// bio-inspired algorithms": map → contours → mDP polygons → configuration space → Maklink
@@ -59,7 +71,7 @@ struct MapArgs {
     /// Scenario .toml, or a map: .png/.jpg/.pgm image, ROS .yaml, Moving AI .map.
     input: PathBuf,
     /// Metres per pixel (images, Moving AI maps; ROS maps carry their own).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     resolution: Option<f64>,
     /// Robot radius R, metres.
     #[arg(long, allow_hyphen_values = true)]
@@ -68,11 +80,43 @@ struct MapArgs {
     #[arg(long, allow_hyphen_values = true)]
     epsilon: Option<String>,
     /// Plain images: grey values below this are obstacles.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     threshold: Option<u8>,
     /// ROS maps: how unknown cells count.
     #[arg(long, value_enum)]
     unknown: Option<UnknownCells>,
+    #[command(flatten)]
+    limits: LimitArgs,
+}
+
+/// Caps on what is read (issue 15): a larger input is refused before it is decoded.
+#[derive(Debug, Args)]
+struct LimitArgs {
+    /// Largest map decoded, in pixels (width × height; Moving AI cells).
+    #[arg(long, default_value_t = crate::map::DEFAULT_MAX_PIXELS, allow_negative_numbers = true)]
+    max_pixels: u64,
+    /// Largest map image, .map or .scen file read, in bytes.
+    #[arg(long, default_value_t = crate::map::DEFAULT_MAX_INPUT_BYTES, allow_negative_numbers = true)]
+    max_bytes: u64,
+}
+
+impl LimitArgs {
+    fn limits(&self) -> Result<InputLimits, Failure> {
+        if self.max_pixels < 4 {
+            return Err(bad(format!(
+                "--max-pixels must be at least 4 (a 2 × 2 map), got {}",
+                self.max_pixels
+            )));
+        }
+        if self.max_bytes == 0 {
+            return Err(bad("--max-bytes must be at least 1"));
+        }
+        Ok(InputLimits {
+            max_pixels: self.max_pixels,
+            max_bytes: self.max_bytes,
+            ..InputLimits::default()
+        })
+    }
 }
 
 /// How a run failed, and so its exit code.
@@ -84,6 +128,8 @@ pub enum Failure {
     Planning(String),
     /// Exit 1: the input is fine but an output could not be written (disk full, permissions).
     Output(String),
+    /// Exit 0, quietly: the reader of stdout went away (`gullpath … | head -1`).
+    Closed,
 }
 
 impl Failure {
@@ -92,12 +138,14 @@ impl Failure {
         match self {
             Failure::BadInput(_) => 2,
             Failure::Planning(_) | Failure::Output(_) => 1,
+            Failure::Closed => 0,
         }
     }
 
     fn message(&self) -> &str {
         match self {
             Failure::BadInput(m) | Failure::Planning(m) | Failure::Output(m) => m,
+            Failure::Closed => "",
         }
     }
 }
@@ -122,13 +170,19 @@ impl From<crate::pipeline::PrepareError> for Failure {
 
 impl From<crate::record::RecordError> for Failure {
     fn from(e: crate::record::RecordError) -> Self {
-        Failure::Output(e.to_string())
+        match e {
+            crate::record::RecordError::Output(e) => e.into(),
+            e => Failure::Output(e.to_string()),
+        }
     }
 }
 
 impl From<crate::render::RenderError> for Failure {
     fn from(e: crate::render::RenderError) -> Self {
-        Failure::Output(e.to_string())
+        match e {
+            crate::render::RenderError::Output(e) => e.into(),
+            e => Failure::Output(e.to_string()),
+        }
     }
 }
 
@@ -156,12 +210,30 @@ fn plan_failure(e: crate::pipeline::PlanError, epsilon: f64) -> Failure {
     }
 }
 
+/// Largest robot radius or ε, m: beyond any map this tool can load.
+const MAX_LENGTH: f64 = 1e6;
+
+/// A resolution (m/px) the geometry's tolerances hold at, named `name` in the message.
+fn check_resolution(name: &str, r: f64) -> Result<(), Failure> {
+    let (lo, hi) = crate::map::RESOLUTION_RANGE;
+    if r.is_finite() && (lo..=hi).contains(&r) {
+        return Ok(());
+    }
+    let why = if r.is_finite() && r > 0.0 {
+        format!("within [{}, {}] m/px", fmt_num(lo), fmt_num(hi))
+    } else {
+        "a positive number of metres per pixel".to_string()
+    };
+    Err(bad(format!("{name} must be {why}, got {}", fmt_num(r))))
+}
+
 /// A scenario with the command line's overrides applied and checked.
 struct Resolved {
     scenario: Scenario,
     robot_radius: f64,
     epsilon: Epsilon,
     load: LoadOptions,
+    limits: InputLimits,
 }
 
 impl Resolved {
@@ -169,9 +241,11 @@ impl Resolved {
         let robot_radius = args
             .and_then(|a| a.robot_radius)
             .unwrap_or(scenario.robot_radius);
-        if !(robot_radius.is_finite() && robot_radius >= 0.0) {
+        if !(robot_radius.is_finite() && (0.0..=MAX_LENGTH).contains(&robot_radius)) {
             return Err(bad(format!(
-                "--robot-radius must be a finite number ≥ 0 m, got {robot_radius}"
+                "--robot-radius must be a length in [0, {}] m, got {}",
+                fmt_num(MAX_LENGTH),
+                fmt_num(robot_radius)
             )));
         }
         let epsilon = match args.and_then(|a| a.epsilon.as_deref()) {
@@ -181,22 +255,28 @@ impl Resolved {
             None => scenario.epsilon,
         };
         let eps = epsilon.resolve(robot_radius);
-        if !(eps.is_finite() && eps > 0.0) {
+        if !(eps.is_finite() && eps > 0.0 && eps <= MAX_LENGTH) {
             let why = if epsilon.is_auto() {
                 " (auto = robot diameter; give a length when the robot radius is 0)".to_string()
             } else {
                 String::new()
             };
             return Err(bad(format!(
-                "--epsilon must be a finite number > 0 m, got {eps}{why}"
+                "--epsilon must be a length in (0, {}] m, got {}{why}",
+                fmt_num(MAX_LENGTH),
+                fmt_num(eps)
             )));
         }
-        let resolution = args.and_then(|a| a.resolution).or(scenario.resolution);
-        if let Some(r) = resolution
-            && !(r.is_finite() && r > 0.0)
-        {
-            return Err(bad(format!("--resolution must be > 0 m/px, got {r}")));
+        let flag = args.and_then(|a| a.resolution);
+        if let Some(r) = flag {
+            check_resolution("--resolution", r)?;
         }
+        // A scenario's own resolution is checked by the loader, naming the map.
+        let resolution = flag.or(scenario.resolution);
+        let limits = match args {
+            Some(a) => a.limits.limits()?,
+            None => InputLimits::default(),
+        };
         let load = LoadOptions {
             threshold: args
                 .and_then(|a| a.threshold)
@@ -213,6 +293,7 @@ impl Resolved {
             robot_radius,
             epsilon,
             load,
+            limits,
         })
     }
 
@@ -225,14 +306,14 @@ impl Resolved {
     }
 
     fn from_args(args: &MapArgs) -> Result<Resolved, Failure> {
-        let scenario = Scenario::load(&args.input)?;
+        let scenario = Scenario::load_with(&args.input, &args.limits.limits()?)?;
         Self::new(scenario, Some(args))
     }
 
     /// Loads and checks the map; returns it with the load time in ms.
     fn load_map(&self) -> Result<(OccupancyMap, f64), Failure> {
         let t = std::time::Instant::now();
-        let map = self.scenario.load_map(&self.load)?;
+        let map = self.scenario.load_map_with(&self.load, &self.limits)?;
         let ms = t.elapsed().as_secs_f64() * 1e3;
         map.check_plannable(&self.scenario.map.label())?;
         Ok((map, ms))
@@ -241,6 +322,10 @@ impl Resolved {
 
 /// Parses the command line and runs it; the binary's whole `main`.
 pub fn main() -> ExitCode {
+    // Before any output exists: Ctrl-C or SIGTERM removes every temporary file.
+    if let Err(e) = crate::output::install_signal_cleanup() {
+        let _ = writeln!(std::io::stderr(), "warning: {e}");
+    }
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) => {
@@ -255,7 +340,7 @@ pub fn main() -> ExitCode {
             }
             let text = e.to_string();
             let first = text.lines().next().unwrap_or("bad arguments");
-            eprintln!("{}", first.trim());
+            let _ = writeln!(std::io::stderr(), "{}", first.trim());
             return ExitCode::from(2);
         }
     };
@@ -270,9 +355,10 @@ pub fn main() -> ExitCode {
         Some(Command::Render(args)) => render::run(&args),
     };
     match result {
-        Ok(()) => ExitCode::SUCCESS,
+        Ok(()) | Err(Failure::Closed) => ExitCode::SUCCESS,
         Err(f) => {
-            eprintln!("error: {}", one_line(f.message()));
+            // Not eprintln!: a closed or full stderr must not panic either.
+            let _ = writeln!(std::io::stderr(), "error: {}", one_line(f.message()));
             ExitCode::from(f.exit_code())
         }
     }

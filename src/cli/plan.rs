@@ -7,18 +7,20 @@ use clap::Args;
 
 use super::baseline::PlannerArg;
 use super::method_args::{MethodArgs, ReferenceArg, evaluate, exact_reference};
+use super::outputs::{Claims, is_stdout};
 use super::query::{check_query, parse_point, query_label, run_info, select_query};
 use super::{Failure, MapArgs, Resolved, bad, output_failed, plan_failure};
 use crate::baselines::{Baseline, Limits};
 use crate::geometry::Point;
 use crate::map::{OccupancyMap, Query, Scenario};
+use crate::output::OutputTarget;
 use crate::pipeline::{
     self, Evaluation, MethodConfig, MethodRun, NoObserver, Observer, PlanError, Prepared,
     ReplanRequest, Replanned, Timing,
 };
 use crate::record::{self, PlanRecorder, Recording};
 use crate::render::{self, PlanFigure, Target};
-use crate::report::{PlanReport, write_atomic};
+use crate::report::PlanReport;
 
 /// Where the default run writes its recording (relative to the working directory).
 pub const DEFAULT_RECORDING: &str = "recordings/default.rrd";
@@ -28,7 +30,7 @@ pub(super) struct PlanArgs {
     #[command(flatten)]
     map: MapArgs,
     /// Which of the scenario's queries to plan (0-based).
-    #[arg(long, conflicts_with_all = ["start", "goal"])]
+    #[arg(long, conflicts_with_all = ["start", "goal"], allow_negative_numbers = true)]
     query: Option<usize>,
     /// Start X,Y in metres (with --goal).
     #[arg(long, requires = "goal", allow_hyphen_values = true)]
@@ -55,7 +57,7 @@ pub(super) struct PlanArgs {
     #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
     cell: f64,
     /// Most iterations (RRT) or samples (BIT*) of the sampling baselines.
-    #[arg(long, default_value_t = 10_000)]
+    #[arg(long, default_value_t = 10_000, allow_negative_numbers = true)]
     max_samples: usize,
     /// The yardstick every length is measured against (evaluation, not the method): the
     /// exact optimum in the pixel model, only the configuration-space optimum, or none.
@@ -85,11 +87,10 @@ struct PlanSettings {
     figure: Option<Target>,
 }
 
-/// The outputs of one run.
-#[derive(Clone, Copy)]
-struct Outputs<'a> {
-    rrd: Option<&'a Path>,
-    json: Option<&'a Path>,
+/// The claimed outputs of one run (`--rrd`, `--json`; `--figure` is in [`PlanSettings`]).
+pub(super) struct Outputs {
+    pub(super) rrd: Option<OutputTarget>,
+    pub(super) json: Option<OutputTarget>,
 }
 
 /// The default run: the built-in scenario, recorded to `recordings/default.rrd`.
@@ -104,10 +105,10 @@ pub(super) fn run_default() -> Result<(), Failure> {
         figure: None,
     };
     let outputs = Outputs {
-        rrd: Some(Path::new(DEFAULT_RECORDING)),
+        rrd: Claims::new::<&Path>(&[]).claim(Some(Path::new(DEFAULT_RECORDING)), "recording")?,
         json: None,
     };
-    execute(&resolved, query, &settings, outputs, None)
+    execute(&resolved, query, &settings, &outputs, None)
 }
 
 pub(super) fn run(args: &PlanArgs) -> Result<(), Failure> {
@@ -142,6 +143,18 @@ pub(super) fn run_replan(args: &ReplanArgs) -> Result<(), Failure> {
 }
 
 fn run_with(args: &PlanArgs, added: Option<Vec<Vec<Point>>>) -> Result<(), Failure> {
+    // Claimed first: an output that is an input (or another output) is refused before any
+    // work, and nothing is written.
+    let mut claims = Claims::new(&[&args.map.input]);
+    let outputs = Outputs {
+        rrd: claims.claim(args.rrd.as_deref(), "--rrd")?,
+        json: claims.claim(args.json.as_deref(), "--json")?,
+    };
+    let figure = claims
+        .claim(args.figure.as_deref(), "--figure")?
+        .map(Target::claimed)
+        .transpose()
+        .map_err(|e| bad(format!("--figure {e}")))?;
     let resolved = Resolved::from_args(&args.map)?;
     let query = select_query(
         &resolved,
@@ -149,12 +162,6 @@ fn run_with(args: &PlanArgs, added: Option<Vec<Vec<Point>>>) -> Result<(), Failu
         args.goal.as_deref(),
         args.query,
     )?;
-    let figure = args
-        .figure
-        .as_deref()
-        .map(Target::file)
-        .transpose()
-        .map_err(|e| bad(format!("--figure {e}")))?;
     let method = args.method.resolve(&resolved)?;
     if !(args.cell.is_finite() && args.cell >= 0.01 && args.cell <= 100.0) {
         return Err(bad(format!(
@@ -184,11 +191,7 @@ fn run_with(args: &PlanArgs, added: Option<Vec<Vec<Point>>>) -> Result<(), Failu
         limits,
         figure,
     };
-    let outputs = Outputs {
-        rrd: args.rrd.as_deref(),
-        json: args.json.as_deref(),
-    };
-    execute(&resolved, query, &settings, outputs, added)
+    execute(&resolved, query, &settings, &outputs, added)
 }
 
 /// The method's answer to the query: a run, or no path (with the route search's time).
@@ -202,7 +205,7 @@ fn execute(
     resolved: &Resolved,
     query: Option<Query>,
     settings: &PlanSettings,
-    outputs: Outputs<'_>,
+    outputs: &Outputs,
     added: Option<Vec<Vec<Point>>>,
 ) -> Result<(), Failure> {
     let (map, load_ms) = resolved.load_map()?;
@@ -225,7 +228,8 @@ fn execute(
             b,
             (settings.method.seed, &settings.limits),
             added.as_deref(),
-            (outputs.rrd, outputs.json, settings.reference),
+            outputs,
+            settings.reference,
         );
     }
     let config = &settings.method;
@@ -239,9 +243,10 @@ fn execute(
         Some(_) => exact_reference(settings.reference, &prepared, &map, r),
         None => (None, 0.0),
     };
-    let recording = outputs.rrd.map(Recording::create).transpose()?;
+    let recording = outputs.rrd.as_ref().map(Recording::create).transpose()?;
+    let rrd_path = outputs.rrd.as_ref().map(OutputTarget::path);
     let rec_err =
-        |e: rerun::RecordingStreamError| output_failed(outputs.rrd.unwrap_or(Path::new("")), e);
+        |e: rerun::RecordingStreamError| output_failed(rrd_path.unwrap_or(Path::new("")), e);
     if let Some(rec) = &recording {
         method_info(resolved, query, config, added.is_some())
             .send(rec.stream())
@@ -318,10 +323,7 @@ fn execute(
         config,
         replanned.as_ref(),
     );
-    if let Some(path) = outputs.json {
-        let text = serde_json::to_vec_pretty(&report).map_err(|e| output_failed(path, e))?;
-        write_atomic(path, &text).map_err(|e| output_failed(path, e))?;
-    }
+    // Files first, stdout last.
     if let Some(rec) = recorder {
         let stream = rec.finish().map_err(rec_err)?;
         if let Answer::Run(run, evaluation) = &answer {
@@ -352,15 +354,18 @@ fn execute(
         let title = render::main_title(&resolved.scenario.name, config.optimizer.name());
         render::maklink(&figure, Some(&run.smoothed.trajectory), &title, target)?;
     }
-    if outputs.json.is_none_or(|p| p.as_os_str() != "-") {
-        super::summary::print(&report, outputs.rrd);
+    let mut out = String::new();
+    if !is_stdout(outputs.json.as_ref()) {
+        super::summary::print(&mut out, &report, rrd_path);
         if let Some(r) = &replanned {
-            print_replan(r, query.is_some());
+            print_replan(&mut out, r, query.is_some());
         }
         for path in settings.figure.iter().flat_map(Target::paths) {
-            println!("figure: {}", path.display());
+            say!(out, "figure: {}", path.display());
         }
     }
+    write_json(outputs.json.as_ref(), &report)?;
+    super::outputs::print(&out)?;
     if replanned
         .as_ref()
         .is_some_and(|r| query.is_some() && r.routes.is_empty())
@@ -463,9 +468,22 @@ fn report(
     report
 }
 
-fn print_replan(r: &Replanned, has_query: bool) {
+/// Writes `report` as JSON to `target` (a file, a device or stdout), if given.
+pub(super) fn write_json(
+    target: Option<&OutputTarget>,
+    report: &PlanReport,
+) -> Result<(), Failure> {
+    let Some(target) = target else {
+        return Ok(());
+    };
+    let text = serde_json::to_vec_pretty(report).map_err(|e| output_failed(target.path(), e))?;
+    Ok(target.write(&text)?)
+}
+
+fn print_replan(out: &mut String, r: &Replanned, has_query: bool) {
     let t = &r.timing;
-    println!(
+    say!(
+        out,
         "replan: {} obstacles added: {} cells and {} lines cancelled, {} cells and {} lines new",
         r.added.len(),
         r.stats.cancelled_cells,
@@ -473,7 +491,8 @@ fn print_replan(r: &Replanned, has_query: bool) {
         r.stats.new_cells,
         r.stats.new_lines
     );
-    println!(
+    say!(
+        out,
         "  local update {:.3} ms vs full rebuild {:.3} ms ({:.0}× faster)",
         t.local_update,
         t.full_rebuild,
@@ -481,13 +500,14 @@ fn print_replan(r: &Replanned, has_query: bool) {
     );
     if has_query {
         match r.routes.first() {
-            Some(c) => println!(
+            Some(c) => say!(
+                out,
                 "  new route {:.2} m across {} lines ({:.3} ms)",
                 c.length,
                 c.lines.len(),
                 t.route
             ),
-            None => println!("  no route any more"),
+            None => say!(out, "  no route any more"),
         }
     }
 }

@@ -8,19 +8,20 @@ use crate::pipeline::gap_percent;
 use crate::report::PlanReport;
 
 /// One row of the stage table: name, time (blank when `None`), result.
-fn row(stage: &str, ms: Option<f64>, result: impl std::fmt::Display) {
+fn row(out: &mut String, stage: &str, ms: Option<f64>, result: impl std::fmt::Display) {
     match ms {
-        Some(ms) => println!("{stage:<12} {ms:>10.2} {:>12}", result.to_string()),
-        None => println!("{stage:<12} {:>10} {:>12}", "", result.to_string()),
+        Some(ms) => say!(out, "{stage:<12} {ms:>10.2} {:>12}", result.to_string()),
+        None => say!(out, "{stage:<12} {:>10} {:>12}", "", result.to_string()),
     }
 }
 
-/// Prints `report` (and where the recording went).
-pub(super) fn print(report: &PlanReport, rrd: Option<&Path>) {
+/// Writes `report` (and where the recording went) as text into `out`.
+pub(super) fn print(out: &mut String, report: &PlanReport, rrd: Option<&Path>) {
     let m = &report.map;
     let t = &report.timing_ms;
     let totals = &report.totals;
-    println!(
+    say!(
+        out,
         "gullpath {} — scenario '{}': {}×{} px, {:.1} × {:.1} m at {} m/px",
         report.version,
         report.scenario,
@@ -31,12 +32,17 @@ pub(super) fn print(report: &PlanReport, rrd: Option<&Path>) {
         m.resolution
     );
     if let (Some(s), Some(g)) = (report.start, report.goal) {
-        println!(
+        say!(
+            out,
             "query: start ({}, {}) → goal ({}, {})",
-            s[0], s[1], g[0], g[1]
+            s[0],
+            s[1],
+            g[0],
+            g[1]
         );
     }
-    println!(
+    say!(
+        out,
         "robot radius {} m, ε = {} m{}",
         report.robot_radius,
         report.epsilon,
@@ -46,39 +52,44 @@ pub(super) fn print(report: &PlanReport, rrd: Option<&Path>) {
             ""
         }
     );
-    println!("{:<12} {:>10} {:>12}", "stage", "time (ms)", "result");
-    row("load", Some(t.load), format!("{} px", m.occupied_px));
+    say!(out, "{:<12} {:>10} {:>12}", "stage", "time (ms)", "result");
+    row(out, "load", Some(t.load), format!("{} px", m.occupied_px));
     row(
+        out,
         "contours",
         Some(t.contours),
         format!("{} obst.", totals.obstacles),
     );
-    row("", None, format!("{} points", totals.contour_points));
+    row(out, "", None, format!("{} points", totals.contour_points));
     row(
+        out,
         "approx",
         Some(t.approx),
         format!("{} vert.", totals.mdp_vertices),
     );
-    row("", None, format!("DP {} vert.", totals.dp_vertices));
+    row(out, "", None, format!("DP {} vert.", totals.dp_vertices));
     row(
+        out,
         "",
         None,
         format!("+{:.1} % area", totals.redundant_area_ratio * 100.0),
     );
     row(
+        out,
         "inflate",
         Some(t.inflate),
         format!("{} c-obst.", totals.cspace_obstacles),
     );
     if let Some(mk) = &report.maklink {
         row(
+            out,
             "maklink",
             Some(t.maklink.unwrap_or(0.0)),
             format!("{} lines", mk.lines.len()),
         );
-        row("", None, format!("{} cells", mk.cells));
+        row(out, "", None, format!("{} cells", mk.cells));
         if let Some(ms) = t.index {
-            row("index", Some(ms), "free space");
+            row(out, "index", Some(ms), "free space");
         }
     }
     if report.start.is_some() {
@@ -86,9 +97,10 @@ pub(super) fn print(report: &PlanReport, rrd: Option<&Path>) {
             Some(c) => format!("{:.2} m", c.length_m),
             None => "no path".to_string(),
         };
-        row("route", Some(t.route.unwrap_or(0.0)), result);
+        row(out, "route", Some(t.route.unwrap_or(0.0)), result);
         for (k, c) in report.alternatives.iter().enumerate() {
             row(
+                out,
                 &format!("  corridor {}", k + 1),
                 None,
                 format!("{:.2} m", c.length_m),
@@ -97,12 +109,19 @@ pub(super) fn print(report: &PlanReport, rrd: Option<&Path>) {
     }
     if let Some(o) = &report.optimized {
         row(
+            out,
             "optimize",
             Some(t.optimize.unwrap_or(0.0)),
             format!("{:.2} m", o.length_m),
         );
-        row("", None, format!("{} corridor {}", o.optimizer, o.corridor));
         row(
+            out,
+            "",
+            None,
+            format!("{} corridor {}", o.optimizer, o.corridor),
+        );
+        row(
+            out,
             "",
             None,
             format!("+{:.3} % vs exact", o.gap_to_corridor_optimum_percent),
@@ -110,6 +129,7 @@ pub(super) fn print(report: &PlanReport, rrd: Option<&Path>) {
     }
     if let Some(tt) = &report.tightened {
         row(
+            out,
             "tighten",
             Some(t.tighten.unwrap_or(0.0)),
             format!("{:.2} m", tt.length_m),
@@ -117,25 +137,28 @@ pub(super) fn print(report: &PlanReport, rrd: Option<&Path>) {
     }
     if let Some(tr) = &report.trajectory {
         row(
+            out,
             "smooth",
             Some(t.smooth.unwrap_or(0.0)),
             format!("{:.2} m", tr.length_m),
         );
-        row("", None, format!("{} pieces", tr.control_points.len()));
+        row(out, "", None, format!("{} pieces", tr.control_points.len()));
         row(
+            out,
             "",
             None,
             format!("κ ≤ {:.3} /m", tr.max_curvature.unwrap_or(0.0)),
         );
-        row("", None, format!("{} straight", tr.fallbacks.len()));
+        row(out, "", None, format!("{} straight", tr.fallbacks.len()));
         row(
+            out,
             "certify",
             Some(t.certify.unwrap_or(0.0)),
             if tr.certified { "ok" } else { "FAILED" },
         );
     }
-    println!("{:<12} {:>10.2}", "total", t.total);
-    print_reference(report);
+    say!(out, "{:<12} {:>10.2}", "total", t.total);
+    print_reference(out, report);
     if let (Some(c), Some(o)) = (&report.route, &report.optimized) {
         let lengths = [("route", c.length_m), ("optimized", o.length_m)]
             .into_iter()
@@ -146,13 +169,14 @@ pub(super) fn print(report: &PlanReport, rrd: Option<&Path>) {
                     .as_ref()
                     .map(|tr| ("trajectory", tr.length_m)),
             );
-        print_lengths(report, lengths);
+        print_lengths(out, report, lengths);
         if let Some(tr) = &report.trajectory {
-            print_clearance(&tr.certificate);
+            print_clearance(out, &tr.certificate);
         }
     }
     if let Some(path) = rrd {
-        println!(
+        say!(
+            out,
             "recording: {} (open with `rerun {}`)",
             path.display(),
             path.display()
@@ -162,28 +186,32 @@ pub(super) fn print(report: &PlanReport, rrd: Option<&Path>) {
 
 /// The yardsticks' line: the exact bracket in the pixel model and the configuration-space
 /// optimum (evaluation, not in the method's total).
-pub(super) fn print_reference(report: &PlanReport) {
+pub(super) fn print_reference(out: &mut String, report: &PlanReport) {
     let Some(r) = &report.reference else {
         return;
     };
     let ms = report.timing_ms.reference.unwrap_or(0.0);
     match (r.exact_lower_m, r.exact_upper_m) {
-        (Some(lo), Some(up)) => println!(
+        (Some(lo), Some(up)) => say!(
+            out,
             "{:<12} {ms:>10.2} {:>12}   (true optimum in [{lo:.3}, {up:.3}] m, pixel model; not part of the method, not in total)",
             "reference",
             format!("{up:.2} m"),
         ),
         _ => {
             if let Some(why) = &r.exact_unavailable {
-                println!(
+                say!(
+                    out,
                     "{:<12} {ms:>10.2} {:>12}   (no exact bracket: {why})",
-                    "reference", "-"
+                    "reference",
+                    "-"
                 );
             }
         }
     }
     if let Some(v) = r.visibility_optimum_m {
-        println!(
+        say!(
+            out,
             "{:<12} {:>10} {:>12}   (the optimum inside the method's configuration space)",
             "c-space opt.",
             "",
@@ -195,6 +223,7 @@ pub(super) fn print_reference(report: &PlanReport) {
 /// Each length with its gap to the exact optimum's upper bound (the truth) and, as an extra
 /// column, to the configuration-space optimum.
 pub(super) fn print_lengths<'a>(
+    out: &mut String,
     report: &PlanReport,
     lengths: impl Iterator<Item = (&'a str, f64)>,
 ) {
@@ -204,7 +233,8 @@ pub(super) fn print_lengths<'a>(
     let gap = |l: f64, reference: Option<f64>| {
         reference.map_or(String::new(), |x| format!("{:+.2} %", gap_percent(l, x)))
     };
-    println!(
+    say!(
+        out,
         "lengths vs {}:{}",
         if exact.is_some() {
             "the exact optimum (upper bound, pixel model)"
@@ -224,13 +254,14 @@ pub(super) fn print_lengths<'a>(
         } else {
             String::new()
         };
-        println!("  {name:<11} {l:>9.3} m {first:>9} {second:>12}");
+        say!(out, "  {name:<11} {l:>9.3} m {first:>9} {second:>12}");
     }
 }
 
 /// The certificate's line.
-pub(super) fn print_clearance(cert: &crate::certify::Certificate) {
-    println!(
+pub(super) fn print_clearance(out: &mut String, cert: &crate::certify::Certificate) {
+    say!(
+        out,
         "clearance: min {:.4} m for R = {} m over {} samples ≤ {:.3} m apart — {}",
         cert.min_clearance_m,
         cert.robot_radius,

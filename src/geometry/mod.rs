@@ -147,7 +147,8 @@ impl Polygon {
 
 /// The length of a polyline, m (the sum of its segments, in order).
 pub fn polyline_length(points: &[Point]) -> f64 {
-    points.windows(2).map(|w| w[0].distance(w[1])).sum()
+    // `+ 0.0`: an empty sum is −0.
+    points.windows(2).map(|w| w[0].distance(w[1])).sum::<f64>() + 0.0
 }
 
 /// The closed ring's edges `(p[i], p[i+1])`, wrapping around.

@@ -425,14 +425,19 @@ impl OccupancyMap {
     }
 }
 
+/// The resolutions (m/px) a map may have: the geometry's tolerances (1e-9 … 1e-6 m) stay far
+/// below a pixel and far above the rounding of its coordinates.
+pub const RESOLUTION_RANGE: (f64, f64) = (1e-3, 1e3);
+
 fn check_resolution(path: &Path, resolution: f64) -> Result<(), MapError> {
-    if resolution.is_finite() && resolution > 0.0 {
+    let (lo, hi) = RESOLUTION_RANGE;
+    if resolution.is_finite() && (lo..=hi).contains(&resolution) {
         Ok(())
     } else {
         Err(MapError::BadValue {
             path: path.to_path_buf(),
             name: "resolution",
-            expected: "a positive number of metres per pixel",
+            expected: "a number of metres per pixel within [0.001, 1000]",
             value: fmt_num(resolution),
         })
     }

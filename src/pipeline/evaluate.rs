@@ -85,6 +85,11 @@ pub fn cspace_optimum(prepared: &Prepared, query: Query) -> Option<ShortestPath>
 
 /// How much longer `length` is than `reference`, in per cent: (length / reference − 1) × 100.
 pub fn gap_percent(length: f64, reference: f64) -> f64 {
+    let zero = crate::baselines::SAME_POINT_M;
+    if reference < zero {
+        // A query whose start is its goal: a path of length 0 is optimal.
+        return if length < zero { 0.0 } else { f64::INFINITY };
+    }
     (length / reference - 1.0) * 100.0
 }
 

@@ -102,38 +102,48 @@ pub mod timeline {
 pub enum RecordError {
     #[error("cannot write recording {path}: {reason}")]
     Write { path: PathBuf, reason: String },
+    #[error(transparent)]
+    Output(crate::output::OutputError),
 }
 
-/// A recording being written to a temporary file, renamed into place by [`Recording::finish`].
+/// A recording on its way to a claimed output ([`crate::output::OutputTarget`]): a regular
+/// file is streamed to a temporary file beside it and renamed into place by
+/// [`Recording::finish`]; a device, FIFO or stdout gets the whole recording at the end.
 pub struct Recording {
     stream: RecordingStream,
-    files: Option<(tempfile::TempPath, PathBuf)>,
+    sink: Sink,
+}
+
+enum Sink {
+    None,
+    File(crate::output::OutputStream),
+    Memory(rerun::sink::MemorySinkStorage, crate::output::OutputTarget),
 }
 
 impl Recording {
-    /// Starts a recording that will end up at `path`.
-    pub fn create(path: &Path) -> Result<Recording, RecordError> {
+    /// Starts a recording that will end up at `target`.
+    pub fn create(target: &crate::output::OutputTarget) -> Result<Recording, RecordError> {
         let err = |reason: String| RecordError::Write {
-            path: path.to_path_buf(),
+            path: target.path().to_path_buf(),
             reason,
         };
-        let dir = match path.parent() {
-            Some(d) if !d.as_os_str().is_empty() => d,
-            _ => Path::new("."),
-        };
-        std::fs::create_dir_all(dir).map_err(|e| err(e.to_string()))?;
-        let tmp = tempfile::Builder::new()
-            .prefix(".gullpath-")
-            .suffix(".rrd.part")
-            .tempfile_in(dir)
-            .map_err(|e| err(e.to_string()))?
-            .into_temp_path();
-        let stream = RecordingStreamBuilder::new("gullpath")
-            .save(&tmp)
-            .map_err(|e| err(e.to_string()))?;
+        let builder = RecordingStreamBuilder::new("gullpath");
+        if target.is_direct() || target.is_stdout() {
+            let (stream, storage) = builder.memory().map_err(|e| err(e.to_string()))?;
+            return Ok(Recording {
+                stream,
+                sink: Sink::Memory(storage, target.clone()),
+            });
+        }
+        let out = target.stream().map_err(RecordError::Output)?;
+        let temp = out
+            .path()
+            .ok_or_else(|| err("no temporary file".into()))?
+            .to_path_buf();
+        let stream = builder.save(&temp).map_err(|e| err(e.to_string()))?;
         Ok(Recording {
             stream,
-            files: Some((tmp, path.to_path_buf())),
+            sink: Sink::File(out),
         })
     }
 
@@ -141,7 +151,7 @@ impl Recording {
     pub fn disabled() -> Recording {
         Recording {
             stream: RecordingStream::disabled(),
-            files: None,
+            sink: Sink::None,
         }
     }
 
@@ -149,21 +159,30 @@ impl Recording {
         &self.stream
     }
 
-    /// Flushes and moves the file into place.
+    /// Flushes and moves the file into place (or writes the device).
     pub fn finish(self) -> Result<(), RecordError> {
-        let Some((tmp, path)) = self.files else {
-            return Ok(());
-        };
-        let err = |reason: String| RecordError::Write {
-            path: path.clone(),
+        let err = |path: &Path, reason: String| RecordError::Write {
+            path: path.to_path_buf(),
             reason,
         };
-        self.stream
-            .flush_blocking()
-            .map_err(|e| err(e.to_string()))?;
-        drop(self.stream);
-        tmp.persist(&path).map_err(|e| err(e.error.to_string()))?;
-        crate::report::make_readable(&path).map_err(|e| err(e.to_string()))
+        match self.sink {
+            Sink::None => Ok(()),
+            Sink::File(out) => {
+                let path = out.target().path().to_path_buf();
+                self.stream
+                    .flush_blocking()
+                    .map_err(|e| err(&path, e.to_string()))?;
+                drop(self.stream);
+                out.commit().map_err(RecordError::Output)
+            }
+            Sink::Memory(storage, target) => {
+                let bytes = storage
+                    .drain_as_bytes()
+                    .map_err(|e| err(target.path(), e.to_string()))?;
+                drop(self.stream);
+                target.write(&bytes).map_err(RecordError::Output)
+            }
+        }
     }
 }
 

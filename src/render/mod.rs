@@ -72,6 +72,8 @@ pub enum RenderError {
     Draw { path: PathBuf, reason: String },
     #[error("cannot write {path}: {reason}")]
     Write { path: PathBuf, reason: String },
+    #[error(transparent)]
+    Output(crate::output::OutputError),
     #[error("the bundled font assets/fonts/DejaVuSans.ttf cannot be loaded")]
     Font,
     #[error("nothing to draw: {0}")]
@@ -94,10 +96,12 @@ impl Format {
     }
 }
 
-/// Where a figure goes: a stem written as `STEM.png` and `STEM.svg`, or one file.
+/// Where a figure goes: a stem written as `STEM.png` and `STEM.svg`, or one file (optionally
+/// a claimed output, written through it: see [`crate::output`]).
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Target {
     files: Vec<(Format, PathBuf)>,
+    claimed: Option<crate::output::OutputTarget>,
 }
 
 impl Target {
@@ -111,6 +115,7 @@ impl Target {
         };
         Target {
             files: vec![with(Format::Png), with(Format::Svg)],
+            claimed: None,
         }
     }
 
@@ -131,7 +136,15 @@ impl Target {
         };
         Ok(Target {
             files: vec![(format, path.to_path_buf())],
+            claimed: None,
         })
+    }
+
+    /// One claimed output file, its format from its extension as for [`Target::file`].
+    pub fn claimed(target: crate::output::OutputTarget) -> Result<Target, RenderError> {
+        let mut t = Target::file(target.path())?;
+        t.claimed = Some(target);
+        Ok(t)
     }
 
     /// The files this target writes.
@@ -210,6 +223,11 @@ pub(crate) fn write<F: Figure>(figure: &F, target: &Target) -> Result<Vec<PathBu
             path: path.clone(),
             reason: e.to_string(),
         };
+        if let Some(claimed) = &target.claimed {
+            claimed.write(&bytes).map_err(RenderError::Output)?;
+            written.push(path.clone());
+            continue;
+        }
         if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
             std::fs::create_dir_all(dir).map_err(write_err)?;
         }

@@ -92,7 +92,8 @@ pub struct Trajectory {
 impl Trajectory {
     /// The arc length, m.
     pub fn length(&self) -> f64 {
-        self.pieces.iter().map(|p| p.curve.length()).sum()
+        // `+ 0.0`: an empty sum is −0, printed "-0.000".
+        self.pieces.iter().map(|p| p.curve.length()).sum::<f64>() + 0.0
     }
 
     /// The largest analytic curvature over the curved pieces, 1/m (straight pieces have
