@@ -72,6 +72,12 @@ pub enum OutputError {
         path: PathBuf,
         kind: &'static str,
     },
+    #[error("{flag} {path} is {kind}; it must be a folder, or a path that does not exist yet")]
+    NotAFolder {
+        flag: String,
+        path: PathBuf,
+        kind: &'static str,
+    },
     #[error("{flag} {path}: cannot write: {source}")]
     Io {
         flag: String,
@@ -361,7 +367,7 @@ impl OutputSet {
         };
         match std::fs::metadata(path) {
             Ok(m) if !m.is_dir() => {
-                return Err(OutputError::Unsupported {
+                return Err(OutputError::NotAFolder {
                     flag: flag.into(),
                     path: path.into(),
                     kind: file_kind(m.file_type()),

@@ -3,11 +3,12 @@
 //! `results.csv`, `results.json` in the output directory, with Tables 1–2 (the ε sweep).
 //! `--shard I/N` runs a deterministic slice; `--merge DIR…` joins the slices.
 
-use std::io::IsTerminal;
+use std::io::{IsTerminal, Write as _};
 use std::path::{Path, PathBuf};
 
 use clap::Args;
 
+use super::outputs::Claims;
 use super::{Failure, Resolved, bad, output_failed};
 use crate::approx::sweep::{EpsilonRange, sweep};
 use crate::bench::{
@@ -15,7 +16,7 @@ use crate::bench::{
     job_count, run_bench, tables,
 };
 use crate::map::{Scenario, trace_contours};
-use crate::report::write_atomic;
+use crate::output::OutputDir;
 use crate::smooth::SmoothParams;
 
 #[derive(Debug, Args)]
@@ -24,7 +25,7 @@ pub(super) struct BenchArgs {
     #[arg(required_unless_present = "merge")]
     scenarios: Vec<PathBuf>,
     /// Seeded runs per scenario, query and planner (run i uses seed SEED + i).
-    #[arg(long, default_value_t = 50)]
+    #[arg(long, default_value_t = 50, allow_negative_numbers = true)]
     runs: usize,
     /// Planners, comma-separated: isoa, soa, exact (the method with that optimiser), astar,
     /// bidir-astar, dstar-lite, bfs (grid; NAME@CELL for cells of CELL m, default 1 m), rrt,
@@ -41,28 +42,28 @@ pub(super) struct BenchArgs {
     #[arg(long, default_value_t = crate::pipeline::MethodConfig::DEFAULT_CORRIDORS)]
     corridors: usize,
     /// How often each per-map preparation is timed (its median is reported).
-    #[arg(long, default_value_t = 5)]
+    #[arg(long, default_value_t = 5, allow_negative_numbers = true)]
     prep_repeats: usize,
     /// Curvature bound of the method's trajectory, 1/m.
     #[arg(long, default_value_t = SmoothParams::DEFAULT_MAX_CURVATURE, allow_hyphen_values = true)]
     max_curvature: f64,
     /// Most iterations (RRT) or samples (BIT*).
-    #[arg(long, default_value_t = 10_000)]
+    #[arg(long, default_value_t = 10_000, allow_negative_numbers = true)]
     max_samples: usize,
     /// Run only slice I of N (0-based) of the job list: for a Slurm job array or GNU parallel.
-    #[arg(long, conflicts_with = "merge")]
+    #[arg(long, conflicts_with = "merge", allow_hyphen_values = true)]
     shard: Option<String>,
     /// Join the results of shards: their output directories (or results.json files).
     #[arg(long, num_args = 1.., conflicts_with = "scenarios")]
     merge: Vec<PathBuf>,
     /// Worker threads (default: all cores). Each run is timed on the one thread it runs on.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     threads: Option<usize>,
     /// Tables 1–2 (the ε sweep) on this scenario's map; default: the first scenario.
     #[arg(long)]
     tables: Option<PathBuf>,
     /// Tolerances of Tables 1–2, metres, A..B[:STEP].
-    #[arg(long, default_value = "0.1..3:0.1")]
+    #[arg(long, default_value = "0.1..3:0.1", allow_hyphen_values = true)]
     table_eps: String,
 }
 
@@ -72,6 +73,10 @@ pub(super) fn run(args: &BenchArgs) -> Result<(), Failure> {
     if !args.merge.is_empty() {
         return merge(args);
     }
+    let mut inputs = args.scenarios.clone();
+    inputs.extend(args.tables.iter().cloned());
+    // The run's files appear together when it ends (or not at all: Ctrl-C removes them).
+    let out = Claims::new(&inputs).claim_dir(&args.out, "--out")?;
     if !(1..=100_000).contains(&args.runs) {
         return Err(bad(format!(
             "--runs must be in 1..=100000, got {}",
@@ -127,8 +132,6 @@ pub(super) fn run(args: &BenchArgs) -> Result<(), Failure> {
         smooth: SmoothParams::new(args.max_curvature),
         shard,
     };
-    create_dir(&args.out)?;
-
     let jobs = job_count(&scenarios, &config);
     let bar = progress_bar(jobs as u64);
     let pool = rayon::ThreadPoolBuilder::new()
@@ -143,9 +146,9 @@ pub(super) fn run(args: &BenchArgs) -> Result<(), Failure> {
 
     if shard.index == 0 {
         let table_path = args.tables.as_ref().unwrap_or(&args.scenarios[0]);
-        write_tables(table_path, &table_eps, &args.out)?;
+        write_tables(table_path, &table_eps, &out)?;
     }
-    write_results(&results, &args.out)
+    write_results(&results, out)
 }
 
 /// Loads a scenario file with its own settings and checks its queries.
@@ -197,18 +200,9 @@ fn progress_bar(n: u64) -> indicatif::ProgressBar {
     bar
 }
 
-fn create_dir(dir: &Path) -> Result<(), Failure> {
-    std::fs::create_dir_all(dir)
-        .map_err(|e| Failure::Output(format!("cannot create --out {}: {e}", dir.display())))
-}
-
-fn write(path: &Path, bytes: &[u8]) -> Result<(), Failure> {
-    write_atomic(path, bytes).map_err(|e| output_failed(path, e))
-}
-
 /// Tables 1–2 of the paper on `scenario`'s map: the ε sweep on its largest obstacle
 /// (Table 1) and on all its obstacles (Table 2).
-fn write_tables(scenario: &Path, eps: &EpsilonRange, out: &Path) -> Result<(), Failure> {
+fn write_tables(scenario: &Path, eps: &EpsilonRange, out: &OutputDir) -> Result<(), Failure> {
     let resolved = Resolved::new(Scenario::load(scenario)?, None)?;
     let (map, _) = resolved.load_map()?;
     let obstacles = trace_contours(&map);
@@ -221,37 +215,33 @@ fn write_tables(scenario: &Path, eps: &EpsilonRange, out: &Path) -> Result<(), F
     let name = &resolved.scenario.name;
     for (file, which) in [("table1", Some(0)), ("table2", None)] {
         let s = sweep(&obstacles, which, eps, &map.bounds(), |_, _| {})?;
-        write(
-            &out.join(format!("{file}.md")),
-            super::approx::table(&s, name, obstacles.len()).as_bytes(),
-        )?;
-        write(
-            &out.join(format!("{file}.csv")),
-            super::approx::csv(&s).as_bytes(),
-        )?;
+        let table = super::approx::table(&s, name, obstacles.len());
+        out.write(&format!("{file}.md"), table.as_bytes())?;
+        out.write(&format!("{file}.csv"), super::approx::csv(&s).as_bytes())?;
     }
     Ok(())
 }
 
-fn write_results(results: &BenchResults, out: &Path) -> Result<(), Failure> {
+/// Writes the results into `out`, moves the folder into place, then prints the Markdown.
+fn write_results(results: &BenchResults, out: OutputDir) -> Result<(), Failure> {
     let md = tables::markdown(results);
-    print!("{md}");
-    write(&out.join("results.md"), md.as_bytes())?;
-    write(&out.join("results.csv"), tables::csv(results).as_bytes())?;
-    let json = serde_json::to_vec_pretty(results).map_err(|e| output_failed(out, e))?;
-    write(&out.join("results.json"), &json)?;
-    let figures = write_bars(results, out)?;
-    eprintln!(
-        "wrote {} (results.md, results.csv, results.json{}, {figures} bar chart{})",
-        out.display(),
-        if out.join("table1.md").exists() {
-            ", table1/2.md/.csv"
-        } else {
-            ""
-        },
-        if figures == 1 { "" } else { "s" }
+    out.write("results.md", md.as_bytes())?;
+    out.write("results.csv", tables::csv(results).as_bytes())?;
+    let json = serde_json::to_vec_pretty(results).map_err(|e| output_failed(out.target(), e))?;
+    out.write("results.json", &json)?;
+    let figures = write_bars(results, out.path())?;
+    let tables = out.path().join(TABLE_FILES[0]).exists();
+    let target = out.target().to_path_buf();
+    out.commit()?;
+    let _ = writeln!(
+        std::io::stderr(),
+        "wrote {} (results.md, results.csv, results.json{}, {figures} bar chart{}, {})",
+        target.display(),
+        if tables { ", table1/2.md/.csv" } else { "" },
+        if figures == 1 { "" } else { "s" },
+        crate::output::MANIFEST_NAME
     );
-    Ok(())
+    super::outputs::print(&md)
 }
 
 /// Per scenario, the bar chart of length (mean ± sd) and median per-query time of every
@@ -280,8 +270,7 @@ fn write_bars(results: &BenchResults, out: &Path) -> Result<usize, Failure> {
             "{}, query 0: mean length and median per-query time over {} runs",
             s.name, results.config.runs
         );
-        crate::render::planner_bars(&rows, &title, &out.join(format!("planners_{}", s.name)))
-            .map_err(|e| bad(e.to_string()))?;
+        crate::render::planner_bars(&rows, &title, &out.join(format!("planners_{}", s.name)))?;
         n += 1;
     }
     Ok(n)
@@ -289,16 +278,31 @@ fn write_bars(results: &BenchResults, out: &Path) -> Result<usize, Failure> {
 
 /// `--merge`: joins shards' results.json and writes the whole result.
 fn merge(args: &BenchArgs) -> Result<(), Failure> {
+    let files: Vec<PathBuf> = args
+        .merge
+        .iter()
+        .map(|p| {
+            if p.is_dir() {
+                p.join("results.json")
+            } else {
+                p.clone()
+            }
+        })
+        .collect();
+    let mut claims = Claims::new(&files);
+    for f in &files {
+        if let Some(dir) = f.parent() {
+            for t in TABLE_FILES {
+                claims.add_input(&dir.join(t));
+            }
+        }
+    }
+    let out = claims.claim_dir(&args.out, "--out")?;
     let mut parts = Vec::new();
     let mut table_dir = None;
-    for p in &args.merge {
-        let file = if p.is_dir() {
-            p.join("results.json")
-        } else {
-            p.clone()
-        };
-        let text = std::fs::read(&file)
-            .map_err(|e| bad(format!("--merge: cannot read {}: {e}", file.display())))?;
+    for file in files {
+        let text = crate::map::read_input(&file, MAX_RESULTS_BYTES)
+            .map_err(|e| bad(format!("--merge: {e}")))?;
         let part: BenchResults = serde_json::from_slice(&text).map_err(|e| {
             bad(format!(
                 "--merge: {} is not a gullpath bench results.json: {e}",
@@ -313,25 +317,26 @@ fn merge(args: &BenchArgs) -> Result<(), Failure> {
     }
     let merged = BenchResults::merge(parts).map_err(|e| bad(e.to_string()))?;
     if !merged.is_complete() {
-        eprintln!(
+        let _ = writeln!(
+            std::io::stderr(),
             "warning: shards {:?} of {} are missing",
             missing(&merged),
             merged.shards.first().map_or(1, |s| s.count)
         );
     }
-    create_dir(&args.out)?;
     if let Some(dir) = table_dir {
         for f in TABLE_FILES {
             let from: PathBuf = dir.join(f);
-            if from != args.out.join(f) {
-                let bytes = std::fs::read(&from)
-                    .map_err(|e| bad(format!("cannot read {}: {e}", from.display())))?;
-                write(&args.out.join(f), &bytes)?;
-            }
+            let bytes = crate::map::read_input(&from, MAX_RESULTS_BYTES)
+                .map_err(|e| bad(format!("--merge: {e}")))?;
+            out.write(f, &bytes)?;
         }
     }
-    write_results(&merged, &args.out)
+    write_results(&merged, out)
 }
+
+/// Largest shard results.json (or table) `--merge` reads, bytes.
+const MAX_RESULTS_BYTES: u64 = 1 << 30;
 
 fn missing(r: &BenchResults) -> Vec<usize> {
     let count = r.shards.first().map_or(1, |s| s.count);

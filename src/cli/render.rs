@@ -10,6 +10,7 @@ use std::time::Instant;
 use clap::Args;
 use rayon::prelude::*;
 
+use super::outputs::{Claims, final_path};
 use super::query::{check_query, select_query};
 use super::{Failure, MapArgs, Resolved, bad, plan_failure};
 use crate::baselines::{Baseline, BaselineRun, Limits, planner};
@@ -24,7 +25,7 @@ pub(super) struct RenderArgs {
     #[arg(long)]
     out: PathBuf,
     /// Which of the scenario's queries to draw (0-based; default the first).
-    #[arg(long, conflicts_with_all = ["start", "goal"])]
+    #[arg(long, conflicts_with_all = ["start", "goal"], allow_negative_numbers = true)]
     query: Option<usize>,
     /// Start X,Y in metres (with --goal), e.g. for a plain map.
     #[arg(long, requires = "goal", allow_hyphen_values = true)]
@@ -74,11 +75,13 @@ fn polygons_stem(dir: &Path, eps: f64) -> PathBuf {
 }
 
 fn fig_err(e: render::RenderError) -> Failure {
-    bad(e.to_string())
+    e.into()
 }
 
 pub(super) fn run(args: &RenderArgs) -> Result<(), Failure> {
     let t0 = Instant::now();
+    // The figures go to a temporary folder, moved into place when all are drawn.
+    let dir = Claims::new(&[&args.map.input]).claim_dir(&args.out, "--out")?;
     let resolved = Resolved::from_args(&args.map)?;
     let r = resolved.robot_radius;
     let eps = resolved.epsilon.resolve(r);
@@ -101,8 +104,7 @@ pub(super) fn run(args: &RenderArgs) -> Result<(), Failure> {
     let (map, _) = resolved.load_map()?;
     check_query(&map, query, r)?;
     let (s, g) = (query.start, query.goal);
-    let out = &args.out;
-    std::fs::create_dir_all(out).map_err(|e| bad(format!("--out {}: {e}", out.display())))?;
+    let out = dir.path();
     let name = &resolved.scenario.name;
     let seed = args.seed;
 
@@ -223,20 +225,25 @@ pub(super) fn run(args: &RenderArgs) -> Result<(), Failure> {
         .map_err(fig_err)
     }));
     let results: Vec<Result<Vec<PathBuf>, Failure>> = jobs.par_iter().map(|job| job()).collect();
+    drop(jobs);
     let mut written: Vec<PathBuf> = Vec::new();
     for r in results {
         written.extend(r?);
     }
     let render_ms = t1.elapsed().as_secs_f64() * 1e3;
+    let written: Vec<PathBuf> = written.iter().map(|p| final_path(&dir, p)).collect();
+    dir.commit()?;
+    let mut text = String::new();
     for p in &written {
-        println!("{}", p.display());
+        say!(text, "{}", p.display());
     }
-    println!(
+    say!(
+        text,
         "{} files in {}: planning {computed_ms:.0} ms, drawing {render_ms:.0} ms",
         written.len(),
-        out.display()
+        args.out.display()
     );
-    Ok(())
+    super::outputs::print(&text)
 }
 
 /// The bars of one query: the method's optimized polyline and its trajectory, the
