@@ -91,7 +91,7 @@ struct MapArgs {
 
 /// Caps on what is read (issue 15): a larger input is refused before it is decoded.
 #[derive(Debug, Args)]
-struct LimitArgs {
+pub(crate) struct LimitArgs {
     /// Largest map decoded, in pixels (width × height; Moving AI cells).
     #[arg(long, default_value_t = crate::map::DEFAULT_MAX_PIXELS, allow_negative_numbers = true)]
     max_pixels: u64,

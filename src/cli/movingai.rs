@@ -1,6 +1,7 @@
 //! `gullpath movingai MAP.map SCEN.scen [--limit N]`: the grid planners on the benchmark's own
-//! grid against the `.scen` optima (exit 1 if an optimal planner is off by more than 1e-4, or
-//! by more than half the last digit the `.scen` prints when it rounds more coarsely).
+//! grid against the `.scen` optima (exit 1 if an optimal planner is off by more than the
+//! printed precision of the optimum, at least 1e-4, plus floating error; exit 2 for a line that
+//! does not fit the map).
 
 use std::path::PathBuf;
 
@@ -8,8 +9,8 @@ use clap::Args;
 
 use super::{Failure, bad};
 use crate::baselines::Grid;
-use crate::baselines::movingai_check::{check, parse_scen};
-use crate::map::{LoadOptions, Scenario};
+use crate::baselines::movingai_check::{ScenError, check, load_scen};
+use crate::map::{InputLimits, LoadOptions, Scenario};
 
 #[derive(Debug, Args)]
 pub(super) struct MovingaiArgs {
@@ -18,37 +19,57 @@ pub(super) struct MovingaiArgs {
     /// Its scenario file (.scen).
     scen: PathBuf,
     /// Check only the first N lines.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     limit: Option<usize>,
+    #[command(flatten)]
+    limits: super::LimitArgs,
 }
 
 pub(super) fn run(args: &MovingaiArgs) -> Result<(), Failure> {
-    let map = Scenario::for_map(&args.map).load_map(&LoadOptions {
-        resolution: Some(1.0),
-        ..LoadOptions::default()
-    })?;
-    let text = std::fs::read_to_string(&args.scen)
-        .map_err(|e| bad(format!("cannot read {}: {e}", args.scen.display())))?;
-    let mut lines = parse_scen(&text).map_err(|e| bad(format!("{}: {e}", args.scen.display())))?;
+    let limits: InputLimits = args.limits.limits()?;
+    let map = Scenario::for_map(&args.map).load_map_with(
+        &LoadOptions {
+            resolution: Some(1.0),
+            ..LoadOptions::default()
+        },
+        &limits,
+    )?;
+    // Every line is checked against this map (its stated size, start and goal on the map)
+    // before any is planned.
+    let mut lines = load_scen(&args.scen, limits.max_bytes, map.width(), map.height()).map_err(
+        |e| match e {
+            ScenError::Read { .. } => bad(e.to_string()),
+            e => bad(format!("{}: {e}", args.scen.display())),
+        },
+    )?;
     if let Some(n) = args.limit {
         lines.truncate(n);
     }
     let grid = Grid::from_pixels(&map);
     let results = check(&grid, &lines);
-    println!(
+    let mut out = String::new();
+    say!(
+        out,
         "{} on {}×{} cells: {} .scen lines",
         args.map.display(),
         grid.width,
         grid.height,
         lines.len()
     );
-    println!(
+    say!(
+        out,
         "{:<12} {:>6} {:>12} {:>10} {:>10} {:>9}",
-        "planner", "lines", "worst diff", "mismatch", "total ms", "optimal"
+        "planner",
+        "lines",
+        "worst diff",
+        "mismatch",
+        "total ms",
+        "optimal"
     );
     let mut failed = false;
     for r in &results {
-        println!(
+        say!(
+            out,
             "{:<12} {:>6} {:>12.2e} {:>10} {:>10.1} {:>9}",
             r.planner,
             r.lines,
@@ -59,6 +80,7 @@ pub(super) fn run(args: &MovingaiArgs) -> Result<(), Failure> {
         );
         failed |= r.optimal && r.mismatches > 0;
     }
+    super::outputs::print(&out)?;
     if failed {
         return Err(Failure::Planning(
             "an optimal planner differs from a .scen optimum by more than 1e-4 (or the file's printed precision)".into(),

@@ -8,7 +8,9 @@ use clap::Args;
 use super::baseline::PlannerArg;
 use super::method_args::{MethodArgs, ReferenceArg, evaluate, exact_reference};
 use super::outputs::{Claims, is_stdout};
-use super::query::{check_query, parse_point, query_label, run_info, select_query};
+use super::query::{
+    check_clear_of, check_obstacle, check_query, parse_point, query_label, run_info, select_query,
+};
 use super::{Failure, MapArgs, Resolved, bad, output_failed, plan_failure};
 use crate::baselines::{Baseline, Limits};
 use crate::geometry::Point;
@@ -116,9 +118,13 @@ pub(super) fn run(args: &PlanArgs) -> Result<(), Failure> {
 }
 
 pub(super) fn run_replan(args: &ReplanArgs) -> Result<(), Failure> {
-    let mut added = Resolved::from_args(&args.plan.map)?
+    let mut added: Vec<Added> = Resolved::from_args(&args.plan.map)?
         .scenario
-        .added_obstacles;
+        .added_obstacles
+        .into_iter()
+        .enumerate()
+        .map(|(i, ring)| (format!("added_obstacle {i}"), ring))
+        .collect();
     for (i, text) in args.add_obstacle.iter().enumerate() {
         let ring = text
             .split(';')
@@ -132,17 +138,24 @@ pub(super) fn run_replan(args: &ReplanArgs) -> Result<(), Failure> {
                 ring.len()
             )));
         }
-        added.push(ring);
+        added.push((format!("--add-obstacle {i}"), ring));
     }
     if added.is_empty() {
         return Err(bad(
             "replan needs obstacles to add: [[added_obstacle]] in the scenario or --add-obstacle",
         ));
     }
+    // The same checks for the method and every planner, before anything is planned.
+    for (name, ring) in &added {
+        check_obstacle(name, ring)?;
+    }
     run_with(&args.plan, Some(added))
 }
 
-fn run_with(args: &PlanArgs, added: Option<Vec<Vec<Point>>>) -> Result<(), Failure> {
+/// An obstacle appearing after the first plan, with what named it (`--add-obstacle 0`).
+type Added = (String, Vec<Point>);
+
+fn run_with(args: &PlanArgs, added: Option<Vec<Added>>) -> Result<(), Failure> {
     // Claimed first: an output that is an input (or another output) is refused before any
     // work, and nothing is written.
     let mut claims = Claims::new(&[&args.map.input]);
@@ -206,13 +219,18 @@ fn execute(
     query: Option<Query>,
     settings: &PlanSettings,
     outputs: &Outputs,
-    added: Option<Vec<Vec<Point>>>,
+    added: Option<Vec<Added>>,
 ) -> Result<(), Failure> {
     let (map, load_ms) = resolved.load_map()?;
     let r = resolved.robot_radius;
     if let Some(q) = query {
         check_query(&map, q, r)?;
+        for (name, ring) in added.iter().flatten() {
+            check_clear_of(name, ring, q, r)?;
+        }
     }
+    let added: Option<Vec<Vec<Point>>> =
+        added.map(|a| a.into_iter().map(|(_, ring)| ring).collect());
     if let Some(b) = settings.baseline {
         let Some(q) = query else {
             return Err(bad(format!(

@@ -4,6 +4,7 @@
 use super::{Failure, Resolved, bad};
 use crate::geometry::Point;
 use crate::map::{OccupancyMap, Query};
+use crate::units::fmt_num;
 
 /// `--start`/`--goal` if given, else the scenario's query `index`, else its first (`None`
 /// when it has none).
@@ -50,15 +51,60 @@ pub(super) fn check_position(
     if !b.contains(p) {
         return Err(bad(format!(
             "{what} ({}, {}) is outside the map [{}, {}] × [{}, {}] m",
-            p.x, p.y, b.min.x, b.max.x, b.min.y, b.max.y
+            fmt_num(p.x),
+            fmt_num(p.y),
+            fmt_num(b.min.x),
+            fmt_num(b.max.x),
+            fmt_num(b.min.y),
+            fmt_num(b.max.y)
         )));
     }
     let clearance = map.clearance(p, r.max(map.resolution()));
     if clearance == 0.0 || clearance < r {
         return Err(bad(format!(
-            "{what} ({}, {}) is inside an obstacle or the wall for robot radius {r} m (clearance {clearance:.3} m)",
-            p.x, p.y
+            "{what} ({}, {}) is inside an obstacle or the wall for robot radius {} m (clearance {clearance:.3} m)",
+            fmt_num(p.x),
+            fmt_num(p.y),
+            fmt_num(r)
         )));
+    }
+    Ok(())
+}
+
+/// Checks an obstacle added after the first plan (`name` labels it): a simple polygon of
+/// finite points with an area. The method and every `--planner` use this one check.
+pub(super) fn check_obstacle(name: &str, ring: &[Point]) -> Result<(), Failure> {
+    use crate::geometry::{EPS, ring_is_simple};
+    if let Some(p) = ring.iter().find(|p| !p.is_finite()) {
+        return Err(bad(format!(
+            "{name}: ({}, {}) is not a finite point",
+            fmt_num(p.x),
+            fmt_num(p.y)
+        )));
+    }
+    if !ring_is_simple(ring, EPS) {
+        return Err(bad(format!(
+            "{name} is not a simple polygon: it needs at least 3 distinct points, an area, and edges that do not cross"
+        )));
+    }
+    Ok(())
+}
+
+/// Checks that the obstacle `ring` (`name` labels it) leaves the query's start and goal valid
+/// robot positions: at least R from it.
+pub(super) fn check_clear_of(name: &str, ring: &[Point], q: Query, r: f64) -> Result<(), Failure> {
+    let poly = crate::geometry::Polygon::new(ring.to_vec(), vec![]);
+    for (what, p) in [("start", q.start), ("goal", q.goal)] {
+        let d = crate::geometry::distance_segment_polygon(p, p, &poly);
+        if d < r || d == 0.0 {
+            return Err(bad(format!(
+                "{name} covers the {what} ({}, {}): it comes within {} m of it, closer than the robot radius {} m",
+                fmt_num(p.x),
+                fmt_num(p.y),
+                fmt_num(d),
+                fmt_num(r)
+            )));
+        }
     }
     Ok(())
 }
