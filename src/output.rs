@@ -365,6 +365,8 @@ impl OutputSet {
             path: path.into(),
             source,
         };
+        let id = Identity::of(path);
+        self.check_distinct(path, flag, &id)?;
         match std::fs::metadata(path) {
             Ok(m) if !m.is_dir() => {
                 return Err(OutputError::NotAFolder {
@@ -382,8 +384,6 @@ impl OutputSet {
             }
             _ => {}
         }
-        let id = Identity::of(path);
-        self.check_distinct(path, flag, &id)?;
         let dest = id.canonical.clone();
         let parent = dest
             .parent()

@@ -174,8 +174,13 @@ fn render_writes_every_figure_of_scenario_1() {
     let n = std::fs::read_dir(&out).unwrap().count();
     assert_eq!(
         n,
-        2 * stems.len(),
-        "no stray files (temporaries are renamed)"
+        2 * stems.len() + 1,
+        "no stray files (temporaries are renamed), and the run's manifest"
+    );
+    let manifest = std::fs::read_to_string(out.join(gullpath::output::MANIFEST_NAME)).unwrap();
+    assert_eq!(
+        manifest.lines().filter(|l| !l.starts_with('#')).count(),
+        2 * stems.len()
     );
 }
 

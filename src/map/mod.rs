@@ -75,7 +75,7 @@ pub enum MapError {
     #[error("{path} has {bytes} bytes, more than the {max} read at most")]
     TooLarge { path: PathBuf, bytes: u64, max: u64 },
     #[error(
-        "{path}: the image is {width}×{height} = {} pixels, more than the {max} decoded at most (raise the pixel limit to load it)",
+        "{path}: the image is {width}×{height} = {} pixels, more than the {max} decoded at most (--max-pixels raises the limit)",
         u64::from(*.width) * u64::from(*.height)
     )]
     TooManyPixels {
