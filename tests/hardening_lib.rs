@@ -1,8 +1,8 @@
 //! Issue 15 below the command line: the loaders refuse FIFOs, devices, oversized and deeply
 //! nested inputs with clear messages; outputs never replace inputs, device nodes or read-only
 //! files and leave no temporary behind on SIGINT/SIGTERM; and every loader returns a `Result`
-//! (never panics) on random and mutated bytes (proptest; PROPTEST_CASES sets the case count,
-//! 256 by default).
+//! (never panics) on random and mutated bytes, every planner on random queries (proptest;
+//! GULLPATH_FUZZ_CASES sets the cases per property, 256 by default).
 
 use std::os::unix::fs::FileTypeExt;
 use std::path::{Path, PathBuf};
@@ -484,6 +484,21 @@ fn feed(kind: &str, bytes: &[u8], base: &Path) -> bool {
     }
 }
 
+/// Recomputes the CRC of every whole PNG chunk (length, type, data, CRC) after the signature.
+fn fix_png_crcs(bytes: &mut [u8]) {
+    let mut at = 8;
+    while at + 12 <= bytes.len() {
+        let len = u32::from_be_bytes([bytes[at], bytes[at + 1], bytes[at + 2], bytes[at + 3]]);
+        let end = at + 8 + len as usize;
+        if end + 4 > bytes.len() {
+            break;
+        }
+        let crc = crc32(&bytes[at + 4..end]);
+        bytes[end..end + 4].copy_from_slice(&crc.to_be_bytes());
+        at = end + 4;
+    }
+}
+
 /// One edit of a seed: flip, set, insert or delete a byte, or cut the file.
 fn mutate(mut bytes: Vec<u8>, edits: &[(u32, u8, u8)]) -> Vec<u8> {
     for &(at, value, op) in edits {
@@ -522,12 +537,25 @@ static CASES: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::n
 /// Mutated inputs that still loaded (the mutations reach past the first checks).
 static LOADED: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
 
-proptest! {
-    // ProptestConfig::default() reads PROPTEST_CASES (256 when unset).
-    #![proptest_config(ProptestConfig {
+/// Cases per robustness property: `GULLPATH_FUZZ_CASES`, 256 when unset (CI); run with
+/// 10000 or more locally.
+fn fuzz_cases() -> u32 {
+    std::env::var("GULLPATH_FUZZ_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(256)
+}
+
+fn fuzz_config() -> ProptestConfig {
+    ProptestConfig {
+        cases: fuzz_cases(),
         failure_persistence: None,
         ..ProptestConfig::default()
-    })]
+    }
+}
+
+proptest! {
+    #![proptest_config(fuzz_config())]
 
     #[test]
     fn mutated_inputs_never_panic(
@@ -536,7 +564,12 @@ proptest! {
     ) {
         let seeds = seeds();
         let (kind, bytes) = &seeds[seed % seeds.len()];
-        let ok = feed(kind, &mutate(bytes.clone(), &edits), fuzz_base());
+        let mut bytes = mutate(bytes.clone(), &edits);
+        if *kind == "png" {
+            // Mutations that keep the chunk checksums right reach the decoder itself.
+            fix_png_crcs(&mut bytes);
+        }
+        let ok = feed(kind, &bytes, fuzz_base());
         let loaded = LOADED.fetch_add(usize::from(ok), std::sync::atomic::Ordering::Relaxed);
         let n = CASES.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
         if n.is_multiple_of(2000) {
@@ -557,4 +590,120 @@ proptest! {
         let kind = ["png", "pgm", "yaml", "map", "scen", "toml"][kind];
         let _ = feed(kind, &b, fuzz_base());
     }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Robustness: random queries to every planner.
+
+/// A 10 m × 7.5 m map (0.25 m/px) with two blocks and a thin wall.
+fn query_map() -> gullpath::map::OccupancyMap {
+    gullpath::map::OccupancyMap::from_fn(40, 30, 0.25, |c, r| {
+        (8..14).contains(&c) && (5..20).contains(&r)
+            || (24..30).contains(&c) && (12..26).contains(&r)
+            || c == 35 && r < 18
+    })
+}
+
+/// A point for a random query: anywhere near the map (also outside it, on pixel corners and
+/// centres), or made from the other end (the same point, 1e-7 m off, the same x or y).
+fn query_point(
+    kind: u8,
+    x: f64,
+    y: f64,
+    other: gullpath::geometry::Point,
+) -> gullpath::geometry::Point {
+    use gullpath::geometry::Point;
+    match kind % 8 {
+        0 => Point::new(x.floor() * 0.25, y.floor() * 0.25),
+        1 => Point::new((x.floor() + 0.5) * 0.25, (y.floor() + 0.5) * 0.25),
+        2 => other,
+        3 => other + Point::new(1e-7, 0.0),
+        4 => Point::new(other.x, y * 0.25),
+        5 => Point::new(x * 0.25, other.y),
+        _ => Point::new(x * 0.25, y * 0.25),
+    }
+}
+
+#[test]
+fn random_queries_never_panic_any_planner() {
+    use gullpath::baselines::Limits;
+    use gullpath::geometry::Point;
+    use gullpath::map::{DistanceField, Query};
+    use gullpath::pipeline::MethodConfig;
+    use gullpath::planner::{CertifyOn, PlanOptions, PlannerSpec};
+    use proptest::test_runner::TestRunner;
+
+    let map = query_map();
+    let field = DistanceField::new(&map);
+    let r = 0.3;
+    let mut limits = Limits {
+        cell: 0.5,
+        ..Limits::default()
+    };
+    limits.rrt.max_iterations = 300;
+    limits.bitstar.max_samples = 300;
+    let options = PlanOptions {
+        method: MethodConfig::new(r),
+        limits,
+    };
+    let specs = PlannerSpec::parse_list(
+        "isoa,soa,exact,astar@0.5,bidir-astar@0.5,dstar-lite@0.5,bfs@0.5,rrt,bitstar",
+    )
+    .unwrap();
+    let models: Vec<_> = specs
+        .iter()
+        .map(|s| s.prepare(&map, &options).unwrap())
+        .collect();
+    let certify_on = CertifyOn {
+        map: &map,
+        field: &field,
+    };
+    let mut runner = TestRunner::new(fuzz_config());
+    let counts: Vec<std::sync::atomic::AtomicUsize> =
+        specs.iter().map(|_| Default::default()).collect();
+    let found = std::sync::atomic::AtomicUsize::new(0);
+    let strategy = (
+        0..specs.len(),
+        (any::<u8>(), -1.0f64..41.0, -1.0f64..31.0),
+        (any::<u8>(), -1.0f64..41.0, -1.0f64..31.0),
+        any::<u64>(),
+    );
+    runner
+        .run(&strategy, |(k, (ks, xs, ys), (kg, xg, yg), seed)| {
+            let start = query_point(ks, xs, ys, Point::new(ys, xs) * 0.25);
+            let goal = query_point(kg, xg, yg, start);
+            let query = Query { start, goal };
+            let a = specs[k].answer(models[k].as_ref(), &map, certify_on, query, seed, &options);
+            counts[k].fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+            if a.path.is_some() {
+                found.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+            }
+            // A certified answer to a query whose start is its goal has length 0.
+            let free = map.clearance(start, 2.0 * r) >= r;
+            if gullpath::baselines::same_point(start, goal) && free && a.length.is_some() {
+                prop_assert!(
+                    a.length.is_some_and(|l| l < 1e-6),
+                    "{}: {:?}",
+                    specs[k],
+                    a.length
+                );
+                prop_assert!(a.certificate.as_ref().is_some_and(|c| c.certified));
+            }
+            Ok(())
+        })
+        .unwrap();
+    eprintln!(
+        "random_queries_never_panic_any_planner: {} cases, {} with a path ({})",
+        counts
+            .iter()
+            .map(|n| n.load(std::sync::atomic::Ordering::Relaxed))
+            .sum::<usize>(),
+        found.load(std::sync::atomic::Ordering::Relaxed),
+        specs
+            .iter()
+            .zip(&counts)
+            .map(|(s, n)| format!("{s} {}", n.load(std::sync::atomic::Ordering::Relaxed)))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
 }
