@@ -260,7 +260,8 @@ impl Drop for Registered {
 pub struct OutputSet {
     inputs: Vec<(PathBuf, Identity)>,
     outputs: Vec<(String, PathBuf, Identity)>,
-    stdout: Option<String>,
+    /// The flag and path that claimed stdout.
+    stdout: Option<(String, PathBuf)>,
 }
 
 /// How a claimed output is written.
@@ -305,23 +306,28 @@ impl OutputSet {
     /// Claims `path` (named by `flag` in messages, e.g. `--json`) as an output.
     pub fn claim(&mut self, path: &Path, flag: &str) -> Result<OutputTarget, OutputError> {
         let flag_s = flag.to_string();
-        if path.as_os_str() == "-" {
-            if let Some(other) = &self.stdout {
+        let id = Identity::of(path);
+        // `/dev/stdout` (stdout redirected to a file, or a pipe) is stdout: not a file to
+        // replace behind the shell's back, and nothing else is printed there.
+        if path.as_os_str() == "-" || (id.inode.is_some() && id.inode == stdout_file()) {
+            if path.as_os_str() != "-" {
+                self.check_distinct(path, flag, &id)?;
+            }
+            if let Some((other_flag, other)) = &self.stdout {
                 return Err(OutputError::SameAsOutput {
                     flag: flag_s,
                     path: path.into(),
-                    other_flag: other.clone(),
-                    other: "-".into(),
+                    other_flag: other_flag.clone(),
+                    other: other.clone(),
                 });
             }
-            self.stdout = Some(flag_s.clone());
+            self.stdout = Some((flag_s.clone(), path.to_path_buf()));
             return Ok(OutputTarget {
                 path: path.into(),
                 flag: flag_s,
                 kind: Kind::Stdout,
             });
         }
-        let id = Identity::of(path);
         self.check_distinct(path, flag, &id)?;
         let kind = classify(path, flag)?;
         self.outputs.push((flag_s.clone(), path.to_path_buf(), id));
@@ -414,6 +420,15 @@ impl OutputSet {
                 .collect(),
         })
     }
+}
+
+/// The (device, inode) of stdout when it is a regular file (`cmd > out.txt`) or a pipe (not a
+/// character device: `--json /dev/null --rrd /dev/null > /dev/null` stays two outputs).
+fn stdout_file() -> Option<(u64, u64)> {
+    use std::os::fd::AsFd;
+    let fd = std::io::stdout().as_fd().try_clone_to_owned().ok()?;
+    let meta = std::fs::File::from(fd).metadata().ok()?;
+    (meta.is_file() || meta.file_type().is_fifo()).then(|| (meta.dev(), meta.ino()))
 }
 
 /// How `path` is written: refuses read-only files and unsupported kinds.
