@@ -15,7 +15,7 @@ use crate::bench::{
     BenchConfig, BenchResults, BenchScenario, DEFAULT_PLANNERS, Phase, PlannerSpec, Shard,
     job_count, run_bench, tables,
 };
-use crate::map::{Scenario, trace_contours};
+use crate::map::{InputLimits, trace_contours};
 use crate::output::OutputDir;
 use crate::smooth::SmoothParams;
 
@@ -65,6 +65,8 @@ pub(super) struct BenchArgs {
     /// Tolerances of Tables 1–2, metres, A..B[:STEP].
     #[arg(long, default_value = "0.1..3:0.1", allow_hyphen_values = true)]
     table_eps: String,
+    #[command(flatten)]
+    limits: super::LimitArgs,
 }
 
 const TABLE_FILES: [&str; 4] = ["table1.md", "table1.csv", "table2.md", "table2.csv"];
@@ -112,9 +114,10 @@ pub(super) fn run(args: &BenchArgs) -> Result<(), Failure> {
         Some(n) => n,
         None => std::thread::available_parallelism().map_or(1, |n| n.get()),
     };
+    let input_limits = args.limits.limits()?;
     let mut scenarios = Vec::new();
     for path in &args.scenarios {
-        scenarios.push(load_scenario(path)?);
+        scenarios.push(load_scenario(path, &input_limits)?);
     }
     let mut names = std::collections::HashSet::new();
     for s in &scenarios {
@@ -146,14 +149,14 @@ pub(super) fn run(args: &BenchArgs) -> Result<(), Failure> {
 
     if shard.index == 0 {
         let table_path = args.tables.as_ref().unwrap_or(&args.scenarios[0]);
-        write_tables(table_path, &table_eps, &out)?;
+        write_tables(table_path, &table_eps, &input_limits, &out)?;
     }
     write_results(&results, out)
 }
 
 /// Loads a scenario file with its own settings and checks its queries.
-fn load_scenario(path: &Path) -> Result<BenchScenario, Failure> {
-    let resolved = Resolved::new(Scenario::load(path)?, None)?;
+fn load_scenario(path: &Path, limits: &InputLimits) -> Result<BenchScenario, Failure> {
+    let resolved = Resolved::read(path, limits)?;
     let (map, _) = resolved.load_map()?;
     let r = resolved.robot_radius;
     let s = &resolved.scenario;
@@ -202,8 +205,13 @@ fn progress_bar(n: u64) -> indicatif::ProgressBar {
 
 /// Tables 1–2 of the paper on `scenario`'s map: the ε sweep on its largest obstacle
 /// (Table 1) and on all its obstacles (Table 2).
-fn write_tables(scenario: &Path, eps: &EpsilonRange, out: &OutputDir) -> Result<(), Failure> {
-    let resolved = Resolved::new(Scenario::load(scenario)?, None)?;
+fn write_tables(
+    scenario: &Path,
+    eps: &EpsilonRange,
+    limits: &InputLimits,
+    out: &OutputDir,
+) -> Result<(), Failure> {
+    let resolved = Resolved::read(scenario, limits)?;
     let (map, _) = resolved.load_map()?;
     let obstacles = trace_contours(&map);
     if obstacles.is_empty() {

@@ -305,6 +305,13 @@ impl Resolved {
         c
     }
 
+    /// The scenario (or map) `path` with its own settings, read within `limits`.
+    fn read(path: &std::path::Path, limits: &InputLimits) -> Result<Resolved, Failure> {
+        let mut resolved = Self::new(Scenario::load_with(path, limits)?, None)?;
+        resolved.limits = *limits;
+        Ok(resolved)
+    }
+
     fn from_args(args: &MapArgs) -> Result<Resolved, Failure> {
         let scenario = Scenario::load_with(&args.input, &args.limits.limits()?)?;
         Self::new(scenario, Some(args))
