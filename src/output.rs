@@ -72,12 +72,21 @@ pub enum OutputError {
         path: PathBuf,
         kind: &'static str,
     },
+    #[error("{flag} {path} is {kind}; it must be a folder, or a path that does not exist yet")]
+    NotAFolder {
+        flag: String,
+        path: PathBuf,
+        kind: &'static str,
+    },
     #[error("{flag} {path}: cannot write: {source}")]
     Io {
         flag: String,
         path: PathBuf,
         source: std::io::Error,
     },
+    /// Stdout could not be written (`> /dev/full`).
+    #[error("cannot write to stdout: {0}")]
+    Stdout(std::io::Error),
     /// The reader of stdout (or of a FIFO) went away: a normal, quiet end (exit 0).
     #[error("the reader of the output closed it")]
     Closed,
@@ -92,7 +101,10 @@ impl OutputError {
     /// Whether the claim refused the path (bad input, exit 2), as opposed to an I/O failure
     /// while writing or a closed reader.
     pub fn is_refusal(&self) -> bool {
-        !matches!(self, OutputError::Io { .. } | OutputError::Closed)
+        !matches!(
+            self,
+            OutputError::Io { .. } | OutputError::Stdout(_) | OutputError::Closed
+        )
     }
 }
 
@@ -248,7 +260,8 @@ impl Drop for Registered {
 pub struct OutputSet {
     inputs: Vec<(PathBuf, Identity)>,
     outputs: Vec<(String, PathBuf, Identity)>,
-    stdout: Option<String>,
+    /// The flag and path that claimed stdout.
+    stdout: Option<(String, PathBuf)>,
 }
 
 /// How a claimed output is written.
@@ -293,23 +306,28 @@ impl OutputSet {
     /// Claims `path` (named by `flag` in messages, e.g. `--json`) as an output.
     pub fn claim(&mut self, path: &Path, flag: &str) -> Result<OutputTarget, OutputError> {
         let flag_s = flag.to_string();
-        if path.as_os_str() == "-" {
-            if let Some(other) = &self.stdout {
+        let id = Identity::of(path);
+        // `/dev/stdout` (stdout redirected to a file, or a pipe) is stdout: not a file to
+        // replace behind the shell's back, and nothing else is printed there.
+        if path.as_os_str() == "-" || (id.inode.is_some() && id.inode == stdout_file()) {
+            if path.as_os_str() != "-" {
+                self.check_distinct(path, flag, &id)?;
+            }
+            if let Some((other_flag, other)) = &self.stdout {
                 return Err(OutputError::SameAsOutput {
                     flag: flag_s,
                     path: path.into(),
-                    other_flag: other.clone(),
-                    other: "-".into(),
+                    other_flag: other_flag.clone(),
+                    other: other.clone(),
                 });
             }
-            self.stdout = Some(flag_s.clone());
+            self.stdout = Some((flag_s.clone(), path.to_path_buf()));
             return Ok(OutputTarget {
                 path: path.into(),
                 flag: flag_s,
                 kind: Kind::Stdout,
             });
         }
-        let id = Identity::of(path);
         self.check_distinct(path, flag, &id)?;
         let kind = classify(path, flag)?;
         self.outputs.push((flag_s.clone(), path.to_path_buf(), id));
@@ -328,7 +346,12 @@ impl OutputSet {
                 input: input.clone(),
             });
         }
-        if let Some((other_flag, other, _)) = self.outputs.iter().find(|(_, _, o)| o.same(id)) {
+        // Two outputs may share a character device (`--json /dev/null --rrd /dev/null`):
+        // each is written in full, and nothing is replaced.
+        let device = std::fs::metadata(path).is_ok_and(|m| m.file_type().is_char_device());
+        if let Some((other_flag, other, _)) =
+            self.outputs.iter().find(|(_, _, o)| !device && o.same(id))
+        {
             return Err(OutputError::SameAsOutput {
                 flag: flag.into(),
                 path: path.into(),
@@ -348,9 +371,11 @@ impl OutputSet {
             path: path.into(),
             source,
         };
+        let id = Identity::of(path);
+        self.check_distinct(path, flag, &id)?;
         match std::fs::metadata(path) {
             Ok(m) if !m.is_dir() => {
-                return Err(OutputError::Unsupported {
+                return Err(OutputError::NotAFolder {
                     flag: flag.into(),
                     path: path.into(),
                     kind: file_kind(m.file_type()),
@@ -365,8 +390,6 @@ impl OutputSet {
             }
             _ => {}
         }
-        let id = Identity::of(path);
-        self.check_distinct(path, flag, &id)?;
         let dest = id.canonical.clone();
         let parent = dest
             .parent()
@@ -397,6 +420,15 @@ impl OutputSet {
                 .collect(),
         })
     }
+}
+
+/// The (device, inode) of stdout when it is a regular file (`cmd > out.txt`) or a pipe (not a
+/// character device: `--json /dev/null --rrd /dev/null > /dev/null` stays two outputs).
+fn stdout_file() -> Option<(u64, u64)> {
+    use std::os::fd::AsFd;
+    let fd = std::io::stdout().as_fd().try_clone_to_owned().ok()?;
+    let meta = std::fs::File::from(fd).metadata().ok()?;
+    (meta.is_file() || meta.file_type().is_fifo()).then(|| (meta.dev(), meta.ino()))
 }
 
 /// How `path` is written: refuses read-only files and unsupported kinds.
@@ -763,11 +795,7 @@ impl<W: Write> QuietPipe<W> {
             if is_broken_pipe(&e) {
                 OutputError::Closed
             } else {
-                OutputError::Io {
-                    flag: "stdout".into(),
-                    path: "-".into(),
-                    source: e,
-                }
+                OutputError::Stdout(e)
             }
         })
     }
@@ -782,7 +810,7 @@ impl<W: Write> QuietPipe<W> {
 }
 
 /// Writes `bytes` to stdout; EPIPE is [`OutputError::Closed`] (exit 0 quietly), any other error
-/// (`> /dev/full`: no space) is [`OutputError::Io`].
+/// (`> /dev/full`: no space) is [`OutputError::Stdout`].
 pub fn stdout_write(bytes: &[u8]) -> Result<(), OutputError> {
     QuietPipe(std::io::stdout().lock()).write_all(bytes)
 }
