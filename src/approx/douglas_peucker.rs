@@ -153,10 +153,9 @@ fn simplify_chain(
                     Tolerance::PerPoint(t) => (k, d - t[k % n]),
                 }
             })
-            .fold(
-                (a, f64::NEG_INFINITY),
-                |best, cur| if cur.1 > best.1 { cur } else { best },
-            );
+            .fold((a, f64::NEG_INFINITY), |best, cur| {
+                if cur.1 > best.1 { cur } else { best }
+            });
         let split = match epsilon {
             Tolerance::Uniform(e) => dmax > e,
             Tolerance::PerPoint(_) => dmax > 0.0,

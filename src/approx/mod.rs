@@ -101,7 +101,11 @@ impl PointTolerances {
     pub fn uniform(obstacle: &TracedObstacle, epsilon: f64) -> PointTolerances {
         PointTolerances {
             outer: vec![epsilon; obstacle.outer.len()],
-            holes: obstacle.holes.iter().map(|h| vec![epsilon; h.len()]).collect(),
+            holes: obstacle
+                .holes
+                .iter()
+                .map(|h| vec![epsilon; h.len()])
+                .collect(),
         }
     }
 

@@ -38,10 +38,10 @@ impl MapData {
         };
         let mut keys = vec![(None, false)];
         for p in preps {
-            if let Preparation::Maklink { epsilon, paper } = *p {
-                if !keys.contains(&(epsilon, paper)) {
-                    keys.push((epsilon, paper));
-                }
+            if let Preparation::Maklink { epsilon, paper } = *p
+                && !keys.contains(&(epsilon, paper))
+            {
+                keys.push((epsilon, paper));
             }
         }
         let mut models = Vec::new();
