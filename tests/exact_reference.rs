@@ -289,3 +289,53 @@ fn tightening_is_certified_and_close_to_the_exact_upper() {
     assert!(failures.is_empty(), "{failures:#?}");
     assert!(close as f64 >= 0.90 * n as f64, "{close}/{n}");
 }
+
+/// Scenario 3 after its obstacles appear: the optimum's homotopy class is the 6th by
+/// midpoint-route length, outside the K = 4 the paper optimises. Ranked by their funnel
+/// optimum (the default), the method reaches the exact optimum; the paper's order does not.
+#[test]
+fn corridors_ranked_by_funnel_reach_scenario_3s_updated_optimum() {
+    use gullpath::geometry::Polygon;
+    use gullpath::pipeline::{MethodConfig, NoObserver, plan, prepare};
+    let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("maps/scenario3.toml");
+    let s = Scenario::load(&file).expect("scenario loads");
+    let added: Vec<Polygon> = s
+        .added_obstacles
+        .iter()
+        .map(|ring| Polygon::new(ring.clone(), vec![]))
+        .collect();
+    let map = s
+        .load_map(&s.load_options())
+        .expect("map loads")
+        .with_polygons(&added);
+    let r = s.robot_radius;
+    let q = s.queries[0];
+    let exact = ExactReference::new(&map, r)
+        .expect("reference builds")
+        .query(q.start, q.goal)
+        .expect("a path");
+    let prepared = prepare(&map, s.epsilon.resolve(r), r).expect("prepares");
+    let mut config = MethodConfig::new(r);
+    config.epsilon = s.epsilon;
+    let run = plan(&prepared, &map, q, &config, &mut NoObserver).expect("a path");
+    assert!(run.smoothed.certificate.certified);
+    let length = run.smoothed.trajectory.length();
+    assert!(
+        length >= exact.lower_m - 1e-9,
+        "{length} below {}",
+        exact.lower_m
+    );
+    assert!(
+        length <= 1.001 * exact.upper_m,
+        "{length} vs exact {}",
+        exact.upper_m
+    );
+    // The paper's midpoint order misses the class: its best corridor is > 1 % longer.
+    let midpoint =
+        gullpath::route::homotopy_routes(&prepared.maklink, q.start, q.goal, 4).expect("routes");
+    let best_midpoint = midpoint
+        .iter()
+        .map(|c| gullpath::optimize::funnel::corridor_optimum(&prepared.maklink, c).length)
+        .fold(f64::INFINITY, f64::min);
+    assert!(best_midpoint > 1.01 * exact.upper_m, "{best_midpoint}");
+}

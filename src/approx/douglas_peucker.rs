@@ -191,6 +191,38 @@ mod tests {
     }
 
     #[test]
+    fn per_point_tolerance_refines_only_where_it_is_fine() {
+        // Two bumps of 0.3 on a 2 × 2 square: at ε = 0.5 neither is kept; with 0.1 at the
+        // right bump's points only, that bump alone is kept.
+        let ring = vec![
+            Point::new(0., 0.),
+            Point::new(2., 0.),
+            Point::new(2., 0.9),
+            Point::new(2.3, 1.0),
+            Point::new(2., 1.1),
+            Point::new(2., 2.),
+            Point::new(0., 2.),
+            Point::new(0., 1.1),
+            Point::new(-0.3, 1.0),
+            Point::new(0., 0.9),
+        ];
+        let coarse = douglas_peucker_ring(&ring, 0.5);
+        let uniform = vec![0.5; ring.len()];
+        assert_eq!(
+            douglas_peucker_ring_with(&ring, Tolerance::PerPoint(&uniform)),
+            coarse
+        );
+        let mut local = uniform.clone();
+        for t in &mut local[2..5] {
+            *t = 0.1;
+        }
+        let fine = douglas_peucker_ring_with(&ring, Tolerance::PerPoint(&local));
+        assert!(fine.contains(&Point::new(2.3, 1.0)), "{fine:?}");
+        assert!(!fine.contains(&Point::new(-0.3, 1.0)), "{fine:?}");
+        assert!(!coarse.contains(&Point::new(2.3, 1.0)), "{coarse:?}");
+    }
+
+    #[test]
     fn thin_ring_collapses_to_two_points() {
         let ring = vec![
             Point::new(0., 0.),

@@ -520,6 +520,15 @@ mod tests {
         .unwrap();
         assert!(closed, "the test needs ε = 1 to close the gap");
         assert!(out.rounds >= 1 && !out.obstacles.is_empty(), "{out:?}");
+        // Each refined obstacle says how much of its outline got the fine tolerance.
+        for o in &out.obstacles {
+            let points = obstacles[o.obstacle].contour_points();
+            assert!(
+                o.refined_points > 0 && o.refined_points <= points,
+                "{o:?} of {points}"
+            );
+            assert!(o.epsilon < eps);
+        }
         assert_eq!(out.unresolved, 0);
         assert!(cspace.obstacles.iter().all(|o| !contains(&o.polygon, gap)));
         // Refining again changes nothing.
