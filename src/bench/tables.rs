@@ -81,7 +81,8 @@ pub fn markdown(results: &BenchResults) -> String {
         out,
         "# gullpath bench\n\n{} runs per query and planner, seeds {}…{}, {} corridors, κ_max = {} /m; \
          RRT ≤ {} iterations, BIT* ≤ {} samples. Lengths in m; gap = mean length over the \
-         visibility-graph optimum in the method's configuration space − 1; success = path found \
+         exact optimum (the certified upper bound of the shortest path among the occupied pixel \
+         squares; the c-space optimum where it is unavailable) − 1; success = path found \
          and certified clear by R; times in ms on one thread (preparation: median of {} per map).\n",
         c.runs,
         c.seed,
