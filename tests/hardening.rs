@@ -103,19 +103,8 @@ fn refused(dir: &Path, args: &[&str], mentions: &[&str]) -> Run {
     r
 }
 
-fn maps() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("maps")
-}
-
-/// A temp folder with copies of `files` (paths under maps/, copied flat).
-fn copies(files: &[&str]) -> tempfile::TempDir {
-    let dir = tempfile::tempdir().unwrap();
-    for f in files {
-        let to = dir.path().join(Path::new(f).file_name().unwrap());
-        std::fs::copy(maps().join(f), to).unwrap();
-    }
-    dir
-}
+mod common;
+use common::{copies, maps};
 
 fn s1() -> tempfile::TempDir {
     copies(&["generated/map_s1.toml", "generated/map_s1.png"])

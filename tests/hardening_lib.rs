@@ -17,19 +17,8 @@ use gullpath::map::{
 use gullpath::output::{OutputError, OutputSet, live_temporaries};
 use proptest::prelude::*;
 
-fn maps() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("maps")
-}
-
-/// A temp folder with copies of `files` (paths under maps/).
-fn copies(files: &[&str]) -> tempfile::TempDir {
-    let dir = tempfile::tempdir().unwrap();
-    for f in files {
-        let to = dir.path().join(Path::new(f).file_name().unwrap());
-        std::fs::copy(maps().join(f), to).unwrap();
-    }
-    dir
-}
+mod common;
+use common::{copies, maps};
 
 /// Runs `f` on a thread and fails (instead of hanging) if it takes more than `secs`.
 fn within<T: Send + 'static>(secs: u64, f: impl FnOnce() -> T + Send + 'static) -> T {
