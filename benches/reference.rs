@@ -75,20 +75,10 @@ fn refinement(c: &mut Criterion) {
         let params = InflateParams::new(r);
         group.bench_function(format!("scenario{k}_refine"), |b| {
             b.iter_batched(
-                || (base.approx.clone(), base.cspace.clone()),
-                |(mut approx, mut cspace)| {
+                || base.approx.clone(),
+                |mut approx| {
                     let obstacles = &base.obstacles;
-                    refine(
-                        &map,
-                        &base.field,
-                        obstacles,
-                        &mut approx,
-                        &mut cspace,
-                        eps,
-                        &params,
-                        &[],
-                    )
-                    .unwrap()
+                    refine(&map, &base.field, obstacles, &mut approx, eps, &params, &[]).unwrap()
                 },
                 BatchSize::LargeInput,
             )

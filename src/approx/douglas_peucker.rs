@@ -56,24 +56,25 @@ pub fn douglas_peucker_closed_simple_with(ring: &[Point], epsilon: Tolerance<'_>
             return kept;
         }
         let poly: Vec<Point> = kept.iter().map(|&k| ring[k]).collect();
+        let edges: Vec<(Point, Point)> = crate::geometry::ring_edges(&poly).collect();
         let mut crossing = vec![false; m];
-        for i in 0..m {
-            for j in i + 1..m {
-                let adjacent = j == i + 1 || (i == 0 && j == m - 1);
-                let (a, b, c, d) = (poly[i], poly[(i + 1) % m], poly[j], poly[(j + 1) % m]);
-                let meets = if adjacent {
-                    segment_intersection(a, b, c, d, EPS).is_some_and(
-                        |x| !matches!(x, SegmentIntersection::Point(p) if p == b || p == a),
-                    )
-                } else {
-                    segment_intersection(a, b, c, d, EPS).is_some()
-                };
-                if meets {
-                    crossing[i] = true;
-                    crossing[j] = true;
-                }
+        // Only edges whose boxes overlap can meet.
+        crate::geometry::overlapping_pairs(&edges, EPS, |i, j| {
+            let adjacent = j == i + 1 || (i == 0 && j == m - 1);
+            let ((a, b), (c, d)) = (edges[i], edges[j]);
+            let meets = if adjacent {
+                segment_intersection(a, b, c, d, EPS).is_some_and(
+                    |x| !matches!(x, SegmentIntersection::Point(p) if p == b || p == a),
+                )
+            } else {
+                segment_intersection(a, b, c, d, EPS).is_some()
+            };
+            if meets {
+                crossing[i] = true;
+                crossing[j] = true;
             }
-        }
+            false
+        });
         if !crossing.contains(&true) {
             return kept;
         }

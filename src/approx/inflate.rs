@@ -9,7 +9,7 @@
 //! edge rectangles already cover them. Grown polygons that overlap are merged by the same union,
 //! and the merged ones are clipped to the workspace shrunk by R (the robot centre's workspace).
 
-use crate::geometry::geo_bridge::{from_geo, to_geo};
+use crate::geometry::geo_bridge::{from_geo, ring_to_geo, to_geo};
 use crate::geometry::{
     Containment, EPS, Point, Polygon, Rect, cross, remove_collinear, ring_edges,
 };
@@ -32,6 +32,26 @@ impl InflateParams {
             max_join_angle: std::f64::consts::FRAC_PI_4,
             margin: crate::geometry::tol::UNION_MARGIN,
         }
+    }
+
+    /// How far each polygon is grown: R plus the margin (0 for a point robot).
+    pub fn grow(&self) -> f64 {
+        if self.robot_radius > 0.0 {
+            self.robot_radius + self.margin
+        } else {
+            0.0
+        }
+    }
+
+    /// The most the grown polygon exceeds the true disc-swept set (at convex corners), plus
+    /// the margin: R·(1/cos(max_join_angle/2) − 1) + margin.
+    pub fn corner_excess(&self) -> f64 {
+        self.corner_excess_at(self.max_join_angle)
+    }
+
+    /// [`Self::corner_excess`] for fans of at most `join_angle` per tangent segment.
+    pub fn corner_excess_at(&self, join_angle: f64) -> f64 {
+        self.robot_radius * (1.0 / (join_angle / 2.0).cos() - 1.0) + self.margin
     }
 }
 
@@ -80,25 +100,42 @@ pub fn inflate(
     workspace: Rect,
     params: &InflateParams,
 ) -> Result<Cspace, InflateError> {
+    let joins = vec![params.max_join_angle; polygons.len()];
+    inflate_joined(polygons, &joins, workspace, params)
+}
+
+/// [`inflate`] with each polygon's own largest join angle (`join_angles[k]` for polygon k,
+/// rad; stage 2b gives the polygons it refines a finer one, so their corners exceed the
+/// disc-swept set by less).
+pub fn inflate_joined(
+    polygons: &[Polygon],
+    join_angles: &[f64],
+    workspace: Rect,
+    params: &InflateParams,
+) -> Result<Cspace, InflateError> {
     let r = params.robot_radius;
     if !(r.is_finite() && r >= 0.0) {
         return Err(InflateError::BadRadius(r));
     }
     // The walls keep the same margin as the obstacles, so round-off cannot bring the free
     // space closer than R to either.
-    let grow = if r > 0.0 { r + params.margin } else { 0.0 };
+    let grow = params.grow();
     let inner = workspace.shrunk(grow).ok_or(InflateError::NoRoom {
         radius: r,
         width: workspace.width(),
         height: workspace.height(),
     })?;
     let mut pieces: Vec<geo::Polygon<f64>> = Vec::new();
-    for poly in polygons {
+    let mut rings: Vec<Vec<Point>> = Vec::new();
+    for (k, poly) in polygons.iter().enumerate() {
         pieces.push(to_geo(poly));
         if grow > 0.0 {
+            rings.clear();
+            let join = join_angles.get(k).copied().unwrap_or(params.max_join_angle);
             for ring in std::iter::once(&poly.exterior).chain(&poly.holes) {
-                swept_pieces(ring, grow, params.max_join_angle, &mut pieces);
+                swept_pieces(ring, grow, join, &mut rings);
             }
+            pieces.extend(rings.iter().map(|r| ring_to_geo(r)));
         }
     }
     let merged = geo::unary_union(&pieces);
@@ -156,13 +193,12 @@ fn tidy(p: Polygon) -> Polygon {
 
 /// The pieces whose union with the ring's region is its region grown by `r`: an outer
 /// rectangle per edge and a circumscribing fan per convex corner (all counter-clockwise).
-fn swept_pieces(ring: &[Point], r: f64, max_join_angle: f64, out: &mut Vec<geo::Polygon<f64>>) {
-    use crate::geometry::geo_bridge::ring_to_geo;
+pub(super) fn swept_pieces(ring: &[Point], r: f64, max_join_angle: f64, out: &mut Vec<Vec<Point>>) {
     let n = ring.len();
     for (a, b) in ring_edges(ring) {
         let t = (b - a).normalize_or_zero();
         let normal = Point::new(t.y, -t.x) * r;
-        out.push(ring_to_geo(&[a, a + normal, b + normal, b]));
+        out.push(vec![a, a + normal, b + normal, b]);
     }
     for k in 0..n {
         let (p, v, q) = (ring[(k + n - 1) % n], ring[k], ring[(k + 1) % n]);
@@ -170,7 +206,7 @@ fn swept_pieces(ring: &[Point], r: f64, max_join_angle: f64, out: &mut Vec<geo::
         if cross(t0, t1) <= 0.0 && t0.dot(t1) > -1.0 + 1e-12 {
             continue; // reflex or straight: covered by the edge rectangles
         }
-        out.push(ring_to_geo(&corner_fan(v, t0, t1, r, max_join_angle)));
+        out.push(corner_fan(v, t0, t1, r, max_join_angle));
     }
 }
 

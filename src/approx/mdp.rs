@@ -339,17 +339,34 @@ fn stray_points(contour: &[Point], ring: &[Point], outer: bool) -> Vec<Stray> {
     } else {
         Containment::Inside
     };
+    let stripes = crate::geometry::RingStripes::new(ring, EPS);
     let mut strays: Vec<Stray> = contour
         .iter()
-        .filter(|&&p| point_in_ring(p, ring, EPS) == free_side)
+        .filter(|&&p| stripes.containment(p) == free_side)
         .map(|&p| (p, None))
         .collect();
     if strays.is_empty() {
-        for (a, b) in ring_edges(contour) {
-            let hits: Vec<(usize, Point)> = ring_edges(ring)
-                .enumerate()
-                .filter(|&(_, (c, d))| segments_cross(a, b, c, d, EPS))
-                .filter_map(|(e, (c, d))| line_intersection(a, b - a, c, d - c).map(|x| (e, x)))
+        // The crossings of each contour edge with the ring's edges, in ring order (only edges
+        // whose boxes overlap can cross).
+        let contour_edges: Vec<(Point, Point)> = ring_edges(contour).collect();
+        let ring_edge_list: Vec<(Point, Point)> = ring_edges(ring).collect();
+        let mut pairs: Vec<(usize, usize)> = Vec::new();
+        crate::geometry::overlapping_pairs_between(&contour_edges, &ring_edge_list, EPS, |i, e| {
+            let ((a, b), (c, d)) = (contour_edges[i], ring_edge_list[e]);
+            if segments_cross(a, b, c, d, EPS) {
+                pairs.push((i, e));
+            }
+            false
+        });
+        pairs.sort_unstable();
+        for group in pairs.chunk_by(|x, y| x.0 == y.0) {
+            let (a, b) = contour_edges[group[0].0];
+            let hits: Vec<(usize, Point)> = group
+                .iter()
+                .filter_map(|&(_, e)| {
+                    let (c, d) = ring_edge_list[e];
+                    line_intersection(a, b - a, c, d - c).map(|x| (e, x))
+                })
                 .collect();
             for &(e, _) in &hits {
                 strays.extend(hits.iter().map(|&(_, x)| (x, Some(e))));

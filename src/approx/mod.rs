@@ -15,7 +15,7 @@ pub use douglas_peucker::{
     Tolerance, douglas_peucker_closed, douglas_peucker_closed_simple, douglas_peucker_ring,
     douglas_peucker_ring_with,
 };
-pub use inflate::{Cspace, CspaceObstacle, InflateError, InflateParams, inflate};
+pub use inflate::{Cspace, CspaceObstacle, InflateError, InflateParams, inflate, inflate_joined};
 pub use mdp::{Construction, MdpRing, mdp_hole, mdp_hole_with, mdp_outer, mdp_outer_with};
 pub use refine::{RefineError, RefinedObstacle, Refinement, refine};
 

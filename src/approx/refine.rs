@@ -5,28 +5,33 @@
 //! pixel model, or swallow a start that is free. Giving away free space is the method's
 //! trade-off; changing the free space's topology is not. The test works on the pixel centres:
 //!
-//! - *free* centres: true clearance to the occupied squares and the wall ≥ T = R + f + the
-//!   inflation's corner excess R·(1/cos(α/2) − 1) (+ margins), f = 0.05 px the finest DP
-//!   tolerance. A passage whose centre line passes a pixel centre with that clearance is
-//!   found: every passage at least one pixel wider than 2R + 2f, and most narrower ones;
-//! - *swallowed* centres: free ones inside a configuration-space obstacle;
+//! - *free* centres: true clearance to the occupied squares and the wall ≥ T = R + f + e,
+//!   f = 0.05 px the finest DP tolerance and e ≤ ¼ px the corner excess of the fans the
+//!   refined obstacles are grown with (R·(1/cos(φ/2) − 1), φ chosen for it; the others keep
+//!   the inflation's 45°). T < R + ½ px, so a passage one pixel wider than 2R whose centre
+//!   line runs through pixel centres (walls along the pixel grid) is found, and most narrower
+//!   ones; a diagonal passage needs about √2/2 px more for its free centres to stay
+//!   8-connected;
+//! - *swallowed* centres: free ones inside a grown mDP polygon (each polygon, its edge
+//!   rectangles and corner fans rasterised on their own: the union is built once, after);
 //! - each 8-connected blob of swallowed centres is put back in turn: if that changes the
 //!   number of components of the kept free centres, or their Euler number (components − holes,
 //!   counted on 2 × 2 windows, Gray 1971), the blob closed a passage (or filled a pocket), and
-//!   the obstacles whose grown mDP polygon covers it get the fine tolerance f on the stretch of
-//!   outline near it (per contour point; the rest keeps the map's ε and its few vertices).
+//!   the obstacles whose grown mDP polygon covers it get the fine tolerance f, on the stretch
+//!   of outline near the blob (per contour point; the rest keeps the map's ε and its few
+//!   vertices), and the fine fans.
 //!
 //! Rounds repeat until no blob changes the topology (the stretch doubles each time an obstacle
-//! blocks again). Query points with clearance ≥ R (`keep_free`) are checked the same way: one
-//! inside an obstacle refines it there. Blobs that only widen an obstacle (the redundant area
-//! along its side) are kept: they are
-//! the paper's trade-off of vertices against area.
+//! blocks again); a round after the first tests only the blobs near vertices that moved.
+//! Query points with clearance ≥ R (`keep_free`) are checked the same way: one inside an
+//! obstacle refines it there. Blobs that only widen an obstacle (the redundant area along its
+//! side) are kept: they are the paper's trade-off of vertices against area.
 
+use super::inflate::swept_pieces;
 use super::{
-    ApproxError, ApproxObstacle, Cspace, InflateError, InflateParams, PointTolerances,
-    approximate_obstacle_with, inflate,
+    ApproxError, ApproxObstacle, InflateParams, PointTolerances, approximate_obstacle_with,
 };
-use crate::geometry::{Point, Polygon, distance_segment_polygon};
+use crate::geometry::{Point, Polygon, Rect, bounding_box, distance_segment_polygon};
 use crate::map::{DistanceField, OccupancyMap, TracedObstacle};
 
 /// What the refinement changed.
@@ -41,6 +46,24 @@ pub struct Refinement {
     pub unresolved: usize,
     /// Pixel centres found swallowed in the first round.
     pub swallowed: usize,
+    /// The largest join angle of the corner fans of the refined obstacles, rad (the others
+    /// keep the inflation's): their corners exceed the disc-swept set by at most a quarter
+    /// pixel.
+    pub join_angle: f64,
+}
+
+impl Refinement {
+    /// The join angle of each of `count` obstacles' corner fans: [`Self::join_angle`] for
+    /// the refined ones, `coarse` for the others.
+    pub fn join_angles(&self, count: usize, coarse: f64) -> Vec<f64> {
+        let mut joins = vec![coarse; count];
+        for o in &self.obstacles {
+            if let Some(j) = joins.get_mut(o.obstacle) {
+                *j = self.join_angle.min(coarse);
+            }
+        }
+        joins
+    }
 }
 
 /// One obstacle whose outline was approximated more finely near a closed passage.
@@ -59,8 +82,6 @@ pub struct RefinedObstacle {
 pub enum RefineError {
     #[error(transparent)]
     Approx(#[from] ApproxError),
-    #[error(transparent)]
-    Inflate(#[from] InflateError),
 }
 
 /// Most rounds; each doubles the stretch of outline refined around a blocking point.
@@ -70,19 +91,22 @@ const MAX_ROUNDS: usize = 3;
 /// much clearance stays open.
 const FINE_PX: f64 = 0.05;
 
-/// Refines `approx` (and `cspace`, grown with `params`) in place until no blob of swallowed
-/// free pixel centres changes the free space's topology (module docs), and none of
-/// `keep_free` (clearance ≥ R) lies inside a configuration-space obstacle. Each blocking
-/// point lowers the DP tolerance to [`FINE_PX`] pixels on the stretch of its obstacles'
-/// outlines within reach of it (R + 2ε + a pixel, doubled each time the same obstacle blocks
-/// again), so the rest of each outline keeps the map's ε.
-#[allow(clippy::too_many_arguments)]
+/// Refines the mDP polygons `approx` in place, before they are grown, until no blob of free
+/// pixel centres swallowed by their growth with `params` changes the free space's topology
+/// (module docs), and none of `keep_free` (clearance ≥ R) lies inside a grown polygon. Each
+/// blocking point lowers the DP tolerance to [`FINE_PX`] pixels on the stretch of its
+/// obstacles' outlines within reach of it (R + 2ε + a pixel, doubled each time the same
+/// obstacle blocks again), so the rest of each outline keeps the map's ε.
+///
+/// The growth is the one [`super::inflate`] builds (each polygon, an outer rectangle per edge
+/// and a circumscribing fan per convex corner), rasterised polygon by polygon onto the free
+/// centres: its union with the other polygons is never formed here, so the configuration
+/// space is built once, after the refinement.
 pub fn refine(
     map: &OccupancyMap,
     field: &DistanceField,
     obstacles: &[TracedObstacle],
     approx: &mut [ApproxObstacle],
-    cspace: &mut Cspace,
     epsilon: f64,
     params: &InflateParams,
     keep_free: &[Point],
@@ -90,8 +114,15 @@ pub fn refine(
     let r = params.robot_radius;
     let res = map.resolution();
     let fine = res * FINE_PX;
-    let excess = r * (1.0 / (params.max_join_angle / 2.0).cos() - 1.0) + params.margin;
-    let grid = Grid::new(map, field, r + fine + excess + 1e-6);
+    let excess = params.corner_excess();
+    // Refined obstacles get fans fine enough to exceed the disc-swept set by ≤ res/4:
+    // R·(1/cos(φ/2) − 1) ≤ res/4. The test threshold R + f + that excess is then below
+    // R + res/2, the centre clearance of a passage one pixel wider than 2R.
+    let fine_join =
+        (2.0 * (1.0 / (1.0 + res / (4.0 * r.max(1e-12)))).acos()).min(params.max_join_angle);
+    let fine_excess = params.corner_excess_at(fine_join);
+    let mut joins = vec![params.max_join_angle; approx.len()];
+    let mut grid = Grid::new(map, field, r + fine + fine_excess + 1e-6);
     let keep: Vec<Point> = keep_free
         .iter()
         .copied()
@@ -101,20 +132,38 @@ pub fn refine(
     // How many times each obstacle was refined (its reach doubles each time).
     let mut times = vec![0u32; approx.len()];
     let base_reach = r + excess + 2.0 * epsilon + res;
-    let mut out = Refinement::default();
+    // Each mDP polygon's box grown by the growth's reach: a point outside is not covered.
+    let reach = params.grow() / (params.max_join_angle / 2.0).cos() + 1e-6;
+    let mut boxes: Vec<Option<Rect>> = approx.iter().map(|a| grown_box(&a.mdp, reach)).collect();
+    let mut pieces = Vec::new();
+    let mut out = Refinement {
+        join_angle: fine_join,
+        ..Refinement::default()
+    };
+    // Blocking points of blobs no change has reached since they were found.
+    let mut carried: Vec<Blocking> = Vec::new();
+    // The cells whose cover may have changed since the last round (`None`: all).
+    let mut dirty: Option<Rect> = None;
     for round in 0..=MAX_ROUNDS {
-        let cover = grid.cover(cspace);
-        let mut blocked: Vec<(Point, usize)> = grid.blocking(&cover);
+        grid.cover(approx, params, &joins, &boxes, dirty, &mut pieces);
+        let mut blocking = grid.blocking(dirty.is_some(), &mut carried);
         if round == 0 {
-            out.swallowed = blocked.len();
+            out.swallowed = grid.covered.len();
         }
+        blocking.extend(carried.iter().copied());
+        carried = blocking.clone();
+        grid.clear_dirty();
+        let mut blocked: Vec<(Point, usize, Rect)> = blocking
+            .iter()
+            .map(|b| (b.point, b.owner, b.extent))
+            .collect();
         for &p in &keep {
-            if let Some(k) = cspace
-                .obstacles
-                .iter()
-                .position(|o| contains(&o.polygon, p))
-            {
-                blocked.push((p, k));
+            let covering = (0..approx.len()).find(|&m| {
+                boxes[m].is_some_and(|b| b.contains(p))
+                    && grown_contains(&approx[m].mdp, params, joins[m], p, &mut pieces)
+            });
+            if let Some(m) = covering {
+                blocked.push((p, m, Rect::new(p, p)));
             }
         }
         if round == MAX_ROUNDS {
@@ -122,13 +171,16 @@ pub fn refine(
             break;
         }
         // Lower the tolerance near each blocking point on the obstacles whose grown mDP
-        // polygon covers it.
+        // polygon reaches it.
         let mut changed = vec![false; approx.len()];
         let mut unresolved = 0;
-        for &(p, k) in &blocked {
+        for &(p, owner, extent) in &blocked {
             let mut found = false;
-            for &m in &cspace.obstacles[k].members {
-                if distance_segment_polygon(p, p, &approx[m].mdp) >= r + excess + 1e-6 {
+            for m in 0..approx.len() {
+                let near = m == owner
+                    || (boxes[m].is_some_and(|b| b.contains(p))
+                        && distance_segment_polygon(p, p, &approx[m].mdp) < r + excess + 1e-6);
+                if !near {
                     continue;
                 }
                 let reach = base_reach * f64::from(1u32 << times[m].min(20));
@@ -139,7 +191,7 @@ pub fn refine(
                     .chain(o.holes.iter().zip(tol.holes.iter_mut()));
                 for (ring, t) in rings {
                     for (q, e) in ring.iter().zip(t.iter_mut()) {
-                        if *e > fine && q.distance(p) <= reach {
+                        if *e > fine && distance_to_rect(*q, &extent) <= reach {
                             *e = fine;
                             changed[m] = true;
                             found = true;
@@ -154,14 +206,28 @@ pub fn refine(
             break;
         }
         out.rounds = round + 1;
+        // Re-approximate the changed obstacles; the cells near the vertices that moved are
+        // the only ones whose cover can change.
+        let mut moved = Vec::new();
         for m in (0..approx.len()).filter(|&m| changed[m]) {
             times[m] += 1;
             if let Some(tol) = &tolerances[m] {
-                approx[m] = approximate_obstacle_with(&obstacles[m], tol, &map.bounds())?;
+                let before = std::mem::replace(
+                    &mut approx[m],
+                    approximate_obstacle_with(&obstacles[m], tol, &map.bounds())?,
+                );
+                if joins[m] != fine_join {
+                    // Finer fans at every corner: the cover may change around each vertex.
+                    joins[m] = fine_join;
+                    let pad = Point::splat(reach + res);
+                    let rings = std::iter::once(&before.mdp.exterior).chain(&before.mdp.holes);
+                    moved.extend(rings.flatten().map(|&v| Rect::new(v - pad, v + pad)));
+                }
+                moved_vertices(&before.mdp, &approx[m].mdp, reach + res, &mut moved);
+                boxes[m] = grown_box(&approx[m].mdp, reach);
             }
         }
-        let mdp: Vec<Polygon> = approx.iter().map(|a| a.mdp.clone()).collect();
-        *cspace = inflate(&mdp, map.bounds(), params)?;
+        dirty = Some(grid.mark_dirty(&moved));
     }
     out.obstacles = tolerances
         .iter()
@@ -184,26 +250,141 @@ pub fn refine(
     Ok(out)
 }
 
+/// The bounding box of `poly` grown by `reach` on every side.
+fn grown_box(poly: &Polygon, reach: f64) -> Option<Rect> {
+    let b = bounding_box(&poly.exterior)?;
+    Some(Rect::new(
+        b.min - Point::splat(reach),
+        b.max + Point::splat(reach),
+    ))
+}
+
+/// A swallowed blob that changes the topology: a cell and its point, a covering polygon, and
+/// the blob's extent.
+#[derive(Debug, Clone, Copy)]
+struct Blocking {
+    cell: usize,
+    point: Point,
+    owner: usize,
+    /// The box around the blob's cell centres.
+    extent: Rect,
+}
+
+/// The distance from `p` to the closed rectangle `r`.
+fn distance_to_rect(p: Point, r: &Rect) -> f64 {
+    (r.min - p).max(p - r.max).max(Point::ZERO).length()
+}
+
+/// The boxes, grown by `reach`, around every vertex of `before` or `after` that the other
+/// lacks, with its two edges: outside them the two grown polygons are the same.
+fn moved_vertices(before: &Polygon, after: &Polygon, reach: f64, out: &mut Vec<Rect>) {
+    use std::collections::HashSet;
+    let key = |p: &Point| (p.x.to_bits(), p.y.to_bits());
+    let rings = |poly: &Polygon| -> HashSet<(u64, u64)> {
+        std::iter::once(&poly.exterior)
+            .chain(&poly.holes)
+            .flatten()
+            .map(key)
+            .collect()
+    };
+    let (set_before, set_after) = (rings(before), rings(after));
+    for (poly, other) in [(before, &set_after), (after, &set_before)] {
+        for ring in std::iter::once(&poly.exterior).chain(&poly.holes) {
+            let n = ring.len();
+            for (k, v) in ring.iter().enumerate() {
+                if other.contains(&key(v)) {
+                    continue;
+                }
+                let (p, q) = (ring[(k + n - 1) % n], ring[(k + 1) % n]);
+                let lo = v.min(p).min(q) - Point::splat(reach);
+                let hi = v.max(p).max(q) + Point::splat(reach);
+                out.push(Rect::new(lo, hi));
+            }
+        }
+    }
+}
+
+/// The pieces whose union is `poly` grown as [`super::inflate`] grows it, into `out`
+/// (`poly`'s own rings first, as one even-odd shape, then one ring per piece).
+fn grown_pieces(poly: &Polygon, params: &InflateParams, join: f64, out: &mut Vec<Vec<Point>>) {
+    out.clear();
+    let grow = params.grow();
+    if grow > 0.0 {
+        for ring in std::iter::once(&poly.exterior).chain(&poly.holes) {
+            swept_pieces(ring, grow, join, out);
+        }
+    }
+}
+
+/// Whether `p` is inside `poly` grown as [`super::inflate`] grows it.
+fn grown_contains(
+    poly: &Polygon,
+    params: &InflateParams,
+    join: f64,
+    p: Point,
+    pieces: &mut Vec<Vec<Point>>,
+) -> bool {
+    if contains(poly, p) {
+        return true;
+    }
+    grown_pieces(poly, params, join, pieces);
+    pieces
+        .iter()
+        .any(|ring| contains(&Polygon::new(ring.clone(), vec![]), p))
+}
+
+/// Per-cell flags of [`Grid`]: one byte a cell, so a round touches no other per-pixel memory.
+mod flag {
+    /// Clearance ≥ the threshold.
+    pub const FREE: u8 = 1;
+    /// Free and inside a grown mDP polygon this round.
+    pub const COVERED: u8 = 2;
+    /// Already put in a blob this round.
+    pub const VISITED: u8 = 4;
+    /// In the blob being tested.
+    pub const IN_BLOB: u8 = 8;
+    /// Top-left cell of a 2 × 2 window already counted for the blob being tested.
+    pub const SEEN: u8 = 16;
+    /// Reached by the blob's 4-connected pass.
+    pub const FOUR: u8 = 32;
+}
+
+/// Side of the square tiles, in cells, by which the cells near moved vertices are tracked.
+const TILE: usize = 8;
+
 /// The pixel centres of a map with their clearance verdict, padded by one cell of "not free"
-/// on every side so that the 8 neighbours of a cell are constant index offsets.
+/// on every side so that the 8 neighbours of a cell are constant index offsets, and the
+/// per-round marks of the refinement (cleared by walking the marked cells, never the grid).
 struct Grid {
     w: usize,
     h: usize,
     res: f64,
     origin: Point,
-    /// Clearance ≥ the threshold, row-major from the top row, (w + 2) × (h + 2) with the pad.
-    free: Vec<bool>,
+    /// [`flag`]s, row-major from the top row, (w + 2) × (h + 2) with the pad.
+    cells: Vec<u8>,
+    /// The runs of free centres of each row, as inclusive (first, last) columns; row `r`'s
+    /// are `runs[row_start[r]..row_start[r + 1]]`.
+    runs: Vec<(u32, u32)>,
+    row_start: Vec<usize>,
     /// Index offsets of the 8 neighbours.
     offsets: [isize; 8],
+    /// The covered cells this round, each with 1 + the index of the first grown polygon
+    /// covering it.
+    covered: Vec<(usize, u32)>,
+    /// Per tile of TILE × TILE padded cells: near a vertex that moved in the last
+    /// re-approximation (the only cells whose cover may have changed).
+    dirty: Vec<bool>,
+    /// The dirty tiles.
+    dirty_tiles: Vec<usize>,
+    /// Tiles per row.
+    tiles_w: usize,
 }
-
-const NONE: u32 = u32::MAX;
 
 impl Grid {
     fn new(map: &OccupancyMap, field: &DistanceField, threshold: f64) -> Grid {
         let (w, h, res, origin) = (map.width(), map.height(), map.resolution(), map.origin());
         let stride = w + 2;
-        let mut free = vec![false; stride * (h + 2)];
+        let mut cells = vec![0u8; stride * (h + 2)];
         let bounds = map.bounds();
         // With d the distance to the nearest occupied centre, the nearest occupied square is
         // between d − res/√2 (half a diagonal) and d − res/2 away: that centre's own square is
@@ -213,29 +394,71 @@ impl Grid {
         let t = threshold / res;
         let surely_free = (t + std::f64::consts::FRAC_1_SQRT_2).powi(2);
         let never_free = (t + 0.5 - 1e-9).max(0.0).powi(2);
+        // The columns whose centre is ≥ threshold from the side walls.
+        let col_lo = ((bounds.min.x + threshold - origin.x) / res - 0.5)
+            .ceil()
+            .max(0.0) as usize;
+        let col_hi = ((bounds.max.x - threshold - origin.x) / res - 0.5).floor();
+        let col_end = if col_hi < 0.0 {
+            0
+        } else {
+            (col_hi as usize + 1).min(w)
+        };
+        let mut runs = Vec::new();
+        let mut row_start = Vec::with_capacity(h + 1);
         for row in 0..h {
+            row_start.push(runs.len());
             let y = origin.y + (h - row) as f64 * res - res / 2.0;
-            let wall_y = (y - bounds.min.y).min(bounds.max.y - y);
-            for col in 0..w {
-                let x = origin.x + (col as f64 + 0.5) * res;
-                if wall_y.min(x - bounds.min.x).min(bounds.max.x - x) < threshold {
-                    continue;
-                }
+            if (y - bounds.min.y).min(bounds.max.y - y) < threshold {
+                continue;
+            }
+            let base = (row + 1) * stride + 1;
+            let mut run: Option<u32> = None;
+            for col in col_lo..col_end {
                 let d2 = field.squared_centre_distance(row, col);
-                free[(row + 1) * stride + col + 1] = d2 >= surely_free
-                    || (d2 >= never_free
-                        && map.clearance(Point::new(x, y), threshold + res) >= threshold);
+                let free = d2 >= surely_free
+                    || (d2 >= never_free && {
+                        let x = origin.x + (col as f64 + 0.5) * res;
+                        map.clearance(Point::new(x, y), threshold + res) >= threshold
+                    });
+                if free {
+                    cells[base + col] = flag::FREE;
+                }
+                match (free, run) {
+                    (true, None) => run = Some(col as u32),
+                    (false, Some(first)) => {
+                        runs.push((first, col as u32 - 1));
+                        run = None;
+                    }
+                    _ => {}
+                }
+            }
+            if let Some(first) = run {
+                runs.push((first, col_end as u32 - 1));
             }
         }
+        row_start.push(runs.len());
         let s = stride as isize;
         Grid {
             w,
             h,
             res,
             origin,
-            free,
+            cells,
+            runs,
+            row_start,
             offsets: [-s - 1, -s, -s + 1, -1, 1, s - 1, s, s + 1],
+            covered: Vec::new(),
+            dirty: vec![false; stride.div_ceil(TILE) * (h + 2).div_ceil(TILE)],
+            dirty_tiles: Vec::new(),
+            tiles_w: stride.div_ceil(TILE),
         }
+    }
+
+    /// Whether padded cell `i` is in a dirty tile.
+    fn is_dirty(&self, i: usize) -> bool {
+        let stride = self.w + 2;
+        self.dirty[(i / stride / TILE) * self.tiles_w + (i % stride) / TILE]
     }
 
     /// The padded index of pixel (row, col).
@@ -252,194 +475,367 @@ impl Grid {
         )
     }
 
-    /// For each free centre inside a configuration-space obstacle, that obstacle's index
-    /// (`NONE` elsewhere).
-    fn cover(&self, cspace: &Cspace) -> Vec<u32> {
-        let (w, h, res, origin) = (self.w, self.h, self.res, self.origin);
-        let mut cover = vec![NONE; self.free.len()];
-        let top = origin.y + h as f64 * res;
-        for (k, o) in cspace.obstacles.iter().enumerate() {
-            let Some(bb) = crate::geometry::bounding_box(&o.polygon.exterior) else {
+    fn has(&self, i: usize, f: u8) -> bool {
+        self.cells[i] & f != 0
+    }
+
+    /// Whether cell `i` is free and not covered.
+    fn kept(&self, i: usize) -> bool {
+        self.cells[i] & (flag::FREE | flag::COVERED) == flag::FREE
+    }
+
+    /// Marks free cell `i` as covered by polygon `tag − 1`, unless it already is.
+    fn mark(&mut self, i: usize, tag: u32) {
+        if self.cells[i] & (flag::FREE | flag::COVERED) == flag::FREE {
+            self.cells[i] |= flag::COVERED;
+            self.covered.push((i, tag));
+        }
+    }
+
+    /// Marks the tiles holding cells of `rects` dirty; returns the box around the rects.
+    fn mark_dirty(&mut self, rects: &[Rect]) -> Rect {
+        let mut all = Rect::new(Point::splat(f64::INFINITY), Point::splat(f64::NEG_INFINITY));
+        for rect in rects {
+            all = Rect::new(all.min.min(rect.min), all.max.max(rect.max));
+            let Some((rows, cols)) = self.cells_in(rect) else {
                 continue;
             };
-            let row_lo = ((top - bb.max.y) / res).floor().max(0.0) as usize;
-            let row_hi = (((top - bb.min.y) / res).ceil().max(0.0) as usize).min(h);
-            for row in row_lo..row_hi {
-                let y = top - (row as f64 + 0.5) * res;
-                for (x0, x1) in scanline(&o.polygon, y) {
-                    let c0 = ((x0 - origin.x) / res - 0.5).ceil().max(0.0);
-                    let c1 = ((x1 - origin.x) / res - 0.5).floor();
-                    if c1 < c0 || c1 < 0.0 {
-                        continue;
-                    }
-                    for col in c0 as usize..=(c1 as usize).min(w - 1) {
-                        let i = self.index(row, col);
-                        if self.free[i] {
-                            cover[i] = k as u32;
-                        }
+            // Padded row and column = pixel row and column + 1.
+            for tr in (rows.start() + 1) / TILE..=(rows.end() + 1) / TILE {
+                for tc in (cols.start() + 1) / TILE..=(cols.end() + 1) / TILE {
+                    let t = tr * self.tiles_w + tc;
+                    if !self.dirty[t] {
+                        self.dirty[t] = true;
+                        self.dirty_tiles.push(t);
                     }
                 }
             }
         }
-        cover
+        all
     }
 
-    /// The 8 neighbours of the (unpadded) cell `i`: the pad keeps them in range.
-    fn neighbours(&self, i: usize) -> impl Iterator<Item = usize> + '_ {
-        self.offsets.iter().map(move |&o| (i as isize + o) as usize)
-    }
-
-    /// One point of every blob of swallowed centres (per covering obstacle) whose return
-    /// would change the topology of the kept free centres.
-    fn blocking(&self, cover: &[u32]) -> Vec<(Point, usize)> {
-        let n = self.free.len();
-        if cover.iter().all(|&c| c == NONE) {
-            return Vec::new();
+    fn clear_dirty(&mut self) {
+        for k in 0..self.dirty_tiles.len() {
+            let t = self.dirty_tiles[k];
+            self.dirty[t] = false;
         }
-        let kept: Vec<bool> = self
-            .free
-            .iter()
-            .zip(cover)
-            .map(|(&f, &c)| f && c == NONE)
-            .collect();
-        let comp = self.components(&kept);
-        let mut stack = Vec::new();
-        // Each blob of swallowed centres, put back on its own (`blob_id` marks its cells).
-        let mut blob_id = vec![NONE; n];
+        self.dirty_tiles.clear();
+    }
+
+    /// The rows and columns whose centres lie in `rect` (`None` if there are none).
+    fn cells_in(
+        &self,
+        rect: &Rect,
+    ) -> Option<(
+        std::ops::RangeInclusive<usize>,
+        std::ops::RangeInclusive<usize>,
+    )> {
+        let (res, o) = (self.res, self.origin);
+        let top = o.y + self.h as f64 * res;
+        // Centre of (row, col): (o.x + (col + ½)·res, top − (row + ½)·res).
+        let row_lo = ((top - rect.max.y) / res - 0.5).ceil().max(0.0);
+        let row_hi = ((top - rect.min.y) / res - 0.5)
+            .floor()
+            .min(self.h as f64 - 1.0);
+        let col_lo = ((rect.min.x - o.x) / res - 0.5).ceil().max(0.0);
+        let col_hi = ((rect.max.x - o.x) / res - 0.5)
+            .floor()
+            .min(self.w as f64 - 1.0);
+        (row_hi >= row_lo && col_hi >= col_lo).then_some((
+            row_lo as usize..=row_hi as usize,
+            col_lo as usize..=col_hi as usize,
+        ))
+    }
+
+    /// Marks every free centre inside a grown mDP polygon with its owner. With `dirty`, only
+    /// the `DIRTY` cells (inside that box) are marked again: elsewhere nothing moved.
+    fn cover(
+        &mut self,
+        approx: &[ApproxObstacle],
+        params: &InflateParams,
+        joins: &[f64],
+        boxes: &[Option<Rect>],
+        dirty: Option<Rect>,
+        pieces: &mut Vec<Vec<Point>>,
+    ) {
+        let mut covered = std::mem::take(&mut self.covered);
+        covered.retain(|&(i, _)| {
+            let clear = dirty.is_none() || self.is_dirty(i);
+            if clear {
+                self.cells[i] &= !flag::COVERED;
+            }
+            !clear
+        });
+        self.covered = covered;
+        let within = |b: &Rect| {
+            dirty.is_none_or(|d| {
+                b.min.x <= d.max.x && b.max.x >= d.min.x && b.min.y <= d.max.y && b.max.y >= d.min.y
+            })
+        };
+        let only_dirty = dirty.is_some();
+        let mut xs = Vec::new();
+        let mut edges = Vec::new();
+        for (m, a) in approx.iter().enumerate() {
+            if !boxes[m].as_ref().is_some_and(within) {
+                continue;
+            }
+            let tag = m as u32 + 1;
+            self.fill_polygon(&a.mdp, dirty, tag, only_dirty, &mut xs, &mut edges);
+            grown_pieces(&a.mdp, params, joins[m], pieces);
+            for ring in pieces.iter() {
+                if bounding_box(ring).as_ref().is_some_and(within) {
+                    self.rasterise(ring, tag, only_dirty, &mut xs);
+                }
+            }
+        }
+    }
+
+    /// Marks the free centres inside `poly` (even-odd over its rings), in the rows of
+    /// `rows_of` if given: an active-edge scan, so each row costs only the edges it crosses.
+    fn fill_polygon(
+        &mut self,
+        poly: &Polygon,
+        rows_of: Option<Rect>,
+        tag: u32,
+        only_dirty: bool,
+        xs: &mut Vec<f64>,
+        edges: &mut Vec<(Point, Point)>,
+    ) {
+        let Some(bb) = bounding_box(&poly.exterior) else {
+            return;
+        };
+        let bb = match rows_of {
+            Some(d) => Rect::new(
+                Point::new(bb.min.x, bb.min.y.max(d.min.y)),
+                Point::new(bb.max.x, bb.max.y.min(d.max.y)),
+            ),
+            None => bb,
+        };
+        let Some((rows, _)) = self.cells_in(&Rect::new(
+            Point::new(self.origin.x, bb.min.y),
+            Point::new(self.origin.x + self.w as f64 * self.res, bb.max.y),
+        )) else {
+            return;
+        };
+        edges.clear();
+        edges.extend(
+            std::iter::once(&poly.exterior)
+                .chain(&poly.holes)
+                .flat_map(|r| crate::geometry::ring_edges(r))
+                .filter(|(a, b)| a.y != b.y),
+        );
+        // Rows run downward (y decreasing): an edge enters when y drops below its top.
+        edges.sort_by(|p, q| p.0.y.max(p.1.y).total_cmp(&q.0.y.max(q.1.y)).reverse());
+        let top = self.origin.y + self.h as f64 * self.res;
+        let mut next = 0;
+        let mut active: Vec<(Point, Point)> = Vec::new();
+        for row in rows {
+            let y = top - (row as f64 + 0.5) * self.res;
+            while next < edges.len() && edges[next].0.y.max(edges[next].1.y) > y {
+                active.push(edges[next]);
+                next += 1;
+            }
+            active.retain(|(a, b)| a.y.min(b.y) <= y);
+            xs.clear();
+            for &(a, b) in &active {
+                if (a.y <= y) != (b.y <= y) {
+                    xs.push(a.x + (y - a.y) / (b.y - a.y) * (b.x - a.x));
+                }
+            }
+            self.mark_row(row, xs, tag, only_dirty);
+        }
+    }
+
+    /// Marks the free centres inside the small ring `ring` (even-odd) with `tag`.
+    fn rasterise(&mut self, ring: &[Point], tag: u32, only_dirty: bool, xs: &mut Vec<f64>) {
+        let Some(bb) = bounding_box(ring) else {
+            return;
+        };
+        let Some((rows, _)) = self.cells_in(&Rect::new(
+            Point::new(self.origin.x, bb.min.y),
+            Point::new(self.origin.x + self.w as f64 * self.res, bb.max.y),
+        )) else {
+            return;
+        };
+        let top = self.origin.y + self.h as f64 * self.res;
+        for row in rows {
+            let y = top - (row as f64 + 0.5) * self.res;
+            xs.clear();
+            for (a, b) in crate::geometry::ring_edges(ring) {
+                if (a.y <= y) != (b.y <= y) {
+                    xs.push(a.x + (y - a.y) / (b.y - a.y) * (b.x - a.x));
+                }
+            }
+            self.mark_row(row, xs, tag, only_dirty);
+        }
+    }
+
+    /// Marks the free centres of `row` between the pairs of sorted crossings `xs`.
+    fn mark_row(&mut self, row: usize, xs: &mut [f64], tag: u32, only_dirty: bool) {
+        xs.sort_by(f64::total_cmp);
+        let (res, ox) = (self.res, self.origin.x);
+        let (lo, hi) = (self.row_start[row], self.row_start[row + 1]);
+        for pair in xs.chunks_exact(2) {
+            let c0 = ((pair[0] - ox) / res - 0.5).ceil().max(0.0);
+            let c1 = ((pair[1] - ox) / res - 0.5).floor();
+            if c1 < c0 {
+                continue;
+            }
+            let (c0, c1) = (c0 as u32, (c1.min(self.w as f64 - 1.0)) as u32);
+            // The free runs overlapping [c0, c1].
+            let first = lo + self.runs[lo..hi].partition_point(|&(_, last)| last < c0);
+            for k in first..hi {
+                let (s, e) = self.runs[k];
+                if s > c1 {
+                    break;
+                }
+                for col in s.max(c0)..=e.min(c1) {
+                    let i = self.index(row, col as usize);
+                    if !only_dirty || self.is_dirty(i) {
+                        self.mark(i, tag);
+                    }
+                }
+            }
+        }
+    }
+
+    /// One point of every blob of covered free centres (per covering polygon) whose return
+    /// would change the topology of the kept free centres.
+    ///
+    /// Putting a blob B back keeps the topology iff it touches exactly one kept component
+    /// (ΔC = 0) and changes no hole (ΔH = 0). The Euler number χ = C − H changes by
+    /// Δχ = ΔC − ΔH, with ΔC = 1 − k ≤ 0 when B touches k ≥ 1 components. A hole can only
+    /// vanish if a whole 4-connected background component lies in B; when none does, ΔH ≥ 0,
+    /// so Δχ = 0 forces ΔC = ΔH = 0. Hence B blocks iff it touches no kept centre, Δχ ≠ 0, or
+    /// one of its 4-connected parts has no background neighbour outside B: all local tests,
+    /// with no labelling of the whole grid.
+    ///
+    /// With `only_dirty`, only the blobs with a cell in a dirty tile are tested (the others are as
+    /// they were), and the `carried` blockings of blobs tested again are dropped (they are
+    /// found again if they still block).
+    fn blocking(&mut self, only_dirty: bool, carried: &mut Vec<Blocking>) -> Vec<Blocking> {
         let mut out = Vec::new();
+        let mut stack = Vec::new();
         let mut blob = Vec::new();
-        // The 2 × 2 windows (by their top-left cell) already counted for the current blob.
-        let mut seen = vec![NONE; n];
-        let mut id = 0u32;
-        for s in 0..n {
-            if cover[s] == NONE || blob_id[s] != NONE {
+        let mut rim = Vec::new();
+        let offsets = self.offsets;
+        for k in 0..self.covered.len() {
+            let s = self.covered[k].0;
+            if self.has(s, flag::VISITED) || (only_dirty && !self.is_dirty(s)) {
                 continue;
             }
             blob.clear();
-            blob_id[s] = id;
+            rim.clear();
+            self.cells[s] |= flag::VISITED | flag::IN_BLOB;
             stack.push(s);
-            // The kept components the blob touches: the first, and whether there is another.
-            let (mut first, mut several) = (NONE, false);
+            let mut touches_kept = false;
             while let Some(i) = stack.pop() {
                 blob.push(i);
-                for j in self.neighbours(i) {
-                    if cover[j] != NONE {
-                        if blob_id[j] == NONE {
-                            blob_id[j] = id;
+                let mut on_rim = false;
+                for j in offsets.iter().map(|&o| (i as isize + o) as usize) {
+                    if self.has(j, flag::COVERED) {
+                        if !self.has(j, flag::VISITED) {
+                            self.cells[j] |= flag::VISITED | flag::IN_BLOB;
                             stack.push(j);
                         }
-                    } else if kept[j] {
-                        if first == NONE {
-                            first = comp[j];
-                        } else {
-                            several |= comp[j] != first;
-                        }
+                    } else {
+                        on_rim = true;
+                        touches_kept |= self.has(j, flag::FREE);
                     }
                 }
-            }
-            let this = id;
-            if first == NONE
-                || several
-                || self.euler_change(&blob, &kept, &blob_id, &mut seen, this) != 0
-            {
-                // One point per covering obstacle of the blob.
-                let mut obstacles: Vec<u32> = blob.iter().map(|&i| cover[i]).collect();
-                obstacles.sort_unstable();
-                obstacles.dedup();
-                for k in obstacles {
-                    let i = blob.iter().copied().find(|&i| cover[i] == k).unwrap_or(s);
-                    out.push((self.centre(i), k as usize));
+                if on_rim {
+                    rim.push(i);
                 }
             }
-            id += 1;
+            let blocks = !touches_kept
+                || self.euler_change(&rim) != 0
+                || self.encloses_background(&blob, &mut stack);
+            for &i in &blob {
+                self.cells[i] &= !(flag::IN_BLOB | flag::FOUR);
+            }
+            if blocks {
+                // One point per covering polygon of the blob.
+                blob.sort_unstable();
+                let mut owners: Vec<(u32, usize)> = self
+                    .covered
+                    .iter()
+                    .filter(|(i, _)| blob.binary_search(i).is_ok())
+                    .map(|&(i, tag)| (tag, i))
+                    .collect();
+                owners.sort_unstable();
+                owners.dedup_by_key(|o| o.0);
+                let (first, last) = (self.centre(blob[0]), self.centre(blob[blob.len() - 1]));
+                let extent = blob.iter().fold(Rect::new(first, last), |r, &i| {
+                    let c = self.centre(i);
+                    Rect::new(r.min.min(c), r.max.max(c))
+                });
+                out.extend(owners.into_iter().map(|(tag, cell)| Blocking {
+                    cell,
+                    point: self.centre(cell),
+                    owner: tag as usize - 1,
+                    extent,
+                }));
+            }
+        }
+        carried.retain(|b| !self.has(b.cell, flag::VISITED) && !self.is_dirty(b.cell));
+        for k in 0..self.covered.len() {
+            let i = self.covered[k].0;
+            self.cells[i] &= !flag::VISITED;
         }
         out
     }
 
-    /// The 8-connected components of the `kept` cells, as a component id per padded cell
-    /// (`NONE` elsewhere): runs of kept cells per row, joined with the runs of the row above
-    /// that touch them (union–find).
-    fn components(&self, kept: &[bool]) -> Vec<u32> {
-        let stride = self.w + 2;
-        let mut run_of = vec![NONE; self.free.len()];
-        let mut parent: Vec<u32> = Vec::new();
-        fn find(parent: &mut [u32], mut x: u32) -> u32 {
-            while parent[x as usize] != x {
-                parent[x as usize] = parent[parent[x as usize] as usize];
-                x = parent[x as usize];
+    /// Whether a 4-connected part of the blob (its cells flagged `IN_BLOB`) has no
+    /// 4-neighbour that is neither kept nor in the blob: then that part is a whole background
+    /// component (a hole or a pocket).
+    fn encloses_background(&mut self, blob: &[usize], stack: &mut Vec<usize>) -> bool {
+        let s = (self.w + 2) as isize;
+        let four = [-s, -1, 1, s];
+        for &seed in blob {
+            if self.has(seed, flag::FOUR) {
+                continue;
             }
-            x
-        }
-        // (start, end) columns (padded, inclusive) and id of the previous row's runs.
-        let mut above: Vec<(usize, usize, u32)> = Vec::new();
-        let mut this: Vec<(usize, usize, u32)> = Vec::new();
-        for row in 1..=self.h {
-            this.clear();
-            let base = row * stride;
-            let mut col = 1;
-            while col <= self.w {
-                if !kept[base + col] {
-                    col += 1;
-                    continue;
-                }
-                let start = col;
-                while col <= self.w && kept[base + col] {
-                    col += 1;
-                }
-                let id = parent.len() as u32;
-                parent.push(id);
-                run_of[base + start..base + col].fill(id);
-                this.push((start, col - 1, id));
-            }
-            // Join each run with the runs above that overlap it, diagonals included.
-            let mut k = 0;
-            for &(s, e, id) in &this {
-                while k < above.len() && above[k].1 + 1 < s {
-                    k += 1;
-                }
-                let mut j = k;
-                while j < above.len() && above[j].0 <= e + 1 {
-                    let (a, b) = (find(&mut parent, id), find(&mut parent, above[j].2));
-                    if a != b {
-                        parent[a.max(b) as usize] = a.min(b);
+            self.cells[seed] |= flag::FOUR;
+            stack.clear();
+            stack.push(seed);
+            let mut open = false;
+            while let Some(i) = stack.pop() {
+                for o in four {
+                    let j = (i as isize + o) as usize;
+                    if self.has(j, flag::IN_BLOB) {
+                        if !self.has(j, flag::FOUR) {
+                            self.cells[j] |= flag::FOUR;
+                            stack.push(j);
+                        }
+                    } else if !self.kept(j) {
+                        open = true;
                     }
-                    j += 1;
                 }
             }
-            std::mem::swap(&mut above, &mut this);
+            if !open {
+                return true;
+            }
         }
-        // Each run's root once, then every cell by table lookup.
-        let roots: Vec<u32> = (0..parent.len() as u32)
-            .map(|x| find(&mut parent, x))
-            .collect();
-        for c in run_of.iter_mut().filter(|c| **c != NONE) {
-            *c = roots[*c as usize];
-        }
-        run_of
+        false
     }
 
     /// 4 × the change of the Euler number (8-connected foreground: (n1 − n3 − 2·nD)/4 over the
-    /// 2 × 2 windows) when the `blob` cells join the `kept` ones. `seen` marks the windows
-    /// already counted for blob `id` (each window once, without sorting).
-    fn euler_change(
-        &self,
-        blob: &[usize],
-        kept: &[bool],
-        blob_id: &[u32],
-        seen: &mut [u32],
-        id: u32,
-    ) -> i64 {
+    /// 2 × 2 windows) when the blob's cells (flagged `IN_BLOB`) join the kept ones; each
+    /// window is counted once (flagged `SEEN` by its top-left cell, cleared at the end).
+    /// A window of blob cells only counts 0 before (none kept) and after (all four), and
+    /// every other window holding a blob cell holds a cell outside the blob, which is an 8-
+    /// neighbour of it: so only the windows of the blob's `rim` (cells with a neighbour
+    /// outside the blob) are counted.
+    fn euler_change(&mut self, rim: &[usize]) -> i64 {
         // Padded indices: row and column 0 and the last ones are the pad (never kept).
         let stride = self.w + 2;
-        let cell =
-            |i: usize, with_blob: bool| -> bool { kept[i] || (with_blob && blob_id[i] == id) };
-        let window = |i: usize, with_blob: bool| -> i64 {
-            let q = [
-                cell(i, with_blob),
-                cell(i + 1, with_blob),
-                cell(i + stride, with_blob),
-                cell(i + stride + 1, with_blob),
-            ];
+        let window = |cells: &[u8], i: usize, with_blob: bool| -> i64 {
+            let cell = |i: usize| {
+                let c = cells[i];
+                c & (flag::FREE | flag::COVERED) == flag::FREE
+                    || (with_blob && c & flag::IN_BLOB != 0)
+            };
+            let q = [cell(i), cell(i + 1), cell(i + stride), cell(i + stride + 1)];
             match q.iter().filter(|&&b| b).count() {
                 1 => 1,
                 3 => -1,
@@ -448,13 +844,18 @@ impl Grid {
             }
         };
         let mut change = 0;
-        for &i in blob {
+        let mut windows = Vec::with_capacity(rim.len() * 2);
+        for &i in rim {
             for w in [i - stride - 1, i - stride, i - 1, i] {
-                if seen[w] != id {
-                    seen[w] = id;
-                    change += window(w, true) - window(w, false);
+                if self.cells[w] & flag::SEEN == 0 {
+                    self.cells[w] |= flag::SEEN;
+                    windows.push(w);
+                    change += window(&self.cells, w, true) - window(&self.cells, w, false);
                 }
             }
+        }
+        for w in windows {
+            self.cells[w] &= !flag::SEEN;
         }
         change
     }
@@ -485,6 +886,7 @@ fn contains(poly: &Polygon, p: Point) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::approx::inflate;
     use crate::map::trace_contours;
 
     /// Two 1 m blocks 1.3 m apart (0.1 m/px) in a 10 m × 6 m room: open for R = 0.5 in the
@@ -503,23 +905,19 @@ mod tests {
         let obstacles = trace_contours(&map);
         let eps = 1.0;
         let mut approx = super::super::approximate(&obstacles, eps, &map.bounds()).unwrap();
-        let mdp: Vec<Polygon> = approx.iter().map(|a| a.mdp.clone()).collect();
-        let mut cspace = inflate(&mdp, map.bounds(), &params).unwrap();
+        let grown = |approx: &[ApproxObstacle]| {
+            let mdp: Vec<Polygon> = approx.iter().map(|a| a.mdp.clone()).collect();
+            inflate(&mdp, map.bounds(), &params).unwrap()
+        };
         let gap = Point::new(4.65, 3.5);
-        let closed = cspace.obstacles.iter().any(|o| contains(&o.polygon, gap));
-        let out = refine(
-            &map,
-            &field,
-            &obstacles,
-            &mut approx,
-            &mut cspace,
-            eps,
-            &params,
-            &[],
-        )
-        .unwrap();
+        let closed = grown(&approx)
+            .obstacles
+            .iter()
+            .any(|o| contains(&o.polygon, gap));
+        let out = refine(&map, &field, &obstacles, &mut approx, eps, &params, &[]).unwrap();
         assert!(closed, "the test needs ε = 1 to close the gap");
         assert!(out.rounds >= 1 && !out.obstacles.is_empty(), "{out:?}");
+        assert!(out.swallowed > 0, "{out:?}");
         // Each refined obstacle says how much of its outline got the fine tolerance.
         for o in &out.obstacles {
             let points = obstacles[o.obstacle].contour_points();
@@ -530,20 +928,130 @@ mod tests {
             assert!(o.epsilon < eps);
         }
         assert_eq!(out.unresolved, 0);
+        let cspace = grown(&approx);
         assert!(cspace.obstacles.iter().all(|o| !contains(&o.polygon, gap)));
+        assert_eq!(cspace.obstacles.len(), 2, "the two blocks are apart again");
         // Refining again changes nothing.
-        let again = refine(
-            &map,
-            &field,
-            &obstacles,
-            &mut approx,
-            &mut cspace,
-            eps,
-            &params,
-            &[],
-        )
-        .unwrap();
+        let again = refine(&map, &field, &obstacles, &mut approx, eps, &params, &[]).unwrap();
         assert_eq!(again.rounds, 0);
+    }
+
+    #[test]
+    fn a_passage_one_pixel_wider_than_the_robot_is_found_for_a_large_robot() {
+        // R = 0.8 m at 0.1 m/px: the inflation's 45° fans exceed the disc-swept set by 66 mm,
+        // more than half a pixel. Two 1 m blocks 2R + 1 px apart: the centre line's clearance
+        // is R + 50 mm. A test threshold with that excess (R + 71 mm) would not see the
+        // passage; with the refined obstacles' quarter-pixel fans (R + 30 mm) it does.
+        let map = OccupancyMap::from_fn(100, 70, 0.1, |c, r| {
+            (30..40).contains(&r) && ((30..40).contains(&c) || (57..67).contains(&c))
+        });
+        let field = DistanceField::new(&map);
+        let params = InflateParams::new(0.8);
+        assert!(params.corner_excess() > 0.05);
+        let obstacles = trace_contours(&map);
+        let eps = 1.6;
+        let mut approx = super::super::approximate(&obstacles, eps, &map.bounds()).unwrap();
+        let gap = Point::new(4.85, 3.5);
+        let paper = {
+            let mdp: Vec<Polygon> = approx.iter().map(|a| a.mdp.clone()).collect();
+            inflate(&mdp, map.bounds(), &params).unwrap()
+        };
+        assert!(
+            paper.obstacles.iter().any(|o| contains(&o.polygon, gap)),
+            "the test needs ε = 2R to close the gap"
+        );
+        let out = refine(&map, &field, &obstacles, &mut approx, eps, &params, &[]).unwrap();
+        assert_eq!(out.unresolved, 0, "{out:?}");
+        assert_eq!(out.obstacles.len(), 2, "{out:?}");
+        assert!(params.corner_excess_at(out.join_angle) <= 0.025 + params.margin + 1e-12);
+        let mdp: Vec<Polygon> = approx.iter().map(|a| a.mdp.clone()).collect();
+        let joins = out.join_angles(mdp.len(), params.max_join_angle);
+        let cspace = crate::approx::inflate_joined(&mdp, &joins, map.bounds(), &params).unwrap();
+        assert_eq!(cspace.obstacles.len(), 2, "the passage is open");
+        assert!(cspace.obstacles.iter().all(|o| !contains(&o.polygon, gap)));
+    }
+
+    #[test]
+    fn the_rasterised_growth_is_the_configuration_space() {
+        // Every free centre the grid marks as covered is inside the c-space built by
+        // `inflate`, and every free centre inside it is marked (up to centres within 1e-6 m
+        // of its boundary).
+        let map = two_blocks();
+        let field = DistanceField::new(&map);
+        let params = InflateParams::new(0.5);
+        let obstacles = trace_contours(&map);
+        let approx = super::super::approximate(&obstacles, 1.0, &map.bounds()).unwrap();
+        let mdp: Vec<Polygon> = approx.iter().map(|a| a.mdp.clone()).collect();
+        let cspace = inflate(&mdp, map.bounds(), &params).unwrap();
+        let mut grid = Grid::new(&map, &field, 0.5);
+        let boxes: Vec<Option<Rect>> = approx.iter().map(|a| grown_box(&a.mdp, 1.0)).collect();
+        let joins = vec![params.max_join_angle; approx.len()];
+        grid.cover(&approx, &params, &joins, &boxes, None, &mut Vec::new());
+        let (mut inside, mut marked) = (0, 0);
+        for row in 0..map.height() {
+            for col in 0..map.width() {
+                let i = grid.index(row, col);
+                if !grid.has(i, flag::FREE) {
+                    continue;
+                }
+                let p = grid.centre(i);
+                let within = cspace.obstacles.iter().any(|o| contains(&o.polygon, p));
+                let near_edge = cspace.obstacles.iter().any(|o| {
+                    o.polygon
+                        .edges()
+                        .any(|(a, b)| crate::geometry::distance_point_segment(p, a, b) < 1e-6)
+                });
+                inside += usize::from(within);
+                let covered = grid.has(i, flag::COVERED);
+                marked += usize::from(covered);
+                assert!(
+                    near_edge || within == covered,
+                    "{p:?}: inside {within}, marked {covered}"
+                );
+            }
+        }
+        assert!(inside > 0 && marked > 0, "{inside} {marked}");
+    }
+
+    #[test]
+    fn a_ring_of_covered_centres_around_a_pocket_blocks() {
+        // A free pocket enclosed by a covered ring: putting the ring back joins the pocket
+        // to the outside, so the ring blocks (the Euler test alone would see it too; the
+        // pocket's own cells are kept).
+        let map = OccupancyMap::from_fn(20, 20, 1.0, |_, _| false);
+        let field = DistanceField::new(&map);
+        let mut grid = Grid::new(&map, &field, 0.0);
+        for row in 5..15 {
+            for col in 5..15 {
+                let ring = !(7..13).contains(&row) || !(7..13).contains(&col);
+                if ring {
+                    let i = grid.index(row, col);
+                    grid.mark(i, 1);
+                }
+            }
+        }
+        assert!(!grid.blocking(false, &mut Vec::new()).is_empty());
+        // A covered strip along an obstacle only widens it: no block.
+        let mut grid = Grid::new(&map, &field, 0.0);
+        for row in 5..15 {
+            for col in 3..8 {
+                let i = grid.index(row, col);
+                if col < 5 {
+                    grid.cells[i] = 0;
+                } else {
+                    grid.mark(i, 1);
+                }
+            }
+        }
+        assert!(grid.blocking(false, &mut Vec::new()).is_empty());
+        // The same strip away from any obstacle is a hole of the kept centres: it blocks.
+        for row in 5..15 {
+            for col in 3..5 {
+                let i = grid.index(row, col);
+                grid.cells[i] = flag::FREE;
+            }
+        }
+        assert!(!grid.blocking(false, &mut Vec::new()).is_empty());
     }
 
     #[test]

@@ -8,20 +8,22 @@
 //! Tolerances are explicit parameters, named in [`tol`]; [`EPS`] is the default for "on the
 //! boundary" tests.
 
+mod box_sweep;
 mod free_space;
 mod predicates;
 mod ring;
 mod segment_grid;
 pub mod tol;
 
+pub use box_sweep::{overlapping_pairs, overlapping_pairs_between};
 pub use free_space::{Corner, FreeSpaceIndex};
 pub use predicates::{
     SegmentIntersection, clip_segment, cross, distance_point_segment, distance_segment_polygon,
     line_intersection, orient, segment_intersection, segments_cross,
 };
 pub use ring::{
-    Containment, clip_ring_to_rect, convex_hull, farthest_pair, interior_point, point_in_ring,
-    region_within, remove_collinear, ring_is_simple, ring_perimeter, signed_area,
+    Containment, RingStripes, clip_ring_to_rect, convex_hull, farthest_pair, interior_point,
+    point_in_ring, region_within, remove_collinear, ring_is_simple, ring_perimeter, signed_area,
 };
 pub use segment_grid::SegmentGrid;
 

@@ -60,6 +60,99 @@ pub fn point_in_ring(p: Point, ring: &[Point], tol: f64) -> Containment {
     }
 }
 
+/// A ring's edges bucketed by horizontal stripes, for [`point_in_ring`] on many points: a
+/// point meets only the edges of its own stripe, which hold every edge that spans its y or
+/// comes within the tolerance of it.
+pub struct RingStripes<'a> {
+    ring: &'a [Point],
+    min_y: f64,
+    height: f64,
+    tol: f64,
+    /// Edge start indices per stripe, in ring order.
+    stripes: Vec<Vec<usize>>,
+}
+
+impl<'a> RingStripes<'a> {
+    /// Indexes `ring` for queries with tolerance `tol`.
+    pub fn new(ring: &'a [Point], tol: f64) -> Self {
+        let n = ring.len();
+        let (min_y, max_y) = ring
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+                (lo.min(p.y), hi.max(p.y))
+            });
+        let count = ((n as f64).sqrt().ceil() as usize).clamp(1, 4096);
+        let height = ((max_y - min_y) / count as f64).max(f64::MIN_POSITIVE);
+        let mut stripes = vec![Vec::new(); count];
+        if n > 0 {
+            for (k, (a, b)) in ring_edges(ring).enumerate() {
+                let lo = ((a.y.min(b.y) - tol - min_y) / height).floor().max(0.0) as usize;
+                let hi = ((a.y.max(b.y) + tol - min_y) / height).floor().max(0.0) as usize;
+                for stripe in &mut stripes[lo.min(count - 1)..=hi.min(count - 1)] {
+                    stripe.push(k);
+                }
+            }
+        }
+        Self {
+            ring,
+            min_y,
+            height,
+            tol,
+            stripes,
+        }
+    }
+
+    /// [`point_in_ring`]`(p, ring, tol)`, looking only at `p`'s stripe.
+    pub fn containment(&self, p: Point) -> Containment {
+        let n = self.ring.len();
+        let stripe = ((p.y - self.min_y) / self.height).floor();
+        if n == 0 || !(stripe >= 0.0 && stripe < self.stripes.len() as f64) {
+            // Outside the ring's y range (or NaN): only the nearest stripe can be near.
+            let k = if stripe.is_nan() || stripe < 0.0 {
+                0
+            } else {
+                self.stripes.len() - 1
+            };
+            return if n > 0 && self.near_edge(p, &self.stripes[k]) {
+                Containment::Boundary
+            } else {
+                Containment::Outside
+            };
+        }
+        let edges = &self.stripes[stripe as usize];
+        if self.near_edge(p, edges) {
+            return Containment::Boundary;
+        }
+        let mut inside = false;
+        for &k in edges {
+            let (a, b) = (self.ring[k], self.ring[(k + 1) % n]);
+            if (a.y > p.y) != (b.y > p.y) {
+                let x = a.x + (p.y - a.y) * (b.x - a.x) / (b.y - a.y);
+                if x > p.x {
+                    inside = !inside;
+                }
+            }
+        }
+        if inside {
+            Containment::Inside
+        } else {
+            Containment::Outside
+        }
+    }
+
+    fn near_edge(&self, p: Point, edges: &[usize]) -> bool {
+        let (n, tol) = (self.ring.len(), self.tol);
+        edges.iter().any(|&k| {
+            let (a, b) = (self.ring[k], self.ring[(k + 1) % n]);
+            p.x >= a.x.min(b.x) - tol
+                && p.x <= a.x.max(b.x) + tol
+                && p.y >= a.y.min(b.y) - tol
+                && p.y <= a.y.max(b.y) + tol
+                && distance_point_segment(p, a, b) <= tol
+        })
+    }
+}
+
 /// True when the ring is a simple polygon: at least three vertices, non-zero area, and no two
 /// edges meet except consecutive ones at their shared vertex (within `tol`).
 pub fn ring_is_simple(ring: &[Point], tol: f64) -> bool {
@@ -67,57 +160,48 @@ pub fn ring_is_simple(ring: &[Point], tol: f64) -> bool {
     if n < 3 || signed_area(ring).abs() <= tol * tol {
         return false;
     }
-    for i in 0..n {
-        let (a, b) = (ring[i], ring[(i + 1) % n]);
-        if a.distance(b) <= tol {
-            return false;
-        }
-        for j in i + 1..n {
-            let (c, d) = (ring[j], ring[(j + 1) % n]);
-            let adjacent_after = j == i + 1;
-            let adjacent_before = i == 0 && j == n - 1;
-            match segment_intersection(a, b, c, d, tol) {
-                None => {}
-                Some(SegmentIntersection::Overlap(..)) => return false,
-                Some(SegmentIntersection::Point(x)) => {
-                    let shared = if adjacent_after {
-                        Some(b)
-                    } else if adjacent_before {
-                        Some(a)
-                    } else {
-                        None
-                    };
-                    match shared {
-                        Some(v) if x.distance(v) <= tol => {}
-                        _ => return false,
-                    }
-                }
+    let edges: Vec<(Point, Point)> = ring_edges(ring).collect();
+    if edges.iter().any(|&(a, b)| a.distance(b) <= tol) {
+        return false;
+    }
+    // Only edges whose boxes overlap can meet (within `tol`).
+    !super::overlapping_pairs(&edges, tol, |i, j| {
+        let ((a, b), (c, d)) = (edges[i], edges[j]);
+        let adjacent_after = j == i + 1;
+        let adjacent_before = i == 0 && j == n - 1;
+        match segment_intersection(a, b, c, d, tol) {
+            None => false,
+            Some(SegmentIntersection::Overlap(..)) => true,
+            Some(SegmentIntersection::Point(x)) => {
+                let shared = if adjacent_after {
+                    Some(b)
+                } else if adjacent_before {
+                    Some(a)
+                } else {
+                    None
+                };
+                !matches!(shared, Some(v) if x.distance(v) <= tol)
             }
         }
-    }
-    true
+    })
 }
 
 /// True when the region of ring `inner` lies within the region of ring `outer` (closed sets,
 /// either orientation): every vertex of `inner` is inside or on `outer`, and no edge of one
 /// crosses an edge of the other. For simple rings that is exactly region containment.
 pub fn region_within(inner: &[Point], outer: &[Point], tol: f64) -> bool {
+    let stripes = RingStripes::new(outer, tol);
     if inner
         .iter()
-        .any(|&p| point_in_ring(p, outer, tol) == Containment::Outside)
+        .any(|&p| stripes.containment(p) == Containment::Outside)
     {
         return false;
     }
-    let Some(obox) = super::bounding_box(outer) else {
-        return false;
-    };
-    !ring_edges(inner).any(|(a, b)| {
-        let seg = Rect::new(a.min(b), a.max(b));
-        let apart = seg.max.x < obox.min.x - tol
-            || seg.min.x > obox.max.x + tol
-            || seg.max.y < obox.min.y - tol
-            || seg.min.y > obox.max.y + tol;
-        !apart && ring_edges(outer).any(|(c, d)| segments_cross(a, b, c, d, tol))
+    let inner_edges: Vec<(Point, Point)> = ring_edges(inner).collect();
+    let outer_edges: Vec<(Point, Point)> = ring_edges(outer).collect();
+    !super::overlapping_pairs_between(&inner_edges, &outer_edges, tol, |i, j| {
+        let ((a, b), (c, d)) = (inner_edges[i], outer_edges[j]);
+        segments_cross(a, b, c, d, tol)
     })
 }
 
@@ -303,6 +387,33 @@ mod tests {
             Point::new(0., 1.),
         ];
         assert!(!ring_is_simple(&ring, 1e-9));
+    }
+
+    #[test]
+    fn stripes_agree_with_point_in_ring() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        // A star-shaped ring with 40 spikes, probed inside, outside, on edges and at vertices.
+        let ring: Vec<Point> = (0..80)
+            .map(|k| {
+                let a = k as f64 * std::f64::consts::TAU / 80.0;
+                let r = if k % 2 == 0 { 5.0 } else { 3.0 };
+                Point::new(r * a.cos(), r * a.sin())
+            })
+            .collect();
+        let stripes = RingStripes::new(&ring, 1e-9);
+        let mut probes: Vec<Point> = (0..2000)
+            .map(|_| Point::new(rng.random_range(-6.0..6.0), rng.random_range(-6.0..6.0)))
+            .collect();
+        probes.extend(ring.iter().copied());
+        probes.extend(ring_edges(&ring).map(|(a, b)| (a + b) / 2.0));
+        for p in probes {
+            assert_eq!(
+                stripes.containment(p),
+                point_in_ring(p, &ring, 1e-9),
+                "{p:?}"
+            );
+        }
     }
 
     #[test]

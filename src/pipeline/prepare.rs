@@ -117,11 +117,9 @@ pub fn prepare_with(
     let t1 = Instant::now();
     let mut approx = crate::approx::approximate(&obstacles, epsilon, &map.bounds())?;
     let t2 = Instant::now();
-    let mdp: Vec<_> = approx.iter().map(|a| a.mdp.clone()).collect();
-    let mut cspace = crate::approx::inflate(&mdp, map.bounds(), &params)?;
-    let t3 = Instant::now();
     let field = DistanceField::new(map);
     let t_field = Instant::now();
+    // Stage 2b refines the mDP polygons before they are grown, so the union is built once.
     let refinement = if options.paper {
         None
     } else {
@@ -130,13 +128,19 @@ pub fn prepare_with(
             &field,
             &obstacles,
             &mut approx,
-            &mut cspace,
             epsilon,
             &params,
             &options.keep_free,
         )?)
     };
     let t_refine = Instant::now();
+    let mdp: Vec<_> = approx.iter().map(|a| a.mdp.clone()).collect();
+    let joins = match &refinement {
+        Some(r) => r.join_angles(mdp.len(), params.max_join_angle),
+        None => vec![params.max_join_angle; mdp.len()],
+    };
+    let cspace = crate::approx::inflate_joined(&mdp, &joins, map.bounds(), &params)?;
+    let t3 = Instant::now();
     let maklink = crate::maklink::decompose(&cspace)?;
     let t4 = Instant::now();
     let free = FreeSpaceIndex::new(&cspace.free, &cspace.workspace);
@@ -160,10 +164,10 @@ pub fn prepare_with(
         timing: PrepareTiming {
             contours: ms(t0, t1),
             approx: ms(t1, t2),
-            inflate: ms(t2, t3),
+            inflate: ms(t_refine, t3),
             refine: ms(t_field, t_refine),
-            maklink: ms(t_refine, t4),
-            index: ms(t3, t_field) + ms(t4, t5),
+            maklink: ms(t3, t4),
+            index: ms(t2, t_field) + ms(t4, t5),
         },
     })
 }
