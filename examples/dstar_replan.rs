@@ -29,7 +29,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             cell,
             ..Limits::default()
         };
-        let first = dstar_replan(&map, r, (q.start, q.goal), &[], &limits)
+        let first = dstar_replan(&map, r, *q, &[], &limits)
             .and_then(|d| d.first.path)
             .ok_or("no first path")?;
         let mut cases = vec![("the scenario's".to_string(), scenario.clone())];
@@ -43,7 +43,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
         for (name, added) in cases {
             let mut runs: Vec<_> = (0..5)
-                .filter_map(|_| dstar_replan(&map, r, (q.start, q.goal), &added, &limits))
+                .filter_map(|_| dstar_replan(&map, r, *q, &added, &limits))
                 .collect();
             if runs.is_empty() {
                 println!("{name:<22} {cell:>5} | start or goal blocked");

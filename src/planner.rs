@@ -66,7 +66,7 @@ impl MethodOptimizer {
 }
 
 /// The default cell side of the grid baselines, m (the paper's 1 m grid).
-pub const DEFAULT_CELL: f64 = 1.0;
+pub use crate::baselines::planner::DEFAULT_CELL;
 
 /// The planners `gullpath bench` runs by default: the method with each optimiser (iSOA and
 /// the exact optimiser also at ε = 0.2 m, where the mDP polygons add far less area than at the
@@ -122,6 +122,26 @@ pub enum Preparation {
         cell: f64,
     },
     None,
+}
+
+impl Preparation {
+    /// The method's configuration for this preparation: `method` with the preparation's ε (its
+    /// own, or `method`'s) and, for the paper's pipeline, ε = auto (the robot diameter) and
+    /// `paper` set. A grid or no preparation leaves `method` as it is. The bench prepares its
+    /// shared models from this, so they are the models the planners' own configurations ask
+    /// for (ε resolved by [`MethodConfig::epsilon_m`] alone).
+    pub fn method_config(&self, mut method: MethodConfig) -> MethodConfig {
+        if let Preparation::Maklink { epsilon, paper } = *self {
+            if let Some(e) = epsilon {
+                method.epsilon = crate::map::Epsilon::Metres(e);
+            }
+            if paper {
+                method.paper = true;
+                method.epsilon = crate::map::Epsilon::Auto;
+            }
+        }
+        method
+    }
 }
 
 impl fmt::Display for Preparation {
@@ -297,24 +317,12 @@ pub struct CertifyOn<'a> {
 }
 
 impl PlannerSpec {
-    /// The method's configuration for this spec: `options`'s with the spec's optimiser and ε
-    /// (its own, or `options`'s).
+    /// The method's configuration for this spec: `options`'s with the spec's optimiser, ε
+    /// and pipeline ([`Preparation::method_config`]).
     pub fn method_config(&self, options: &PlanOptions) -> MethodConfig {
-        let mut c = options.method;
-        if let PlannerSpec::Method {
-            optimizer,
-            epsilon,
-            paper,
-        } = *self
-        {
+        let mut c = self.preparation().method_config(options.method);
+        if let PlannerSpec::Method { optimizer, .. } = *self {
             c.optimizer = optimizer.optimizer();
-            if let Some(e) = epsilon {
-                c.epsilon = crate::map::Epsilon::Metres(e);
-            }
-            if paper {
-                c.paper = true;
-                c.epsilon = crate::map::Epsilon::Auto;
-            }
         }
         c
     }
@@ -328,17 +336,7 @@ impl PlannerSpec {
         let r = options.method.robot_radius;
         Ok(match *self {
             PlannerSpec::Method { .. } => {
-                let c = self.method_config(options);
-                let prepare = crate::pipeline::PrepareOptions {
-                    paper: c.paper,
-                    ..Default::default()
-                };
-                Model::Method(Box::new(crate::pipeline::prepare_with(
-                    map,
-                    c.epsilon_m(),
-                    r,
-                    &prepare,
-                )?))
+                Model::Method(Box::new(self.method_config(options).prepare(map)?))
             }
             PlannerSpec::Grid { cell, .. } => Model::Grid(Grid::from_map(map, cell, r)),
             PlannerSpec::Sampling(_) => Model::Continuous,
@@ -388,23 +386,16 @@ impl PlannerSpec {
                 method_answer(prepared, map, query, &config)
             }
             (PlannerSpec::Grid { baseline, .. }, ModelRef::Grid(grid)) => from_baseline(
-                crate::baselines::planner::run_on_grid(baseline, grid, query.start, query.goal),
+                crate::baselines::planner::run_on_grid(baseline, grid, query),
             ),
-            (PlannerSpec::Grid { baseline, cell }, _) => {
-                from_baseline(crate::baselines::planner::run(
-                    baseline,
-                    map,
-                    r,
-                    (query.start, query.goal),
-                    seed,
-                    &limits(cell),
-                ))
-            }
+            (PlannerSpec::Grid { baseline, cell }, _) => from_baseline(
+                crate::baselines::planner::run(baseline, map, r, query, seed, &limits(cell)),
+            ),
             (PlannerSpec::Sampling(baseline), _) => from_baseline(crate::baselines::planner::run(
                 baseline,
                 map,
                 r,
-                (query.start, query.goal),
+                query,
                 seed,
                 &options.limits,
             )),

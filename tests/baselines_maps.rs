@@ -42,7 +42,7 @@ fn grid_planners_are_collision_free_and_agree() {
                 Baseline::DstarLite,
                 Baseline::Bfs,
             ] {
-                let out = run(b, &map, r, (q.start, q.goal), 1, &limits);
+                let out = run(b, &map, r, *q, 1, &limits);
                 let path = out
                     .path
                     .unwrap_or_else(|| panic!("map {k} q {qi}: {b:?} found none"));
@@ -79,7 +79,7 @@ fn sampling_planners_are_collision_free_and_bitstar_beats_rrt() {
             let lower = json["queries"][qi]["lower_bound_m"].as_f64().unwrap();
             let mut found = [None, None];
             for (i, b) in [Baseline::Rrt, Baseline::Bitstar].into_iter().enumerate() {
-                let out = run(b, &map, r, (q.start, q.goal), 7, &limits);
+                let out = run(b, &map, r, *q, 7, &limits);
                 if let Some(path) = &out.path {
                     let c = clearance(&map, path, r);
                     assert!(c >= r, "map {k} q {qi}: {b:?} clearance {c}");
@@ -116,7 +116,7 @@ fn dstar_lite_repairs_after_an_added_obstacle() {
         .map(|ring| Polygon::new(ring.clone(), vec![]))
         .collect();
     let limits = Limits::default();
-    let d = dstar_replan(&map, s.robot_radius, (q.start, q.goal), &added, &limits).unwrap();
+    let d = dstar_replan(&map, s.robot_radius, *q, &added, &limits).unwrap();
     assert!(d.blocked_cells > 0);
     let first = d.first.path.as_ref().unwrap();
     let repaired = d.replanned.path.as_ref().unwrap();
@@ -126,8 +126,7 @@ fn dstar_lite_repairs_after_an_added_obstacle() {
     for p in &added {
         grid.block_polygon(p, s.robot_radius);
     }
-    let scratch =
-        gullpath::baselines::planner::run_on_grid(Baseline::Astar, &grid, q.start, q.goal);
+    let scratch = gullpath::baselines::planner::run_on_grid(Baseline::Astar, &grid, *q);
     assert!((scratch.length - d.replanned.length).abs() < 1e-9);
     let c = clearance(&map, repaired, s.robot_radius);
     assert!(c >= s.robot_radius);
@@ -139,7 +138,7 @@ fn dstar_lite_repairs_after_an_added_obstacle() {
             cell,
             ..Limits::default()
         };
-        let first = dstar_replan(&map, s.robot_radius, (q.start, q.goal), &[], &limits).unwrap();
+        let first = dstar_replan(&map, s.robot_radius, *q, &[], &limits).unwrap();
         let path = first.first.path.unwrap();
         let p = path[(path.len() - 1) / 10];
         let near = Polygon::new(
@@ -149,15 +148,14 @@ fn dstar_lite_repairs_after_an_added_obstacle() {
         let d = dstar_replan(
             &map,
             s.robot_radius,
-            (q.start, q.goal),
+            *q,
             std::slice::from_ref(&near),
             &limits,
         )
         .unwrap();
         let mut grid = Grid::from_map(&map, cell, s.robot_radius);
         grid.block_polygon(&near, s.robot_radius);
-        let scratch =
-            gullpath::baselines::planner::run_on_grid(Baseline::DstarLite, &grid, q.start, q.goal);
+        let scratch = gullpath::baselines::planner::run_on_grid(Baseline::DstarLite, &grid, *q);
         assert!(
             (scratch.length - d.replanned.length).abs() < 1e-9,
             "cell {cell}"

@@ -32,7 +32,7 @@ impl Default for BitStarParams {
         Self {
             batch_size: 100,
             rewire_factor: 1.1,
-            max_samples: 10_000,
+            max_samples: super::planner::DEFAULT_MAX_SAMPLES,
         }
     }
 }

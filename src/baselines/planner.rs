@@ -14,7 +14,7 @@ use super::grid::Grid;
 use super::rrt::{RrtParams, rrt};
 use super::sampling::Robot;
 use crate::geometry::Point;
-use crate::map::OccupancyMap;
+use crate::map::{OccupancyMap, Query};
 
 /// The baselines of the paper's Table 3.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -55,6 +55,11 @@ impl Baseline {
     }
 }
 
+/// The default grid cell side of the grid baselines, m (the paper's 1 m grid).
+pub const DEFAULT_CELL: f64 = 1.0;
+/// The default budget of the sampling baselines: RRT's iterations and BIT*'s samples.
+pub const DEFAULT_MAX_SAMPLES: usize = 10_000;
+
 /// Limits and settings of the baselines.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Limits {
@@ -67,7 +72,7 @@ pub struct Limits {
 impl Default for Limits {
     fn default() -> Self {
         Self {
-            cell: 1.0,
+            cell: DEFAULT_CELL,
             rrt: RrtParams::default(),
             bitstar: BitStarParams::default(),
         }
@@ -101,20 +106,21 @@ pub struct BaselineRun {
     pub failure: Option<String>,
 }
 
-/// Runs `baseline` from `start` to `goal` for a disc of radius `r` on `map`.
+/// Runs `baseline` on `query` for a disc of radius `r` on `map`.
 pub fn run(
     baseline: Baseline,
     map: &OccupancyMap,
     r: f64,
-    (start, goal): (Point, Point),
+    query: Query,
     seed: u64,
     limits: &Limits,
 ) -> BaselineRun {
+    let Query { start, goal } = query;
     if baseline.on_grid() {
         let t = Instant::now();
         let grid = Grid::from_map(map, limits.cell, r);
         let prepare_ms = t.elapsed().as_secs_f64() * 1e3;
-        let mut out = run_on_grid(baseline, &grid, start, goal);
+        let mut out = run_on_grid(baseline, &grid, query);
         out.prepare_ms = prepare_ms;
         return out;
     }
@@ -146,7 +152,8 @@ pub fn run(
 }
 
 /// A grid planner on a prepared grid (the start and goal cells must be free).
-pub fn run_on_grid(baseline: Baseline, grid: &Grid, start: Point, goal: Point) -> BaselineRun {
+pub fn run_on_grid(baseline: Baseline, grid: &Grid, query: Query) -> BaselineRun {
+    let Query { start, goal } = query;
     let mut out = BaselineRun {
         baseline,
         path: None,
@@ -219,16 +226,17 @@ pub struct DstarReplan {
 pub fn dstar_replan(
     map: &OccupancyMap,
     r: f64,
-    (start, goal): (Point, Point),
+    query: Query,
     added: &[crate::geometry::Polygon],
     limits: &Limits,
 ) -> Option<DstarReplan> {
+    let Query { start, goal } = query;
     let grid = Grid::from_map(map, limits.cell, r);
     let (a, b) = (grid.cell_of(start)?, grid.cell_of(goal)?);
     if grid.is_blocked(a) || grid.is_blocked(b) {
         return None;
     }
-    let first = run_on_grid(Baseline::DstarLite, &grid, start, goal);
+    let first = run_on_grid(Baseline::DstarLite, &grid, query);
     let mut d = DStarLite::new(grid.clone(), a, b);
     d.plan();
     let t = Instant::now();
@@ -240,8 +248,8 @@ pub fn dstar_replan(
     let res = d.plan();
     let replan_ms = t.elapsed().as_secs_f64() * 1e3;
     let updated = d.grid.clone();
-    let scratch = run_on_grid(Baseline::Astar, &updated, start, goal);
-    let dscratch = run_on_grid(Baseline::DstarLite, &updated, start, goal);
+    let scratch = run_on_grid(Baseline::Astar, &updated, query);
+    let dscratch = run_on_grid(Baseline::DstarLite, &updated, query);
     let path = if super::same_point(start, goal) {
         (!updated.is_blocked(a)).then(|| vec![start])
     } else {
@@ -293,7 +301,7 @@ mod tests {
         let a = Point::new(5.05, 3.05);
         for goal in [a, a + Point::new(0.0, 1e-7)] {
             for b in Baseline::ALL {
-                let run = run(b, &map, 0.5, (a, goal), 3, &Limits::default());
+                let run = run(b, &map, 0.5, Query::new(a, goal), 3, &Limits::default());
                 assert_eq!(run.path, Some(vec![a]), "{b:?}: {:?}", run.failure);
                 assert_eq!(run.length, 0.0, "{b:?}");
                 assert!(run.failure.is_none(), "{b:?}");
@@ -308,11 +316,11 @@ mod tests {
         // Inside an obstacle's reach it stays a failure, not a path.
         let wall = Point::new(0.2, 0.2);
         for b in Baseline::ALL {
-            let run = run(b, &map, 0.5, (wall, wall), 3, &Limits::default());
+            let run = run(b, &map, 0.5, Query::new(wall, wall), 3, &Limits::default());
             assert!(run.path.is_none(), "{b:?}");
         }
         assert!(!certify_point(wall, &map, 0.5).certified);
-        let replan = dstar_replan(&map, 0.5, (a, a), &[], &Limits::default()).unwrap();
+        let replan = dstar_replan(&map, 0.5, Query::new(a, a), &[], &Limits::default()).unwrap();
         assert_eq!(replan.first.path, Some(vec![a]));
         assert_eq!(replan.replanned.path, Some(vec![a]));
     }

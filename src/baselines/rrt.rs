@@ -24,7 +24,7 @@ impl Default for RrtParams {
         Self {
             step: 0.5,
             goal_bias: 0.05,
-            max_iterations: 10_000,
+            max_iterations: super::planner::DEFAULT_MAX_SAMPLES,
         }
     }
 }

@@ -20,7 +20,8 @@ pub use summary::{SummaryRow, summarize};
 
 use crate::baselines::Limits;
 use crate::geometry::Point;
-use crate::map::OccupancyMap;
+use crate::map::{Epsilon, OccupancyMap, Query};
+use crate::pipeline::MethodConfig;
 use crate::smooth::SmoothParams;
 
 /// One scenario, loaded and checked.
@@ -29,11 +30,22 @@ pub struct BenchScenario {
     pub name: String,
     pub map: OccupancyMap,
     pub robot_radius: f64,
-    /// The mDP tolerance, m (resolved).
-    pub epsilon: f64,
-    pub queries: Vec<(Point, Point)>,
+    /// The mDP tolerance as the scenario gives it (metres or `auto`), resolved by
+    /// [`MethodConfig::epsilon_m`] like every command's.
+    pub epsilon: Epsilon,
+    pub queries: Vec<Query>,
     /// Obstacles that appear after the first plan (world polygons).
     pub added: Vec<Vec<Point>>,
+}
+
+impl BenchScenario {
+    /// The method's defaults for this scenario's robot and ε (the bench's settings and each
+    /// planner's spec are applied on top).
+    pub fn method_config(&self) -> MethodConfig {
+        let mut c = MethodConfig::new(self.robot_radius);
+        c.epsilon = self.epsilon;
+        c
+    }
 }
 
 /// What to run.

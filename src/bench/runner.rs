@@ -12,7 +12,7 @@ use super::{
 };
 use crate::baselines::{Baseline, Grid, Limits, planner};
 use crate::geometry::{Point, Polygon};
-use crate::map::{DistanceField, Epsilon, OccupancyMap, Query};
+use crate::map::{DistanceField, OccupancyMap, Query};
 use crate::pipeline::{MethodConfig, Prepared, ReplanRequest, UpdatedMap, replan};
 use crate::planner::{CertifyOn, ModelRef, PlanOptions};
 
@@ -30,6 +30,7 @@ impl MapData {
     fn new(
         map: OccupancyMap,
         s: &BenchScenario,
+        config: &BenchConfig,
         preps: &[Preparation],
     ) -> Result<MapData, BenchError> {
         let err = |e: &dyn std::fmt::Display| BenchError::Scenario {
@@ -46,7 +47,11 @@ impl MapData {
         }
         let mut models = Vec::new();
         for (eps, paper) in keys {
-            let prepared = prepare_model(&map, s, eps, paper).map_err(|e| err(&e))?;
+            let preparation = Preparation::Maklink {
+                epsilon: eps,
+                paper,
+            };
+            let prepared = prepare_model(&map, s, config, preparation).map_err(|e| err(&e))?;
             models.push(((eps, paper), prepared));
         }
         let grids = preps
@@ -140,11 +145,16 @@ pub(super) fn run(
                 return Ok(None);
             }
             let added: Vec<Polygon> = s.added.iter().map(|r| counter_clockwise(r)).collect();
-            let original = MapData::new(s.map.clone(), s, &preps)?;
+            let original = MapData::new(s.map.clone(), s, config, &preps)?;
             let updated = if added.is_empty() {
                 None
             } else {
-                Some(MapData::new(s.map.with_polygons(&added), s, &preps)?)
+                Some(MapData::new(
+                    s.map.with_polygons(&added),
+                    s,
+                    config,
+                    &preps,
+                )?)
             };
             Ok(Some(ScenarioData {
                 original,
@@ -220,19 +230,16 @@ pub(super) fn run(
                 s.queries
                     .iter()
                     .enumerate()
-                    .map(|(q, &(a, b))| ReferenceRecord {
+                    .map(|(q, &query)| ReferenceRecord {
                         scenario: s.name.clone(),
                         map: v,
                         query: q,
-                        start: [a.x, a.y],
-                        goal: [b.x, b.y],
-                        visibility_optimum_m: crate::pipeline::cspace_optimum(
-                            prepared,
-                            Query { start: a, goal: b },
-                        )
-                        .map(|p| p.length),
-                        exact_lower_m: exact(prepared, a, b).map(|e| e.lower_m),
-                        exact_upper_m: exact(prepared, a, b).map(|e| e.upper_m),
+                        start: [query.start.x, query.start.y],
+                        goal: [query.goal.x, query.goal.y],
+                        visibility_optimum_m: crate::pipeline::cspace_optimum(prepared, query)
+                            .map(|p| p.length),
+                        exact_lower_m: exact(prepared, query).map(|e| e.lower_m),
+                        exact_upper_m: exact(prepared, query).map(|e| e.upper_m),
                     })
                     .collect::<Vec<_>>()
             })
@@ -269,7 +276,7 @@ fn scenario_record(s: &BenchScenario) -> ScenarioRecord {
         height_m: s.map.height_m(),
         resolution: s.map.resolution(),
         robot_radius: s.robot_radius,
-        epsilon: s.epsilon,
+        epsilon: s.method_config().epsilon_m(),
         queries: s.queries.len(),
         added_obstacles: s.added.len(),
     }
@@ -296,10 +303,10 @@ fn time_preparation(
             .map(|_| {
                 let t = Instant::now();
                 match preparation {
-                    Preparation::Maklink { epsilon, paper } => {
+                    Preparation::Maklink { .. } => {
                         // Contours, mDP, inflation, the decomposition, the free-space index
                         // and the certifier's distance field; the map as loaded.
-                        let m = prepare_model(&d.map, s, epsilon, paper);
+                        let m = prepare_model(&d.map, s, config, preparation);
                         std::hint::black_box(m.is_ok());
                     }
                     Preparation::Grid { cell } => {
@@ -350,15 +357,14 @@ fn record(
     }
 }
 
-/// The exact bracket of the query a → b on `prepared`'s map, if it has an exact model.
-fn exact(prepared: &Prepared, a: Point, b: Point) -> Option<crate::reference::ExactBracket> {
-    prepared.exact.as_ref()?.query(a, b).ok()
+/// The exact bracket of `query` on `prepared`'s map, if it has an exact model.
+fn exact(prepared: &Prepared, query: Query) -> Option<crate::reference::ExactBracket> {
+    prepared.exact.as_ref()?.query(query.start, query.goal).ok()
 }
 
 /// The method's configuration for scenario `s` (the spec sets the optimiser and ε).
 fn options(s: &BenchScenario, config: &BenchConfig) -> PlanOptions {
-    let mut method = MethodConfig::new(s.robot_radius);
-    method.epsilon = Epsilon::Metres(s.epsilon);
+    let mut method = s.method_config();
     method.corridors = config.corridors;
     method.smooth = config.smooth;
     PlanOptions {
@@ -376,7 +382,7 @@ fn run_query(
     seed: u64,
     config: &BenchConfig,
 ) -> RunRecord {
-    let (start, goal) = s.queries[query];
+    let query = s.queries[query];
     let r = s.robot_radius;
     let md = d.map(phase.map());
     let check = d.map(phase.certified_on());
@@ -386,14 +392,14 @@ fn run_query(
             let mut method = planner.method_config(&options);
             method.seed = seed;
             let model = d.original.model(epsilon, paper);
-            run_method_replan(s, d, Query { start, goal }, model, &method)
+            run_method_replan(s, d, query, model, &method)
         }
         (PlannerSpec::Grid { baseline, cell }, Phase::Replan) => {
             let limits = Limits {
                 cell,
                 ..config.limits
             };
-            match planner::dstar_replan(&d.original.map, r, (start, goal), &d.added, &limits) {
+            match planner::dstar_replan(&d.original.map, r, query, &d.added, &limits) {
                 Some(rep) => {
                     let path = rep.replanned.path.as_deref().map(|p| {
                         let c = crate::pipeline::certify_polyline(p, &check.map, check.field(), r);
@@ -433,38 +439,24 @@ fn run_query(
                 },
                 PlannerSpec::Sampling(_) => ModelRef::Continuous,
             };
-            let a = spec.answer(
-                model,
-                &md.map,
-                check.certify_on(),
-                Query { start, goal },
-                seed,
-                &options,
-            );
+            let a = spec.answer(model, &md.map, check.certify_on(), query, seed, &options);
             record(a.length.zip(a.certificate), a.plan_ms, a.work, a.failure)
         }
     }
 }
 
-/// The method's per-map preparation at `epsilon` (or the scenario's), the paper's pipeline
-/// (ε = the robot diameter, no refinement) when `paper`.
+/// The method's per-map preparation `preparation` (a [`Preparation::Maklink`]) of scenario
+/// `s`: the model its planners' own configurations ask for ([`Preparation::method_config`]),
+/// so ε is resolved where every command resolves it.
 fn prepare_model(
     map: &OccupancyMap,
     s: &BenchScenario,
-    epsilon: Option<f64>,
-    paper: bool,
+    config: &BenchConfig,
+    preparation: Preparation,
 ) -> Result<Prepared, crate::pipeline::PrepareError> {
-    let r = s.robot_radius;
-    let options = crate::pipeline::PrepareOptions {
-        paper,
-        ..Default::default()
-    };
-    let eps = if paper {
-        2.0 * r
-    } else {
-        epsilon.unwrap_or(s.epsilon)
-    };
-    crate::pipeline::prepare_with(map, eps, r, &options)
+    preparation
+        .method_config(options(s, config).method)
+        .prepare(map)
 }
 
 /// The method after the obstacles appear (paper §6.2, Scenario 3): the Maklink local update,

@@ -92,12 +92,13 @@ pub(super) fn execute(
     let r = resolved.robot_radius;
     // The configuration space is built for the c-space reference (and the distance field of
     // the certifier) only.
-    let prepared = prepare(map, resolved.epsilon.resolve(r), r)?;
+    let method = resolved.method_config();
+    let prepared = prepare(map, method.epsilon_m(), r)?;
     let (exact, exact_build_ms) = exact_reference(which, &prepared, map, r);
     let evaluation = evaluate(which, &prepared, exact.as_ref(), query, &[]);
     let spec = spec(baseline, limits.cell);
     let options = PlanOptions {
-        method: resolved.method_config(),
+        method,
         limits: *limits,
     };
     let t = Instant::now();
@@ -161,7 +162,7 @@ pub(super) fn execute(
                 .iter()
                 .map(|ring| crate::geometry::Polygon::new(ring.clone(), vec![]))
                 .collect();
-            let d = planner::dstar_replan(map, r, (query.start, query.goal), &polys, limits)
+            let d = planner::dstar_replan(map, r, query, &polys, limits)
                 .ok_or_else(|| bad("the start or goal cell is blocked on the grid"))?;
             let certified = d
                 .replanned

@@ -48,7 +48,7 @@ pub(super) struct BenchArgs {
     #[arg(long, default_value_t = SmoothParams::DEFAULT_MAX_CURVATURE, allow_hyphen_values = true)]
     max_curvature: f64,
     /// Most iterations (RRT) or samples (BIT*).
-    #[arg(long, default_value_t = 10_000, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = crate::baselines::planner::DEFAULT_MAX_SAMPLES, allow_negative_numbers = true)]
     max_samples: usize,
     /// Run only slice I of N (0-based) of the job list: for a Slurm job array or GNU parallel.
     #[arg(long, conflicts_with = "merge", allow_hyphen_values = true)]
@@ -91,12 +91,14 @@ pub(super) fn run(args: &BenchArgs) -> Result<(), Failure> {
             args.prep_repeats
         )));
     }
+    // The bench's own method flags, checked before any scenario is read: the robot and ε
+    // are each scenario's (checked as it loads), so stand-ins that pass are used here.
     let mut method = crate::pipeline::MethodConfig::new(0.0);
     method.epsilon = crate::map::Epsilon::Metres(1.0);
     method.corridors = args.corridors;
     method.smooth = SmoothParams::new(args.max_curvature);
     super::method_args::check(&method)?;
-    let limits = super::baseline::sampling_limits(1.0, args.max_samples)?;
+    let limits = super::baseline::sampling_limits(crate::planner::DEFAULT_CELL, args.max_samples)?;
     let planners =
         PlannerSpec::parse_list(&args.planners).map_err(|e| bad(format!("--planners: {e}")))?;
     let shard = match &args.shard {
@@ -183,8 +185,8 @@ fn load_scenario(path: &Path, limits: &InputLimits) -> Result<BenchScenario, Fai
     Ok(BenchScenario {
         name: s.name.clone(),
         robot_radius: r,
-        epsilon: resolved.epsilon.resolve(r),
-        queries: s.queries.iter().map(|q| (q.start, q.goal)).collect(),
+        epsilon: resolved.epsilon,
+        queries: s.queries.clone(),
         added: s.added_obstacles.clone(),
         map,
     })

@@ -29,7 +29,7 @@ pub(super) struct OptimizerArgs {
     #[arg(long, value_enum, default_value = "isoa")]
     optimizer: OptimizerKind,
     /// Seed of every random choice (same seed, same result).
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = crate::pipeline::MethodConfig::DEFAULT_SEED)]
     pub seed: u64,
     /// Search agents (SOA default 30, iSOA 5).
     #[arg(long)]

@@ -56,10 +56,10 @@ pub(super) struct PlanArgs {
     #[arg(long, value_enum, default_value = "maklink")]
     planner: PlannerArg,
     /// Cell side of the grid baselines, m.
-    #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = crate::planner::DEFAULT_CELL, allow_hyphen_values = true)]
     cell: f64,
     /// Most iterations (RRT) or samples (BIT*) of the sampling baselines.
-    #[arg(long, default_value_t = 10_000, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = crate::baselines::planner::DEFAULT_MAX_SAMPLES, allow_negative_numbers = true)]
     max_samples: usize,
     /// The yardstick every length is measured against (evaluation, not the method): the
     /// exact optimum in the pixel model, only the configuration-space optimum, or none.

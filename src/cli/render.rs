@@ -84,7 +84,10 @@ pub(super) fn run(args: &RenderArgs) -> Result<(), Failure> {
     let dir = Claims::new(&[&args.map.input]).claim_dir(&args.out, "--out")?;
     let resolved = Resolved::from_args(&args.map)?;
     let r = resolved.robot_radius;
-    let eps = resolved.epsilon.resolve(r);
+    // The paper's method, as `plan` runs it with its defaults and this seed.
+    let mut config = resolved.method_config();
+    config.seed = args.seed;
+    let eps = config.epsilon_m();
     let eps_list = match &args.eps {
         Some(text) => parse_eps(text)?,
         None => vec![eps / 2.0, eps, eps * 2.0],
@@ -103,14 +106,10 @@ pub(super) fn run(args: &RenderArgs) -> Result<(), Failure> {
     })?;
     let (map, _) = resolved.load_map()?;
     check_query(&map, query, r)?;
-    let (s, g) = (query.start, query.goal);
     let out = dir.path();
     let name = &resolved.scenario.name;
     let seed = args.seed;
 
-    // The paper's method, as `plan` runs it with its defaults and this seed.
-    let mut config = resolved.method_config();
-    config.seed = seed;
     let prepared = prepare(&map, eps, r)?;
     let run = pipeline::plan(&prepared, &map, query, &config, &mut NoObserver)
         .map_err(|e| plan_failure(e, eps))?;
@@ -126,7 +125,7 @@ pub(super) fn run(args: &RenderArgs) -> Result<(), Failure> {
     );
     let baselines: Vec<BaselineRun> = BASELINES
         .iter()
-        .map(|&b| planner::run(b, &map, r, (s, g), seed, &Limits::default()))
+        .map(|&b| planner::run(b, &map, r, query, seed, &Limits::default()))
         .collect();
     let computed_ms = t0.elapsed().as_secs_f64() * 1e3;
 

@@ -84,6 +84,13 @@ pub struct Query {
     pub goal: Point,
 }
 
+impl Query {
+    /// The query from `start` to `goal`.
+    pub const fn new(start: Point, goal: Point) -> Query {
+        Query { start, goal }
+    }
+}
+
 /// A scenario: everything a planning run needs besides the algorithm parameters.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Scenario {

@@ -2,7 +2,8 @@
 //! the corridors, the optimiser, the seed and the smoother. The command line, the bench and
 //! the figures build a [`MethodConfig`] and hand it to [`super::plan`].
 
-use crate::map::Epsilon;
+use super::{PrepareError, PrepareOptions, Prepared};
+use crate::map::{Epsilon, OccupancyMap};
 use crate::optimize::Optimizer;
 use crate::optimize::seagull::SeagullParams;
 use crate::smooth::SmoothParams;
@@ -83,9 +84,30 @@ impl MethodConfig {
         }
     }
 
-    /// ε in metres.
+    /// ε in metres: the one place where `auto` becomes the robot diameter (paper §6.1), so
+    /// every command and the bench prepare the same model for the same configuration.
     pub fn epsilon_m(&self) -> f64 {
         self.epsilon.resolve(self.robot_radius)
+    }
+
+    /// The per-map preparation this configuration asks for: stage 2b unless `paper`, no
+    /// points to keep free (a caller with queries adds them to `keep_free`).
+    pub fn prepare_options(&self) -> PrepareOptions {
+        PrepareOptions {
+            paper: self.paper,
+            ..Default::default()
+        }
+    }
+
+    /// [`super::prepare_with`] at this configuration's ε and R with
+    /// [`Self::prepare_options`]: the method's model of `map`.
+    pub fn prepare(&self, map: &OccupancyMap) -> Result<Prepared, PrepareError> {
+        super::prepare_with(
+            map,
+            self.epsilon_m(),
+            self.robot_radius,
+            &self.prepare_options(),
+        )
     }
 
     /// Checks every setting; the first bad one is the error.
