@@ -12,12 +12,14 @@
 //! What the paper leaves open, and how it is handled so the result is always a simple ring that
 //! contains the contour region:
 //! - **Nearly parallel neighbours**: their intersection runs off far away; beyond
-//!   [`MITRE_LIMIT`] × the larger offset the corner is bevelled between the two shifted lines.
+//!   [`MdpParams::mitre_limit`] × the larger offset the corner is bevelled between the two
+//!   shifted lines.
 //! - **Points that still poke out** (a contour that overshoots a corner, a bevel): the shifted
 //!   edge nearest to each such point is pushed out to include it, a few rounds at most.
 //! - **Concave stretches, thin spikes, edges that flip**: if the shifted ring is still not
 //!   simple or not enclosing, the result is the outer boundary of the union of the shifted ring
-//!   and the contour itself (grown by [`UNION_GROWTH`] to absorb the union's round-off).
+//!   and the contour itself (grown by [`MdpParams::union_growth`] to absorb the union's
+//!   round-off).
 //! - **Tiny or thin obstacles** whose DP keeps only two points: the oriented bounding box along
 //!   the two farthest points (a box at minimum).
 //!
@@ -43,7 +45,36 @@ pub const SAFETY: f64 = 1e-6;
 /// boolean operations on maps up to a few kilometres.
 pub const UNION_GROWTH: f64 = crate::geometry::tol::UNION_MARGIN;
 /// Rounds of pushing edges out before falling back to the union.
-const REPAIR_ROUNDS: usize = 8;
+pub const REPAIR_ROUNDS: usize = 8;
+
+/// The constants of the mDP construction that the paper leaves open (see the module docs), in
+/// one value. [`MdpParams::default`] is what every stage uses; the fields exist so a study (or
+/// a test) can vary one of them without editing the algorithm.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MdpParams {
+    /// A shifted corner is bevelled when its mitre reaches farther than this many times the
+    /// larger of its two edge offsets ([`MITRE_LIMIT`] = 4).
+    pub mitre_limit: f64,
+    /// Extra outward shift of every edge (and of the fallback box's sides), m, so contour
+    /// points on a shifted line are strictly inside ([`SAFETY`] = 1e-6 m).
+    pub safety: f64,
+    /// Growth of the contour before the fallback union, m ([`UNION_GROWTH`]).
+    pub union_growth: f64,
+    /// Rounds of pushing edges out to cover stray points before the ring's self-intersections
+    /// are resolved or the union is taken ([`REPAIR_ROUNDS`] = 8).
+    pub repair_rounds: usize,
+}
+
+impl Default for MdpParams {
+    fn default() -> Self {
+        Self {
+            mitre_limit: MITRE_LIMIT,
+            safety: SAFETY,
+            union_growth: UNION_GROWTH,
+            repair_rounds: REPAIR_ROUNDS,
+        }
+    }
+}
 
 /// How the mDP ring was obtained.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -81,18 +112,27 @@ pub fn mdp_outer(contour: &[Point], epsilon: f64) -> MdpRing {
 
 /// [`mdp_outer`] with a per-point DP tolerance (stage 2b's local refinement).
 pub fn mdp_outer_with(contour: &[Point], epsilon: Tolerance<'_>) -> MdpRing {
+    mdp_outer_with_params(contour, epsilon, &MdpParams::default())
+}
+
+/// [`mdp_outer_with`] with the construction's constants given.
+pub fn mdp_outer_with_params(
+    contour: &[Point],
+    epsilon: Tolerance<'_>,
+    params: &MdpParams,
+) -> MdpRing {
     let dp = douglas_peucker_closed_simple_with(contour, epsilon);
     if dp.len() < 3 {
         return MdpRing {
-            ring: oriented_box(contour),
+            ring: oriented_box(contour, params.safety),
             dp,
             construction: Construction::Box,
         };
     }
-    match shifted_ring(contour, &dp) {
+    match shifted_ring(contour, &dp, params) {
         Ok(m) => m,
         Err(ring) => MdpRing {
-            ring: union_with_contour(&ring, contour),
+            ring: union_with_contour(&ring, contour, params.union_growth),
             dp,
             construction: Construction::Union,
         },
@@ -108,24 +148,37 @@ pub fn mdp_hole(contour: &[Point], epsilon: f64) -> Option<MdpRing> {
 
 /// [`mdp_hole`] with a per-point DP tolerance.
 pub fn mdp_hole_with(contour: &[Point], epsilon: Tolerance<'_>) -> Option<MdpRing> {
+    mdp_hole_with_params(contour, epsilon, &MdpParams::default())
+}
+
+/// [`mdp_hole_with`] with the construction's constants given.
+pub fn mdp_hole_with_params(
+    contour: &[Point],
+    epsilon: Tolerance<'_>,
+    params: &MdpParams,
+) -> Option<MdpRing> {
     let dp = douglas_peucker_closed_simple_with(contour, epsilon);
     if dp.len() < 3 {
         return None;
     }
     // A hole ring that is not simple or leaves the traced hole anywhere would give the robot
     // free space inside the obstacle: fill the hole instead (free space only shrinks).
-    shifted_ring(contour, &dp)
+    shifted_ring(contour, &dp, params)
         .ok()
         .filter(|m| ring_is_simple(&m.ring, EPS) && keeps_contour(&m.ring, contour, false))
 }
 
 /// Steps 2–3 with the repairs, for a ring of either orientation; `Err` carries the last shifted
 /// ring when none of them gives a valid result.
-fn shifted_ring(contour: &[Point], dp: &[usize]) -> Result<MdpRing, Vec<Point>> {
+fn shifted_ring(
+    contour: &[Point],
+    dp: &[usize],
+    params: &MdpParams,
+) -> Result<MdpRing, Vec<Point>> {
     let outer = signed_area(contour) > 0.0;
-    let mut edges = shifted_edges(contour, dp);
-    for round in 0..=REPAIR_ROUNDS {
-        let (ring, sources) = intersect_edges(&edges);
+    let mut edges = shifted_edges(contour, dp, params.safety);
+    for round in 0..=params.repair_rounds {
+        let (ring, sources) = intersect_edges(&edges, params.mitre_limit);
         if collapse_flipped(&mut edges, &ring, &sources) {
             continue;
         }
@@ -145,9 +198,9 @@ fn shifted_ring(contour: &[Point], dp: &[usize]) -> Result<MdpRing, Vec<Point>> 
                 construction,
             });
         }
-        push_edges(&mut edges, &ring, &sources, &strays);
+        push_edges(&mut edges, &ring, &sources, &strays, params.safety);
     }
-    let (ring, _) = intersect_edges(&edges);
+    let (ring, _) = intersect_edges(&edges, params.mitre_limit);
     match resolve_self_intersections(&ring, contour, outer) {
         Some(resolved) => Ok(MdpRing {
             ring: resolved,
@@ -189,9 +242,9 @@ impl ShiftedEdge {
     fn base(&self) -> Point {
         self.a + self.n * self.offset
     }
-    /// Grows the offset so `p` is on the inner side.
-    fn include(&mut self, p: Point) {
-        self.offset = self.offset.max(self.n.dot(p - self.a) + SAFETY);
+    /// Grows the offset so `p` is on the inner side, by `safety` more.
+    fn include(&mut self, p: Point, safety: f64) {
+        self.offset = self.offset.max(self.n.dot(p - self.a) + safety);
     }
 }
 
@@ -211,7 +264,8 @@ enum Source {
     },
 }
 
-fn shifted_edges(contour: &[Point], dp: &[usize]) -> Vec<ShiftedEdge> {
+/// The DP edges, each shifted out by its largest outward deviation plus `safety`.
+fn shifted_edges(contour: &[Point], dp: &[usize], safety: f64) -> Vec<ShiftedEdge> {
     let n = contour.len();
     let m = dp.len();
     (0..m)
@@ -228,7 +282,7 @@ fn shifted_edges(contour: &[Point], dp: &[usize]) -> Vec<ShiftedEdge> {
                 a,
                 t,
                 n: normal,
-                offset: deviation + SAFETY,
+                offset: deviation + safety,
                 bevel: 0.0,
                 active: true,
             }
@@ -239,13 +293,13 @@ fn shifted_edges(contour: &[Point], dp: &[usize]) -> Vec<ShiftedEdge> {
 /// Intersects consecutive shifted lines; returns the ring and, per output vertex, the source of
 /// the output edge that starts there.
 ///
-/// A corner whose mitre reaches farther than [`MITRE_LIMIT`] × the larger offset is capped:
+/// A corner whose mitre reaches farther than `mitre_limit` × the larger offset is capped:
 /// - sharp and convex (turn > 90°): by a bevel line across the corner's bisector, at least as
 ///   far out as the larger offset (and pushed farther by stray points, see [`push_edges`]);
 /// - nearly straight (the lines are almost parallel but offset differently): by a step between
 ///   the two lines at the DP vertex;
 /// - sharp and reflex: not capped, the mitre fills the notch, which only adds area.
-fn intersect_edges(edges: &[ShiftedEdge]) -> (Vec<Point>, Vec<Source>) {
+fn intersect_edges(edges: &[ShiftedEdge], mitre_limit: f64) -> (Vec<Point>, Vec<Source>) {
     let live: Vec<usize> = (0..edges.len()).filter(|&k| edges[k].active).collect();
     let m = live.len();
     let mut ring = Vec::with_capacity(m + 4);
@@ -254,7 +308,7 @@ fn intersect_edges(edges: &[ShiftedEdge]) -> (Vec<Point>, Vec<Source>) {
         let (prev, cur) = (&edges[live[(i + m - 1) % m]], &edges[k]);
         let v = cur.a;
         let turn = cross(prev.t, cur.t).atan2(prev.t.dot(cur.t));
-        let limit = MITRE_LIMIT * prev.offset.max(cur.offset) + EPS;
+        let limit = mitre_limit * prev.offset.max(cur.offset) + EPS;
         let mitre = line_intersection(prev.base(), prev.t, cur.base(), cur.t);
         if let Some(u) = mitre
             && (u.distance(v) <= limit || turn < -std::f64::consts::FRAC_PI_2)
@@ -360,20 +414,27 @@ fn stray_points(contour: &[Point], ring: &[Point], outer: bool) -> Vec<Stray> {
 }
 
 /// Pushes out the shifted edge nearest to each stray point so the point ends up on its inner
-/// side; when the nearest boundary point is a corner, both edges meeting there are pushed.
-fn push_edges(edges: &mut [ShiftedEdge], ring: &[Point], sources: &[Source], strays: &[Stray]) {
+/// side (by `safety` more); when the nearest boundary point is a corner, both edges meeting
+/// there are pushed.
+fn push_edges(
+    edges: &mut [ShiftedEdge],
+    ring: &[Point],
+    sources: &[Source],
+    strays: &[Stray],
+    safety: f64,
+) {
     let r = ring.len();
     let mut include = |source: Source, p: Point| match source {
-        Source::Line(k) => edges[k].include(p),
+        Source::Line(k) => edges[k].include(p, safety),
         Source::Bevel { prev, k } => {
             let prev = edges[prev];
             let e = &mut edges[k];
             let b = (prev.n + e.n).normalize_or_zero();
-            e.bevel = e.bevel.max(prev.offset).max(b.dot(p - e.a) + SAFETY);
+            e.bevel = e.bevel.max(prev.offset).max(b.dot(p - e.a) + safety);
         }
         Source::Step { prev, k } => {
-            edges[k].include(p);
-            edges[prev].include(p);
+            edges[k].include(p, safety);
+            edges[prev].include(p, safety);
         }
     };
     for &(p, edge) in strays {
@@ -419,10 +480,10 @@ fn resolve_self_intersections(
 }
 
 /// Outer boundary of the union of `shifted` (self-intersections resolved by positive winding)
-/// and `contour` grown by [`UNION_GROWTH`]: simple, and contains the contour region.
-fn union_with_contour(shifted: &[Point], contour: &[Point]) -> Vec<Point> {
+/// and `contour` grown by `growth`: simple, and contains the contour region.
+fn union_with_contour(shifted: &[Point], contour: &[Point], growth: f64) -> Vec<Point> {
     use crate::geometry::geo_bridge::{from_geo, ring_to_geo};
-    let grown = grow_ring(contour, UNION_GROWTH);
+    let grown = grow_ring(contour, growth);
     let mut pieces = vec![ring_to_geo(&grown)];
     if shifted.len() >= 3 {
         pieces.push(ring_to_geo(shifted));
@@ -455,8 +516,8 @@ fn grow_ring(ring: &[Point], d: f64) -> Vec<Point> {
 }
 
 /// The smallest box aligned with the contour's two farthest points that contains it,
-/// counter-clockwise.
-fn oriented_box(contour: &[Point]) -> Vec<Point> {
+/// counter-clockwise, its sides `safety` beyond the farthest points.
+fn oriented_box(contour: &[Point], safety: f64) -> Vec<Point> {
     let (i, j) = farthest_pair(contour).unwrap_or((0, 0));
     let axis = contour[j] - contour[i];
     let t = if axis.length() > 0.0 {
@@ -474,7 +535,7 @@ fn oriented_box(contour: &[Point]) -> Vec<Point> {
         h0 = h0.min(h);
         h1 = h1.max(h);
     }
-    let (s0, s1, h0, h1) = (s0 - SAFETY, s1 + SAFETY, h0 - SAFETY, h1 + SAFETY);
+    let (s0, s1, h0, h1) = (s0 - safety, s1 + safety, h0 - safety, h1 + safety);
     let corner = |s: f64, h: f64| o + t * s + n * h;
     let ring = vec![
         corner(s0, h0),
@@ -517,6 +578,31 @@ mod tests {
         assert!(ring_is_simple(&m.ring, EPS));
         assert!(encloses(&m.ring, &c));
         assert!(m.ring.len() >= dp.len());
+    }
+
+    #[test]
+    fn default_params_are_the_plain_call_and_other_settings_still_enclose() {
+        let c = blob(200, 1.0);
+        let tol = Tolerance::Uniform(0.5);
+        assert_eq!(
+            mdp_outer_with_params(&c, tol, &MdpParams::default()),
+            mdp_outer(&c, 0.5)
+        );
+        for params in [
+            MdpParams {
+                repair_rounds: 0,
+                ..MdpParams::default()
+            },
+            MdpParams {
+                mitre_limit: 1.5,
+                safety: 1e-4,
+                ..MdpParams::default()
+            },
+        ] {
+            let m = mdp_outer_with_params(&c, tol, &params);
+            assert!(ring_is_simple(&m.ring, EPS), "{params:?}");
+            assert!(encloses(&m.ring, &c), "{params:?}");
+        }
     }
 
     #[test]

@@ -16,7 +16,10 @@ pub use douglas_peucker::{
     douglas_peucker_ring_with,
 };
 pub use inflate::{Cspace, CspaceObstacle, InflateError, InflateParams, inflate};
-pub use mdp::{Construction, MdpRing, mdp_hole, mdp_hole_with, mdp_outer, mdp_outer_with};
+pub use mdp::{
+    Construction, MdpParams, MdpRing, mdp_hole, mdp_hole_with, mdp_hole_with_params, mdp_outer,
+    mdp_outer_with, mdp_outer_with_params,
+};
 pub use refine::{RefineError, RefinedObstacle, Refinement, refine};
 
 use crate::geometry::{Point, Polygon, Rect, clip_ring_to_rect, signed_area};

@@ -3,6 +3,7 @@
 //! cell. What stays are the shortest lines that split every vertex's free angle into angles
 //! ≤ 180° — the paper's free Maklink lines (§2) — and the cells are convex by construction.
 
+use super::MaklinkParams;
 use super::triangulation::FreeMesh;
 use crate::geometry::{Point, cross};
 
@@ -21,11 +22,13 @@ pub struct ConvexCells {
     pub lines: Vec<CellBoundary>,
 }
 
-/// Largest |sin| of a reflex turn still counted as straight (round-off on collinear points).
-const STRAIGHT: f64 = 1e-12;
-
 /// Merges the mesh's triangles into convex cells.
 pub fn convex_cells(mesh: &FreeMesh) -> ConvexCells {
+    convex_cells_with(mesh, &MaklinkParams::default())
+}
+
+/// [`convex_cells`] with the tolerances given (`params.straight`).
+pub fn convex_cells_with(mesh: &FreeMesh, params: &MaklinkParams) -> ConvexCells {
     let n = mesh.triangles.len();
     let mut cell_ring: Vec<Option<Vec<usize>>> =
         mesh.triangles.iter().map(|t| Some(t.to_vec())).collect();
@@ -53,7 +56,7 @@ pub fn convex_cells(mesh: &FreeMesh) -> ConvexCells {
         let (Some(r1), Some(r2)) = (&cell_ring[c1], &cell_ring[c2]) else {
             continue;
         };
-        match merge_if_convex(r1, r2, e.0, e.1, &mesh.points) {
+        match merge_if_convex(r1, r2, e.0, e.1, &mesh.points, params.straight) {
             Some(merged) => {
                 cell_ring[c1] = Some(merged);
                 cell_ring[c2] = None;
@@ -95,13 +98,14 @@ fn find(parent: &mut [usize], mut x: usize) -> usize {
 }
 
 /// The union of two cells sharing the edge {a, b}, if it is convex at a and b (the only
-/// vertices whose angles change).
+/// vertices whose angles change); a reflex turn of |sin| ≤ `straight` counts as straight.
 fn merge_if_convex(
     r1: &[usize],
     r2: &[usize],
     a: usize,
     b: usize,
     pts: &[Point],
+    straight: f64,
 ) -> Option<Vec<usize>> {
     // Orient the shared edge as x → y in r1 (then y → x in r2).
     let pos = |r: &[usize], v: usize| r.iter().position(|&w| w == v);
@@ -122,7 +126,7 @@ fn merge_if_convex(
     }
     let convex = |p: usize, v: usize, q: usize| {
         let (u, w) = (pts[v] - pts[p], pts[q] - pts[v]);
-        cross(u, w) >= -STRAIGHT * u.length() * w.length()
+        cross(u, w) >= -straight * u.length() * w.length()
     };
     // At x: predecessor in r1, successor in r2. At y: predecessor in r2, successor in r1.
     let ok_x = convex(r1[(ix + n1 - 1) % n1], x, r2[(jx + 1) % n2]);

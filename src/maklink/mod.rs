@@ -23,6 +23,43 @@ use crate::geometry::{Containment, Point, Polygon, cross, point_in_ring, signed_
 pub use triangulation::TriangulationError;
 pub use update::UpdateStats;
 
+/// The tolerances of the decomposition and of its local update, m (one is a ratio), in one
+/// value. [`MaklinkParams::default`] is what every stage uses; [`decompose`] and
+/// [`Maklink::insert_obstacle`] take it, and [`decompose_with`] and
+/// [`Maklink::insert_obstacle_with`] take any other.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MaklinkParams {
+    /// A vertex (or a perpendicular drop's foot) within this distance of a wall lies on it,
+    /// and wall feet closer than this are one ([`crate::geometry::tol::WALL`]).
+    pub wall: f64,
+    /// Tolerance of the test whether a perpendicular drop to a wall crosses a free-space
+    /// boundary edge ([`crate::geometry::tol::TOUCH`]).
+    pub drop_touch: f64,
+    /// Largest |sin| of a reflex turn still counted as straight when two cells merge
+    /// (round-off on collinear points): a ratio, 1e-12.
+    pub straight: f64,
+    /// Local update: a re-triangulated vertex this close to a kept cell's vertex is moved onto
+    /// it, so the kept lines and the new cells share their ends exactly
+    /// ([`crate::geometry::tol::SAME_POINT`]).
+    pub snap: f64,
+    /// Local update: a kept line bounds a new cell when its midpoint is within this distance
+    /// of the cell's boundary (the boolean operations move vertices by up to ~1e-7 m): 1e-7.
+    pub on_boundary: f64,
+}
+
+impl Default for MaklinkParams {
+    fn default() -> Self {
+        use crate::geometry::tol;
+        Self {
+            wall: tol::WALL,
+            drop_touch: tol::TOUCH,
+            straight: 1e-12,
+            snap: tol::SAME_POINT,
+            on_boundary: 1e-7,
+        }
+    }
+}
+
 /// A free Maklink line.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MaklinkLine {
@@ -90,12 +127,17 @@ pub enum MaklinkError {
 /// assert!((m.free_area() - free).abs() < 1e-6 * free);
 /// ```
 pub fn decompose(cspace: &Cspace) -> Result<Maklink, MaklinkError> {
+    decompose_with(cspace, &MaklinkParams::default())
+}
+
+/// [`decompose`] with the tolerances given.
+pub fn decompose_with(cspace: &Cspace, params: &MaklinkParams) -> Result<Maklink, MaklinkError> {
     let free = cspace.free.clone();
     if free.is_empty() {
         return Err(MaklinkError::NoFreeSpace);
     }
-    let mesh = triangulation::triangulate(&free, &cspace.workspace)?;
-    let cc = convex_cells::convex_cells(&mesh);
+    let mesh = triangulation::triangulate_with(&free, &cspace.workspace, params)?;
+    let cc = convex_cells::convex_cells_with(&mesh, params);
     let mut cells: Vec<Cell> = cc
         .cells
         .iter()
@@ -259,6 +301,35 @@ mod tests {
                 assert!(!segments_cross(l.a, l.b, k.a, k.b, 1e-9));
             }
         }
+    }
+
+    #[test]
+    fn params_default_is_the_plain_call_and_coarser_tolerances_still_decompose() {
+        let ws = Rect::new(Point::ZERO, Point::new(10.0, 6.0));
+        let boxes = [rect(2.0, 2.0, 4.0, 4.0), rect(6.0, 2.0, 8.0, 4.0)];
+        let cs = inflate(&boxes, ws, &InflateParams::new(0.0)).unwrap();
+        let plain = decompose(&cs).unwrap();
+        let with = decompose_with(&cs, &MaklinkParams::default()).unwrap();
+        assert_eq!((&plain.lines, &plain.cells), (&with.lines, &with.cells));
+        let coarse = MaklinkParams {
+            wall: 1e-4,
+            straight: 1e-9,
+            snap: 1e-5,
+            ..MaklinkParams::default()
+        };
+        let m = decompose_with(&cs, &coarse).unwrap();
+        m.check(1e-9, 1e-9).unwrap();
+        assert_eq!((m.lines.len(), m.cells.len()), (8, 7));
+        let extra = rect(4.6, 0.5, 5.4, 1.5);
+        let (a, _) = plain.insert_obstacle(&extra, &cs.workspace).unwrap();
+        let (b, _) = plain
+            .insert_obstacle_with(&extra, &cs.workspace, &MaklinkParams::default())
+            .unwrap();
+        assert_eq!((&a.lines, &a.cells), (&b.lines, &b.cells));
+        let (c, _) = m
+            .insert_obstacle_with(&extra, &cs.workspace, &coarse)
+            .unwrap();
+        c.check(1e-9, 1e-9).unwrap();
     }
 
     #[test]

@@ -11,6 +11,7 @@ use std::collections::HashMap;
 
 use spade::{ConstrainedDelaunayTriangulation, Point2, Triangulation};
 
+use super::MaklinkParams;
 use crate::geometry::{Point, Polygon, Rect, SegmentGrid};
 
 /// A triangle mesh of the free space.
@@ -31,15 +32,22 @@ pub enum TriangulationError {
     Insertion(String),
 }
 
-const WALL_TOL: f64 = crate::geometry::tol::WALL;
-
 /// Triangulates the free components inside `workspace`.
 pub fn triangulate(free: &[Polygon], workspace: &Rect) -> Result<FreeMesh, TriangulationError> {
-    let feet = wall_feet(free, workspace);
+    triangulate_with(free, workspace, &MaklinkParams::default())
+}
+
+/// [`triangulate`] with the tolerances given (`params.wall`, `params.drop_touch`).
+pub fn triangulate_with(
+    free: &[Polygon],
+    workspace: &Rect,
+    params: &MaklinkParams,
+) -> Result<FreeMesh, TriangulationError> {
+    let feet = wall_feet(free, workspace, params);
     let rings: Vec<Vec<Point>> = free
         .iter()
         .flat_map(|p| std::iter::once(&p.exterior).chain(&p.holes))
-        .map(|r| with_wall_feet(r, &feet, workspace))
+        .map(|r| with_wall_feet(r, &feet, workspace, params.wall))
         .collect();
     let mut cdt = ConstrainedDelaunayTriangulation::<Point2<f64>>::new();
     let mut handles = Vec::with_capacity(rings.len());
@@ -152,7 +160,7 @@ pub fn triangulate(free: &[Polygon], workspace: &Rect) -> Result<FreeMesh, Trian
 /// boundary edge other than its own meets it before the wall; edges are looked up in a
 /// [`SegmentGrid`], walking away from the vertex and stopping at the first hit, so a vertex deep
 /// among obstacles costs only a few cells.
-fn wall_feet(free: &[Polygon], ws: &Rect) -> [Vec<f64>; 4] {
+fn wall_feet(free: &[Polygon], ws: &Rect, params: &MaklinkParams) -> [Vec<f64>; 4] {
     let rings: Vec<&Vec<Point>> = free
         .iter()
         .flat_map(|p| std::iter::once(&p.exterior).chain(&p.holes))
@@ -167,7 +175,7 @@ fn wall_feet(free: &[Polygon], ws: &Rect) -> [Vec<f64>; 4] {
         .iter()
         .flat_map(|r| r.iter())
         .copied()
-        .filter(|&p| !on_wall(p, ws))
+        .filter(|&p| !on_wall(p, ws, params.wall))
     {
         let drops = [
             (Point::new(v.x, ws.min.y), 0, v.x),
@@ -176,29 +184,29 @@ fn wall_feet(free: &[Polygon], ws: &Rect) -> [Vec<f64>; 4] {
             (Point::new(ws.max.x, v.y), 3, v.y),
         ];
         for (foot, wall, t) in drops {
-            if !drop_blocked(&grid, v, foot) {
+            if !drop_blocked(&grid, v, foot, params) {
                 feet[wall].push(t);
             }
         }
     }
     for v in &mut feet {
         v.sort_by(f64::total_cmp);
-        v.dedup_by(|x, y| (*x - *y).abs() < WALL_TOL);
+        v.dedup_by(|x, y| (*x - *y).abs() < params.wall);
     }
     feet
 }
 
 /// Whether a boundary edge not incident to `v` meets the segment from `v` to the wall point
-/// `foot` anywhere but at `foot`.
-fn drop_blocked(grid: &SegmentGrid, v: Point, foot: Point) -> bool {
+/// `foot` anywhere but at `foot` (within `params.wall`).
+fn drop_blocked(grid: &SegmentGrid, v: Point, foot: Point, params: &MaklinkParams) -> bool {
     use crate::geometry::{SegmentIntersection, segment_intersection};
-    let at_foot = |x: Point| x.distance(foot) <= WALL_TOL;
+    let at_foot = |x: Point| x.distance(foot) <= params.wall;
     grid.any_near(v, foot, |k| {
         let (a, b) = grid.segments[k];
         if a == v || b == v {
             return false;
         }
-        match segment_intersection(v, foot, a, b, 1e-9) {
+        match segment_intersection(v, foot, a, b, params.drop_touch) {
             None => false,
             Some(SegmentIntersection::Point(x)) => !at_foot(x),
             Some(SegmentIntersection::Overlap(x, y)) => !(at_foot(x) && at_foot(y)),
@@ -206,20 +214,22 @@ fn drop_blocked(grid: &SegmentGrid, v: Point, foot: Point) -> bool {
     })
 }
 
-fn on_wall(p: Point, ws: &Rect) -> bool {
-    (p.x - ws.min.x).abs() < WALL_TOL
-        || (p.x - ws.max.x).abs() < WALL_TOL
-        || (p.y - ws.min.y).abs() < WALL_TOL
-        || (p.y - ws.max.y).abs() < WALL_TOL
+/// Whether `p` lies within `wall` of one of the workspace's walls.
+fn on_wall(p: Point, ws: &Rect, wall: f64) -> bool {
+    (p.x - ws.min.x).abs() < wall
+        || (p.x - ws.max.x).abs() < wall
+        || (p.y - ws.min.y).abs() < wall
+        || (p.y - ws.max.y).abs() < wall
 }
 
-/// The ring with the feet (see [`wall_feet`]) inserted into its edges that lie on a wall.
-fn with_wall_feet(ring: &[Point], feet: &[Vec<f64>; 4], ws: &Rect) -> Vec<Point> {
+/// The ring with the feet (see [`wall_feet`]) inserted into its edges that lie on a wall
+/// (within `wall_tol`).
+fn with_wall_feet(ring: &[Point], feet: &[Vec<f64>; 4], ws: &Rect, wall_tol: f64) -> Vec<Point> {
     let mut out = Vec::with_capacity(ring.len());
     for k in 0..ring.len() {
         let (a, b) = (ring[k], ring[(k + 1) % ring.len()]);
         out.push(a);
-        let level = |u: f64, w: f64| (u - w).abs() < WALL_TOL;
+        let level = |u: f64, w: f64| (u - w).abs() < wall_tol;
         let (axis, wall) = if level(a.y, b.y) && level(a.y, ws.min.y) {
             (0, 0)
         } else if level(a.y, b.y) && level(a.y, ws.max.y) {
@@ -233,8 +243,8 @@ fn with_wall_feet(ring: &[Point], feet: &[Vec<f64>; 4], ws: &Rect) -> Vec<Point>
         };
         let (lo, hi) = (a[axis].min(b[axis]), a[axis].max(b[axis]));
         let along = &feet[wall];
-        let start = along.partition_point(|&t| t <= lo + WALL_TOL);
-        let end = along.partition_point(|&t| t < hi - WALL_TOL);
+        let start = along.partition_point(|&t| t <= lo + wall_tol);
+        let end = along.partition_point(|&t| t < hi - wall_tol);
         let mut inner: Vec<f64> = along[start..end.max(start)].to_vec();
         if a[axis] > b[axis] {
             inner.reverse();

@@ -5,13 +5,10 @@
 
 use geo::Intersects;
 
-use super::triangulation::triangulate;
-use super::{Cell, Maklink, MaklinkError, MaklinkLine, convex_cells, graph_edges};
+use super::triangulation::triangulate_with;
+use super::{Cell, Maklink, MaklinkError, MaklinkLine, MaklinkParams, convex_cells, graph_edges};
 use crate::geometry::geo_bridge::{from_geo, to_geo};
 use crate::geometry::{Containment, EPS, Polygon, Rect, point_in_ring};
-
-/// How far a re-triangulated vertex may be from a kept one to be the same vertex, m.
-const SNAP: f64 = crate::geometry::tol::SAME_POINT;
 
 /// What a local update changed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
@@ -30,6 +27,17 @@ impl Maklink {
         &self,
         obstacle: &Polygon,
         workspace: &Rect,
+    ) -> Result<(Maklink, UpdateStats), MaklinkError> {
+        self.insert_obstacle_with(obstacle, workspace, &MaklinkParams::default())
+    }
+
+    /// [`Maklink::insert_obstacle`] with the tolerances given (the decomposition's, and
+    /// `params.snap`, `params.on_boundary` of the update itself).
+    pub fn insert_obstacle_with(
+        &self,
+        obstacle: &Polygon,
+        workspace: &Rect,
+        params: &MaklinkParams,
     ) -> Result<(Maklink, UpdateStats), MaklinkError> {
         let ob = to_geo(obstacle);
         let bbox = obstacle.bounding_box();
@@ -89,7 +97,7 @@ impl Maklink {
         let mut lines: Vec<MaklinkLine> = Vec::new();
         let mut new_lines = 0;
         if !free.is_empty() {
-            let mut mesh = triangulate(&free, workspace)?;
+            let mut mesh = triangulate_with(&free, workspace, params)?;
             // The boolean operations move vertices by up to ~1e-7 m: put the region's boundary
             // vertices back exactly where the kept cells and lines have them.
             let old: Vec<crate::geometry::Point> = self
@@ -100,11 +108,11 @@ impl Maklink {
                 .flat_map(|(c, _)| c.ring.iter().copied())
                 .collect();
             for p in &mut mesh.points {
-                if let Some(q) = old.iter().find(|q| q.distance(*p) < SNAP) {
+                if let Some(q) = old.iter().find(|q| q.distance(*p) < params.snap) {
                     *p = *q;
                 }
             }
-            let cc = convex_cells::convex_cells(&mesh);
+            let cc = convex_cells::convex_cells_with(&mesh, params);
             for r in &cc.cells {
                 cells.push(Cell {
                     ring: r.iter().map(|&v| mesh.points[v]).collect(),
@@ -131,8 +139,9 @@ impl Maklink {
                     return Some(number[c]);
                 }
                 let mid = l.midpoint();
-                (first_new..cells.len())
-                    .find(|&k| point_in_ring(mid, &cells[k].ring, 1e-7) == Containment::Boundary)
+                (first_new..cells.len()).find(|&k| {
+                    point_in_ring(mid, &cells[k].ring, params.on_boundary) == Containment::Boundary
+                })
             };
             match (affected[c1] && affected[c2], side(c1), side(c2)) {
                 (false, Some(a), Some(b)) => lines.push(MaklinkLine {
