@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::canvas::{Ctx, RasterSink, draw_title, text_style};
+use super::canvas::{Ctx, RasterSink, chart_page, text_style};
 use super::frame::{FigureSize, px};
 use super::style::{self, FONT, Rgb};
 use super::{Figure, RenderError, Target, write};
@@ -71,11 +71,7 @@ impl Figure for BarsFigure<'_> {
         _: &mut RasterSink,
     ) -> Result<(), String> {
         let size = self.size();
-        root.fill(&WHITE).ctx()?;
-        draw_title(root, self.title, size.width)?;
-        let body = root
-            .clone()
-            .shrink((0, px::TITLE as i32), (size.width, size.height - px::TITLE));
+        let body = chart_page(root, self.title, size)?;
         let (left, right) = body.split_vertically((size.height - px::TITLE) / 2);
         let n = self.rows.len();
         // Bars on a plain axis 0..n (bar i spans [i, i + 1]) with the names written under

@@ -5,7 +5,7 @@
 use std::collections::HashSet;
 use std::path::PathBuf;
 
-use super::canvas::{Layer, polygon_rings, query_layers};
+use super::canvas::{Layer, cspace_legend, cspace_outlines, query_layers};
 use super::map_figure::MapFigure;
 use super::{RenderError, Target, style, write};
 use crate::approx::Cspace;
@@ -50,21 +50,7 @@ pub fn baseline(
         }
     };
     if let Some(cs) = cspace {
-        layers.push(
-            Layer::rings(
-                cs.obstacles
-                    .iter()
-                    .flat_map(|o| polygon_rings(&o.polygon))
-                    .collect(),
-                style::CSPACE,
-                1,
-            )
-            .alpha(0.8)
-            .legend(format!(
-                "configuration-space obstacles (R = {} m)",
-                cs.robot_radius
-            )),
-        );
+        layers.push(cspace_outlines(cs, 1).alpha(0.8).legend(cspace_legend(cs)));
     }
     match &run.path {
         Some(path) => layers.push(
@@ -78,7 +64,7 @@ pub fn baseline(
             )),
         ),
     }
-    layers.extend(query_layers(query.start, query.goal));
+    layers.extend(query_layers(query));
     let mut notes = vec![format!(
         "planning {:.2} ms per query, {visited}",
         run.plan_ms

@@ -14,8 +14,9 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use super::frame::{PixelFrame, PixelRect, clip_polyline, simplify};
 use super::raster::{Mask, Raster, encode_png};
 use super::style::{self, FONT, Rgb};
+use crate::approx::Cspace;
 use crate::geometry::{Point, Polygon};
-use crate::map::OccupancyMap;
+use crate::map::{OccupancyMap, Query};
 
 /// Turns a drawing error of any back end into text.
 pub(crate) trait Ctx<T> {
@@ -132,7 +133,8 @@ impl Layer {
 }
 
 /// The start and goal markers (S green, T red), as in the recording.
-pub(crate) fn query_layers(start: Point, goal: Point) -> Vec<Layer> {
+pub(crate) fn query_layers(query: Query) -> Vec<Layer> {
+    let Query { start, goal } = query;
     vec![
         Layer::dots(vec![start], 7, style::START)
             .labelled(vec!["S".into()])
@@ -141,6 +143,25 @@ pub(crate) fn query_layers(start: Point, goal: Point) -> Vec<Layer> {
             .labelled(vec!["T".into()])
             .legend(format!("goal T ({:.1}, {:.1}) m", goal.x, goal.y)),
     ]
+}
+
+/// The configuration-space obstacles' outlines (exteriors and holes), `width` px, in the
+/// configuration-space colour, without a legend entry (see [`cspace_legend`]).
+pub(crate) fn cspace_outlines(cs: &Cspace, width: u32) -> Layer {
+    Layer::rings(
+        cs.obstacles
+            .iter()
+            .flat_map(|o| polygon_rings(&o.polygon))
+            .collect(),
+        style::CSPACE,
+        width,
+    )
+}
+
+/// The legend entry of the configuration-space obstacles, naming the robot radius they were
+/// grown by (the same words in every figure).
+pub(crate) fn cspace_legend(cs: &Cspace) -> String {
+    format!("configuration-space obstacles (R = {} m)", cs.robot_radius)
 }
 
 /// Where the rasters of a figure go: blitted into the bitmap, or (SVG) marked by a
@@ -237,6 +258,21 @@ pub(crate) fn draw_title<DB: DrawingBackend>(
         s,
     ))
     .ctx()
+}
+
+/// A chart figure's page: white, with `title` on top; returns the area below the title, where
+/// the charts go (`size`: the whole figure's).
+pub(crate) fn chart_page<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    title: &str,
+    size: super::frame::FigureSize,
+) -> Result<DrawingArea<DB, Shift>, String> {
+    use super::frame::px;
+    root.fill(&WHITE).ctx()?;
+    draw_title(root, title, size.width)?;
+    Ok(root
+        .clone()
+        .shrink((0, px::TITLE as i32), (size.width, size.height - px::TITLE)))
 }
 
 /// Options of a map panel.

@@ -8,7 +8,7 @@ use std::path::PathBuf;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::canvas::{Ctx, RasterSink, draw_title};
+use super::canvas::{Ctx, RasterSink, chart_page};
 use super::frame::{FigureSize, px};
 use super::style::{self, FONT, Rgb};
 use super::{Figure, RenderError, Target, write};
@@ -53,11 +53,7 @@ impl Figure for ConvergenceFigure<'_> {
         _: &mut RasterSink,
     ) -> Result<(), String> {
         let size = self.size();
-        root.fill(&WHITE).ctx()?;
-        draw_title(root, self.title, size.width)?;
-        let body = root
-            .clone()
-            .shrink((0, px::TITLE as i32), (size.width, size.height - px::TITLE));
+        let body = chart_page(root, self.title, size)?;
         let (left, right) = body.split_horizontally(size.width / 2);
         let iterations = self
             .curves
@@ -110,26 +106,12 @@ impl Figure for ConvergenceFigure<'_> {
             .ctx()?
             .label(format!("exact corridor optimum: {opt:.3} m"))
             .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], BLACK.stroke_width(2)));
-        for (i, c) in self.curves.iter().enumerate() {
-            let [r, g, b] = colour(c.optimizer, i);
-            let rgb = RGBColor(r, g, b);
-            let name = super::optimizer_label(c.optimizer);
-            let last = c.run.best_per_iteration.last().copied().unwrap_or(f64::NAN);
-            chart
-                .draw_series(LineSeries::new(
-                    c.run
-                        .best_per_iteration
-                        .iter()
-                        .enumerate()
-                        .map(|(k, &v)| (k as f64, v)),
-                    rgb.stroke_width(3),
-                ))
-                .ctx()?
-                .label(format!("{name}: {last:.3} m"))
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 24, y)], rgb.stroke_width(3))
-                });
-        }
+        draw_curves(
+            &mut chart,
+            self.curves,
+            |v| v,
+            |name, last| format!("{name}: {last:.3} m"),
+        )?;
         chart
             .configure_series_labels()
             .label_font(legend.clone())
@@ -165,29 +147,9 @@ impl Figure for ConvergenceFigure<'_> {
             .y_label_formatter(&percent)
             .draw()
             .ctx()?;
-        for (i, c) in self.curves.iter().enumerate() {
-            let [r, g, b] = colour(c.optimizer, i);
-            let rgb = RGBColor(r, g, b);
-            let name = super::optimizer_label(c.optimizer);
-            let last = c.run.best_per_iteration.last().copied().unwrap_or(f64::NAN);
-            chart
-                .draw_series(LineSeries::new(
-                    c.run
-                        .best_per_iteration
-                        .iter()
-                        .enumerate()
-                        .map(|(k, &v)| (k as f64, gap(v))),
-                    rgb.stroke_width(3),
-                ))
-                .ctx()?
-                .label(format!(
-                    "{name}: {:+.4} %",
-                    (last / self.optimum - 1.0) * 100.0
-                ))
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 24, y)], rgb.stroke_width(3))
-                });
-        }
+        draw_curves(&mut chart, self.curves, gap, |name, last| {
+            format!("{name}: {:+.4} %", (last / self.optimum - 1.0) * 100.0)
+        })?;
         chart
             .configure_series_labels()
             .label_font(legend)
@@ -260,4 +222,33 @@ mod tests {
         assert_eq!(super::percent(&0.01), "0.01");
         assert_eq!(super::percent(&0.0001), "0.0001");
     }
+}
+
+/// Each optimiser's curve (best length per iteration, mapped by `y`) on `chart`, in its
+/// colour, with the legend entry `label(name, last length)`; both panels draw them so.
+fn draw_curves<DB: DrawingBackend, CT: plotters::coord::CoordTranslate<From = (f64, f64)>>(
+    chart: &mut ChartContext<'_, DB, CT>,
+    curves: &[Convergence<'_>],
+    y: impl Fn(f64) -> f64,
+    label: impl Fn(&str, f64) -> String,
+) -> Result<(), String> {
+    for (i, c) in curves.iter().enumerate() {
+        let [r, g, b] = colour(c.optimizer, i);
+        let rgb = RGBColor(r, g, b);
+        let name = super::optimizer_label(c.optimizer);
+        let last = c.run.best_per_iteration.last().copied().unwrap_or(f64::NAN);
+        chart
+            .draw_series(LineSeries::new(
+                c.run
+                    .best_per_iteration
+                    .iter()
+                    .enumerate()
+                    .map(|(k, &v)| (k as f64, y(v))),
+                rgb.stroke_width(3),
+            ))
+            .ctx()?
+            .label(label(&name, last))
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], rgb.stroke_width(3)));
+    }
+    Ok(())
 }

@@ -5,7 +5,7 @@
 
 use std::path::PathBuf;
 
-use super::canvas::{Layer, polygon_rings, query_layers};
+use super::canvas::{Layer, cspace_legend, cspace_outlines, query_layers};
 use super::map_figure::MapFigure;
 use super::{PlanFigure, RenderError, Target, style, write};
 use crate::geometry::Polygon;
@@ -55,20 +55,7 @@ pub(crate) fn model_layers(plan: &PlanFigure) -> Vec<Layer> {
         first.legend = Some(format!("convex free cells: {}", m.cells.len()));
     }
     let cs = &plan.prepared.cspace;
-    layers.push(
-        Layer::rings(
-            cs.obstacles
-                .iter()
-                .flat_map(|o| polygon_rings(&o.polygon))
-                .collect(),
-            style::CSPACE,
-            2,
-        )
-        .legend(format!(
-            "configuration-space obstacles (R = {} m)",
-            cs.robot_radius
-        )),
-    );
+    layers.push(cspace_outlines(cs, 2).legend(cspace_legend(cs)));
     layers.push(
         Layer::lines(
             m.lines.iter().map(|l| vec![l.a, l.b]).collect(),
@@ -145,7 +132,7 @@ pub(crate) fn path_layers(plan: &PlanFigure, overlay: Option<&Trajectory>) -> Ve
                 .legend(format!("Bezier trajectory: {:.2} m", t.length())),
         );
     }
-    layers.extend(query_layers(plan.query.start, plan.query.goal));
+    layers.extend(query_layers(plan.query));
     layers
 }
 

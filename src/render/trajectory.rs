@@ -5,7 +5,7 @@
 
 use std::path::PathBuf;
 
-use super::canvas::{Layer, polygon_rings, query_layers};
+use super::canvas::{Layer, cspace_legend, cspace_outlines, query_layers};
 use super::map_figure::{Inset, MapFigure};
 use super::{PlanFigure, RenderError, Target, style, write};
 use crate::geometry::bounding_box;
@@ -29,18 +29,8 @@ pub fn trajectory(
             0.35,
         )
         .under_map()
-        .legend(format!(
-            "configuration-space obstacles (R = {} m)",
-            cs.robot_radius
-        )),
-        Layer::rings(
-            cs.obstacles
-                .iter()
-                .flat_map(|o| polygon_rings(&o.polygon))
-                .collect(),
-            style::CSPACE,
-            1,
-        ),
+        .legend(cspace_legend(cs)),
+        cspace_outlines(cs, 1),
     ];
     if let Some(route) = plan.routes.first() {
         layers.push(
@@ -98,7 +88,7 @@ pub fn trajectory(
                 .legend(format!("pieces kept straight: {n}")),
         );
     }
-    layers.extend(query_layers(plan.query.start, plan.query.goal));
+    layers.extend(query_layers(plan.query));
     let notes = vec![
         format!(
             "certified: {} — min clearance {:.3} m for R = {} m ({} samples)",
