@@ -9,7 +9,7 @@ use super::baseline::PlannerArg;
 use super::method_args::{MethodArgs, ReferenceArg, evaluate, exact_reference};
 use super::outputs::{Claims, is_stdout};
 use super::query::{
-    check_clear_of, check_obstacle, check_query, parse_point, query_label, run_info, select_query,
+    QueryArgs, check_clear_of, check_obstacle, check_query, parse_point, query_label, run_info,
 };
 use super::{Failure, MapArgs, Resolved, bad, output_failed, plan_failure};
 use crate::baselines::{Baseline, Limits};
@@ -31,15 +31,8 @@ pub const DEFAULT_RECORDING: &str = "recordings/default.rrd";
 pub(super) struct PlanArgs {
     #[command(flatten)]
     map: MapArgs,
-    /// Which of the scenario's queries to plan (0-based).
-    #[arg(long, conflicts_with_all = ["start", "goal"], allow_negative_numbers = true)]
-    query: Option<usize>,
-    /// Start X,Y in metres (with --goal).
-    #[arg(long, requires = "goal", allow_hyphen_values = true)]
-    start: Option<String>,
-    /// Goal X,Y in metres (with --start).
-    #[arg(long, requires = "start", allow_hyphen_values = true)]
-    goal: Option<String>,
+    #[command(flatten)]
+    query: QueryArgs,
     /// Write a Rerun recording of the stages here.
     #[arg(long)]
     rrd: Option<PathBuf>,
@@ -169,12 +162,7 @@ fn run_with(args: &PlanArgs, added: Option<Vec<Added>>) -> Result<(), Failure> {
         .transpose()
         .map_err(|e| bad(format!("--figure {e}")))?;
     let resolved = Resolved::from_args(&args.map)?;
-    let query = select_query(
-        &resolved,
-        args.start.as_deref(),
-        args.goal.as_deref(),
-        args.query,
-    )?;
+    let query = args.query.select(&resolved)?;
     let method = args.method.resolve(&resolved)?;
     if !(args.cell.is_finite() && args.cell >= 0.01 && args.cell <= 100.0) {
         return Err(bad(format!(

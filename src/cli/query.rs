@@ -1,14 +1,43 @@
 //! The query of a run: `--start`/`--goal`, or the scenario's `--query I`, checked against the
 //! map (inside it, and ≥ R from every occupied pixel square).
 
+use clap::Args;
+
 use super::{Failure, Resolved, bad};
 use crate::geometry::Point;
 use crate::map::{OccupancyMap, Query};
 use crate::units::fmt_num;
 
+/// The query flags of the subcommands that plan one query of a scenario or any start and goal
+/// (`plan`, `replan`, `render`), defined once so they read and behave the same in each.
+#[derive(Debug, Args)]
+pub(super) struct QueryArgs {
+    /// Which of the scenario's queries (0-based; default the first).
+    #[arg(long, conflicts_with_all = ["start", "goal"], allow_negative_numbers = true)]
+    pub query: Option<usize>,
+    /// Start X,Y in metres (with --goal), e.g. for a plain map.
+    #[arg(long, requires = "goal", allow_hyphen_values = true)]
+    pub start: Option<String>,
+    /// Goal X,Y in metres (with --start).
+    #[arg(long, requires = "start", allow_hyphen_values = true)]
+    pub goal: Option<String>,
+}
+
+impl QueryArgs {
+    /// The query these flags ask for on `resolved` ([`select_query`]).
+    pub(super) fn select(&self, resolved: &Resolved) -> Result<Option<Query>, Failure> {
+        select_query(
+            resolved,
+            self.start.as_deref(),
+            self.goal.as_deref(),
+            self.query,
+        )
+    }
+}
+
 /// `--start`/`--goal` if given, else the scenario's query `index`, else its first (`None`
 /// when it has none).
-pub(super) fn select_query(
+fn select_query(
     resolved: &Resolved,
     start: Option<&str>,
     goal: Option<&str>,

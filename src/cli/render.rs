@@ -11,7 +11,7 @@ use clap::Args;
 use rayon::prelude::*;
 
 use super::outputs::{Claims, final_path};
-use super::query::{check_query, select_query};
+use super::query::{QueryArgs, check_query};
 use super::{Failure, MapArgs, Resolved, bad, plan_failure};
 use crate::baselines::{Baseline, BaselineRun, Limits, planner};
 use crate::pipeline::{self, MethodConfig, NoObserver, prepare};
@@ -24,15 +24,8 @@ pub(super) struct RenderArgs {
     /// Directory for the figures (created if missing).
     #[arg(long)]
     out: PathBuf,
-    /// Which of the scenario's queries to draw (0-based; default the first).
-    #[arg(long, conflicts_with_all = ["start", "goal"], allow_negative_numbers = true)]
-    query: Option<usize>,
-    /// Start X,Y in metres (with --goal), e.g. for a plain map.
-    #[arg(long, requires = "goal", allow_hyphen_values = true)]
-    start: Option<String>,
-    /// Goal X,Y in metres (with --start).
-    #[arg(long, requires = "start", allow_hyphen_values = true)]
-    goal: Option<String>,
+    #[command(flatten)]
+    query: QueryArgs,
     /// Seed of iSOA, SOA and the sampling baselines.
     #[arg(long, default_value_t = MethodConfig::DEFAULT_SEED)]
     seed: u64,
@@ -92,13 +85,7 @@ pub(super) fn run(args: &RenderArgs) -> Result<(), Failure> {
         Some(text) => parse_eps(text)?,
         None => vec![eps / 2.0, eps, eps * 2.0],
     };
-    let query = select_query(
-        &resolved,
-        args.start.as_deref(),
-        args.goal.as_deref(),
-        args.query,
-    )?
-    .ok_or_else(|| {
+    let query = args.query.select(&resolved)?.ok_or_else(|| {
         bad(format!(
             "render needs a query: {} has no [[query]]; give --start X,Y --goal X,Y",
             args.map.input.display()
