@@ -104,3 +104,37 @@ fn a_start_in_the_redundant_area_is_planned_by_default() {
     assert_eq!(cli(&[]), Some(0));
     assert_eq!(cli(&["--paper"]), Some(2));
 }
+
+#[test]
+fn tighten_is_timed_only_when_it_runs_and_is_counted_in_the_method_total() {
+    use gullpath::pipeline::Timing;
+    let map = map();
+    let q = Query {
+        start: Point::new(4.65, 1.0),
+        goal: Point::new(4.65, 5.3),
+    };
+    for paper in [false, true] {
+        let mut config = MethodConfig::new(0.5);
+        config.paper = paper;
+        let prepared = config.prepare(&map).unwrap();
+        let run = plan(&prepared, &map, q, &config, &mut NoObserver).unwrap();
+        let t = run.timing;
+        let timing = Timing::method(1.0, &prepared.timing, Some(&t));
+        if paper {
+            // Stage 5b did not run: no time, not listed (the JSON has no `tighten`).
+            assert!(run.tightened.is_none());
+            assert_eq!(t.tighten, 0.0);
+            assert_eq!(timing.tighten, None);
+        } else {
+            assert!(run.tightened.is_some());
+            assert_eq!(timing.tighten, Some(t.tighten));
+        }
+        let stages = t.route + t.optimize + t.tighten + t.smooth + t.certify;
+        assert_eq!(t.total(), stages);
+        assert_eq!(timing.total, 1.0 + prepared.timing.total() + stages);
+        assert_eq!(
+            timing.reference, None,
+            "the references are never method time"
+        );
+    }
+}

@@ -486,7 +486,7 @@ fn run_method_replan(
         Err(e) => return record(None, 0.0, 0, Some(e.to_string())),
     };
     let t = replanned.timing;
-    let plan_ms = t.local_update + t.route + t.optimize + t.smooth + t.certify;
+    let plan_ms = t.method_total();
     let work = replanned
         .optimized
         .as_ref()

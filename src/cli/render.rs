@@ -240,6 +240,8 @@ fn planner_rows(
     baselines: &[BaselineRun],
 ) -> Vec<PlannerBar> {
     let t = &run.timing;
+    // The optimised polyline's time, and the trajectory's: made from the tightened path when
+    // there is one, so stage 5b counts towards it.
     let route_opt = t.route + t.optimize;
     let bar = |planner: &str, length_m: f64, plan_ms: f64| PlannerBar {
         planner: planner.to_string(),
@@ -253,7 +255,7 @@ fn planner_rows(
         bar(
             &format!("{name}+bezier"),
             run.smoothed.trajectory.length(),
-            route_opt + t.smooth,
+            route_opt + t.tighten + t.smooth,
         ),
     ];
     if let Some(r) = &evaluation.cspace_optimum {

@@ -76,7 +76,9 @@ pub struct Timing {
 
 impl Timing {
     /// The method's times: loading, the per-map preparation and (when there was one) the
-    /// query.
+    /// query. `total` is their sum with [`QueryTiming::total`]: stage 5b (`tighten`) is a
+    /// method stage and counted, listed when it ran; the references are evaluation and never
+    /// here (a caller sets `reference` apart, outside `total`).
     pub fn method(load: f64, prepared: &PrepareTiming, query: Option<&QueryTiming>) -> Timing {
         let q = query.copied();
         Timing {
@@ -89,9 +91,7 @@ impl Timing {
             index: Some(prepared.index),
             route: q.map(|q| q.route),
             optimize: q.map(|q| q.optimize),
-            tighten: q
-                .map(|q| q.tighten)
-                .filter(|_| query.is_some_and(|q| q.tighten > 0.0)),
+            tighten: q.map(|q| q.tighten).filter(|&t| t > 0.0),
             smooth: q.map(|q| q.smooth),
             certify: q.map(|q| q.certify),
             prepare: None,

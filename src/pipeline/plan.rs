@@ -25,13 +25,15 @@ pub struct Smoothed {
 pub struct QueryTiming {
     pub route: f64,
     pub optimize: f64,
-    /// Stage 5b (0 with `paper`).
+    /// Stage 5b: exactly 0 when it did not run (`paper`, or no exact model as for R = 0).
     pub tighten: f64,
     pub smooth: f64,
     pub certify: f64,
 }
 
 impl QueryTiming {
+    /// The method's time for the query: every stage from the corridors to the certificate,
+    /// stage 5b included (the yardsticks of [`super::evaluate`] are never in it).
     pub fn total(&self) -> f64 {
         self.route + self.optimize + self.tighten + self.smooth + self.certify
     }
@@ -131,12 +133,16 @@ pub fn plan(
     });
 
     let best = &optimized.runs[optimized.best];
-    let t = Instant::now();
-    let tightened = match (&prepared.exact, config.paper) {
-        (Some(exact), false) => crate::reference::tighten(exact, &best.points),
-        _ => None,
+    // Timed only when it runs: a stage that did not run has no time (and no `tighten` in the
+    // JSON), as with the paper's pipeline.
+    let (tightened, tighten) = match (&prepared.exact, config.paper) {
+        (Some(exact), false) => {
+            let t = Instant::now();
+            let tightened = crate::reference::tighten(exact, &best.points);
+            (tightened, ms(t))
+        }
+        _ => (None, 0.0),
     };
-    let tighten = ms(t);
     if let Some(tt) = &tightened {
         observer.observe(StageEvent::Tightened {
             tightened: tt,

@@ -41,10 +41,22 @@ pub struct ReplanTiming {
     pub route: f64,
     #[serde(skip)]
     pub optimize: f64,
+    /// Stage 5b against the updated pixels (0 when it did not run).
+    #[serde(skip)]
+    pub tighten: f64,
     #[serde(skip)]
     pub smooth: f64,
     #[serde(skip)]
     pub certify: f64,
+}
+
+impl ReplanTiming {
+    /// The method's time to answer after the obstacles appear: the local update and the
+    /// query's stages, stage 5b included as in [`super::QueryTiming::total`]; the full rebuild
+    /// (timed only for comparison) is not part of it.
+    pub fn method_total(&self) -> f64 {
+        self.local_update + self.route + self.optimize + self.tighten + self.smooth + self.certify
+    }
 }
 
 /// The map the new trajectory is certified on: the original map with the added obstacles
@@ -154,7 +166,12 @@ pub fn replan(
         timing.optimize = ms(t);
         let best = &o.runs[o.best];
         let tightened = match (updated.exact, config.paper) {
-            (Some(exact), false) => crate::reference::tighten(exact, &best.points),
+            (Some(exact), false) => {
+                let t = Instant::now();
+                let tightened = crate::reference::tighten(exact, &best.points);
+                timing.tighten = ms(t);
+                tightened
+            }
             _ => None,
         };
         // The smoother keeps out of the configuration space and out of the added obstacles
