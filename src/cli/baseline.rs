@@ -9,7 +9,7 @@ use clap::ValueEnum;
 
 use super::method_args::{ReferenceArg, evaluate, exact_reference};
 use super::outputs::is_stdout;
-use super::plan::{Outputs, write_json};
+use super::outputs::{Outputs, write_json};
 use super::{Failure, Resolved, bad, output_failed};
 use crate::baselines::{Baseline, BaselineRun, Limits, planner};
 use crate::geometry::Point;

@@ -4,8 +4,9 @@
 
 use std::path::{Path, PathBuf};
 
-use super::Failure;
+use super::{Failure, output_failed};
 use crate::output::{OutputDir, OutputError, OutputSet, OutputTarget};
+use crate::report::PlanReport;
 
 impl From<OutputError> for Failure {
     fn from(e: OutputError) -> Self {
@@ -73,4 +74,23 @@ pub(super) fn final_path(dir: &OutputDir, written: &Path) -> PathBuf {
         Ok(rel) => dir.target().join(rel),
         Err(_) => written.to_path_buf(),
     }
+}
+
+/// The claimed outputs of one `plan`/`replan` run, the method's or a `--planner`'s (`--rrd`,
+/// `--json`; `--figure` is the method's alone).
+pub(super) struct Outputs {
+    pub(super) rrd: Option<OutputTarget>,
+    pub(super) json: Option<OutputTarget>,
+}
+
+/// Writes `report` as JSON to `target` (a file, a device or stdout), if given.
+pub(super) fn write_json(
+    target: Option<&OutputTarget>,
+    report: &PlanReport,
+) -> Result<(), Failure> {
+    let Some(target) = target else {
+        return Ok(());
+    };
+    let text = serde_json::to_vec_pretty(report).map_err(|e| output_failed(target.path(), e))?;
+    Ok(target.write(&text)?)
 }

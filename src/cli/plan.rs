@@ -7,7 +7,7 @@ use clap::Args;
 
 use super::baseline::PlannerArg;
 use super::method_args::{MethodArgs, ReferenceArg, evaluate, exact_reference};
-use super::outputs::{Claims, is_stdout};
+use super::outputs::{Claims, Outputs, is_stdout, write_json};
 use super::query::{
     QueryArgs, check_clear_of, check_obstacle, check_query, parse_point, query_label, run_info,
 };
@@ -80,12 +80,6 @@ struct PlanSettings {
     limits: Limits,
     /// `--figure`: where the main figure goes.
     figure: Option<Target>,
-}
-
-/// The claimed outputs of one run (`--rrd`, `--json`; `--figure` is in [`PlanSettings`]).
-pub(super) struct Outputs {
-    pub(super) rrd: Option<OutputTarget>,
-    pub(super) json: Option<OutputTarget>,
 }
 
 /// The default run: the built-in scenario, recorded to `recordings/default.rrd`.
@@ -472,18 +466,6 @@ fn report(
         report.add_replan(r);
     }
     report
-}
-
-/// Writes `report` as JSON to `target` (a file, a device or stdout), if given.
-pub(super) fn write_json(
-    target: Option<&OutputTarget>,
-    report: &PlanReport,
-) -> Result<(), Failure> {
-    let Some(target) = target else {
-        return Ok(());
-    };
-    let text = serde_json::to_vec_pretty(report).map_err(|e| output_failed(target.path(), e))?;
-    Ok(target.write(&text)?)
 }
 
 fn print_replan(out: &mut String, r: &Replanned, has_query: bool) {
