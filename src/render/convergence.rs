@@ -214,16 +214,6 @@ pub fn convergence(
     )
 }
 
-#[cfg(test)]
-mod tests {
-    #[test]
-    fn percent_ticks() {
-        assert_eq!(super::percent(&10.0), "10");
-        assert_eq!(super::percent(&0.01), "0.01");
-        assert_eq!(super::percent(&0.0001), "0.0001");
-    }
-}
-
 /// Each optimiser's curve (best length per iteration, mapped by `y`) on `chart`, in its
 /// colour, with the legend entry `label(name, last length)`; both panels draw them so.
 fn draw_curves<DB: DrawingBackend, CT: plotters::coord::CoordTranslate<From = (f64, f64)>>(
@@ -251,4 +241,14 @@ fn draw_curves<DB: DrawingBackend, CT: plotters::coord::CoordTranslate<From = (f
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], rgb.stroke_width(3)));
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn percent_ticks() {
+        assert_eq!(super::percent(&10.0), "10");
+        assert_eq!(super::percent(&0.01), "0.01");
+        assert_eq!(super::percent(&0.0001), "0.0001");
+    }
 }
