@@ -65,7 +65,6 @@ pub(super) fn run(args: &CompareArgs) -> Result<(), Failure> {
     method.corridors = args.corridors;
     super::method_args::check(&method)?;
     let query = scenario_query(&resolved, args.query)?;
-    let (start, goal) = (query.start, query.goal);
     let (map, _) = resolved.load_map()?;
     let r = resolved.robot_radius;
     check_query(&map, query, r)?;
@@ -165,7 +164,7 @@ pub(super) fn run(args: &CompareArgs) -> Result<(), Failure> {
     record::send_compare_blueprint(&stream, &planners).map_err(rec_err)?;
     record::log_map(&stream, &map).map_err(rec_err)?;
     record::log_polygons(&stream, &prepared).map_err(rec_err)?;
-    record::log_query(&stream, start, goal).map_err(rec_err)?;
+    record::log_query(&stream, query).map_err(rec_err)?;
     let summary = summary(
         &answers,
         &resolved.scenario.name,

@@ -10,7 +10,7 @@ use super::{
 use crate::approx::ApproxObstacle;
 use crate::geometry::Point;
 use crate::maklink::Maklink;
-use crate::map::{OccupancyMap, TracedObstacle};
+use crate::map::{OccupancyMap, Query, TracedObstacle};
 use crate::palette::*;
 use crate::pipeline::{Evaluation, Observer, Prepared, Replanned, Stage, StageEvent};
 use crate::route::Corridor;
@@ -102,14 +102,10 @@ pub fn log_polygons(
 }
 
 /// The start and goal of a query (static, like the map: every view draws them).
-pub fn log_query(
-    rec: &RecordingStream,
-    start: Point,
-    goal: Point,
-) -> rerun::RecordingStreamResult<()> {
+pub fn log_query(rec: &RecordingStream, query: Query) -> rerun::RecordingStreamResult<()> {
     for (path, p, rgb, label) in [
-        (entity::START, start, [0, 160, 0], "S"),
-        (entity::GOAL, goal, [220, 0, 0], "T"),
+        (entity::START, query.start, [0, 160, 0], "S"),
+        (entity::GOAL, query.goal, [220, 0, 0], "T"),
     ] {
         rec.log_static(
             path,
@@ -374,14 +370,14 @@ impl<'a> PlanRecorder<'a> {
         map: &OccupancyMap,
         prepared: &Prepared,
         load_ms: f64,
-        query: Option<crate::map::Query>,
+        query: Option<Query>,
         kind: super::Kind<'_>,
     ) -> rerun::RecordingStreamResult<()> {
         super::send_blueprint(self.rec, kind, Some(&super::Counts::of(prepared)))?;
         on_every_timeline(self.rec);
         log_prepared(self.rec, map, prepared, load_ms)?;
         if let Some(q) = query {
-            log_query(self.rec, q.start, q.goal)?;
+            log_query(self.rec, q)?;
         }
         Ok(())
     }
