@@ -317,11 +317,6 @@ fn print_summary(
         t.total
     );
     if let Some(path) = rrd {
-        say!(
-            out,
-            "recording: {} (open with `rerun {}`)",
-            path.display(),
-            path.display()
-        );
+        super::summary::print_recording(out, path);
     }
 }

@@ -175,17 +175,22 @@ pub(super) fn print(out: &mut String, report: &PlanReport, rrd: Option<&Path>) {
         }
     }
     if let Some(path) = rrd {
-        say!(
-            out,
-            "recording: {} (open with `rerun {}`)",
-            path.display(),
-            path.display()
-        );
+        print_recording(out, path);
     }
 }
 
 /// The yardsticks' line: the exact bracket in the pixel model and the configuration-space
 /// optimum (evaluation, not in the method's total).
+/// The line naming the recording written, and how to open it.
+pub(super) fn print_recording(out: &mut String, path: &Path) {
+    say!(
+        out,
+        "recording: {} (open with `rerun {}`)",
+        path.display(),
+        path.display()
+    );
+}
+
 pub(super) fn print_reference(out: &mut String, report: &PlanReport) {
     let Some(r) = &report.reference else {
         return;

@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::canvas::{Ctx, RasterSink, chart_page, text_style};
+use super::canvas::{Ctx, RasterSink, chart_page, length_tick, text_style};
 use super::frame::{FigureSize, px};
 use super::style::{self, FONT, Rgb};
 use super::{Figure, RenderError, Target, write};
@@ -129,7 +129,7 @@ impl Figure for BarsFigure<'_> {
             .label_style(label.clone())
             .axis_desc_style(axis.clone())
             .light_line_style(RGBColor(235, 235, 235))
-            .y_label_formatter(&metres)
+            .y_label_formatter(&length_tick)
             .draw()
             .ctx()?;
         for (i, r) in self.rows.iter().enumerate() {
@@ -218,15 +218,6 @@ impl Figure for BarsFigure<'_> {
                 .ctx()?;
         }
         Ok(())
-    }
-}
-
-/// A length tick: whole metres without decimals.
-fn metres(v: &f64) -> String {
-    if (v - v.round()).abs() < 1e-9 {
-        format!("{v:.0}")
-    } else {
-        format!("{v:.1}")
     }
 }
 

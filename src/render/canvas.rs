@@ -275,6 +275,16 @@ pub(crate) fn chart_page<DB: DrawingBackend>(
         .shrink((0, px::TITLE as i32), (size.width, size.height - px::TITLE)))
 }
 
+/// A chart's length tick, m: whole metres without decimals, else one decimal (the charts'
+/// length axes; the map panels' metre axes have their own, [`metres`]).
+pub(crate) fn length_tick(v: &f64) -> String {
+    if (v - v.round()).abs() < 1e-9 {
+        format!("{v:.0}")
+    } else {
+        format!("{v:.1}")
+    }
+}
+
 /// Options of a map panel.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct PanelStyle {

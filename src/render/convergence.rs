@@ -8,7 +8,7 @@ use std::path::PathBuf;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::canvas::{Ctx, RasterSink, chart_page};
+use super::canvas::{Ctx, RasterSink, chart_page, length_tick};
 use super::frame::{FigureSize, px};
 use super::style::{self, FONT, Rgb};
 use super::{Figure, RenderError, Target, write};
@@ -89,7 +89,7 @@ impl Figure for ConvergenceFigure<'_> {
             .x_desc("iteration")
             .y_desc("length (m)")
             .x_label_formatter(&whole)
-            .y_label_formatter(&metres)
+            .y_label_formatter(&length_tick)
             .label_style(label.clone())
             .axis_desc_style(axis.clone())
             .light_line_style(RGBColor(235, 235, 235))
@@ -164,15 +164,6 @@ impl Figure for ConvergenceFigure<'_> {
 /// An iteration tick.
 fn whole(v: &f64) -> String {
     format!("{v:.0}")
-}
-
-/// A length tick, m: no trailing ".0".
-fn metres(v: &f64) -> String {
-    if (v - v.round()).abs() < 1e-9 {
-        format!("{v:.0}")
-    } else {
-        format!("{v:.1}")
-    }
 }
 
 /// A log-axis tick in per cent, without trailing zeros.
