@@ -7,9 +7,9 @@ use clap::Args;
 
 use super::baseline::PlannerArg;
 use super::method_args::{MethodArgs, ReferenceArg, evaluate, exact_reference};
-use super::outputs::{Claims, is_stdout};
+use super::outputs::{Claims, Outputs, is_stdout, write_json};
 use super::query::{
-    check_clear_of, check_obstacle, check_query, parse_point, query_label, run_info, select_query,
+    QueryArgs, check_clear_of, check_obstacle, check_query, parse_point, query_label, run_info,
 };
 use super::{Failure, MapArgs, Resolved, bad, output_failed, plan_failure};
 use crate::baselines::{Baseline, Limits};
@@ -31,15 +31,8 @@ pub const DEFAULT_RECORDING: &str = "recordings/default.rrd";
 pub(super) struct PlanArgs {
     #[command(flatten)]
     map: MapArgs,
-    /// Which of the scenario's queries to plan (0-based).
-    #[arg(long, conflicts_with_all = ["start", "goal"], allow_negative_numbers = true)]
-    query: Option<usize>,
-    /// Start X,Y in metres (with --goal).
-    #[arg(long, requires = "goal", allow_hyphen_values = true)]
-    start: Option<String>,
-    /// Goal X,Y in metres (with --start).
-    #[arg(long, requires = "start", allow_hyphen_values = true)]
-    goal: Option<String>,
+    #[command(flatten)]
+    query: QueryArgs,
     /// Write a Rerun recording of the stages here.
     #[arg(long)]
     rrd: Option<PathBuf>,
@@ -56,10 +49,10 @@ pub(super) struct PlanArgs {
     #[arg(long, value_enum, default_value = "maklink")]
     planner: PlannerArg,
     /// Cell side of the grid baselines, m.
-    #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = crate::planner::DEFAULT_CELL, allow_hyphen_values = true)]
     cell: f64,
     /// Most iterations (RRT) or samples (BIT*) of the sampling baselines.
-    #[arg(long, default_value_t = 10_000, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = crate::baselines::planner::DEFAULT_MAX_SAMPLES, allow_negative_numbers = true)]
     max_samples: usize,
     /// The yardstick every length is measured against (evaluation, not the method): the
     /// exact optimum in the pixel model, only the configuration-space optimum, or none.
@@ -87,12 +80,6 @@ struct PlanSettings {
     limits: Limits,
     /// `--figure`: where the main figure goes.
     figure: Option<Target>,
-}
-
-/// The claimed outputs of one run (`--rrd`, `--json`; `--figure` is in [`PlanSettings`]).
-pub(super) struct Outputs {
-    pub(super) rrd: Option<OutputTarget>,
-    pub(super) json: Option<OutputTarget>,
 }
 
 /// The default run: the built-in scenario, recorded to `recordings/default.rrd`.
@@ -169,12 +156,7 @@ fn run_with(args: &PlanArgs, added: Option<Vec<Added>>) -> Result<(), Failure> {
         .transpose()
         .map_err(|e| bad(format!("--figure {e}")))?;
     let resolved = Resolved::from_args(&args.map)?;
-    let query = select_query(
-        &resolved,
-        args.start.as_deref(),
-        args.goal.as_deref(),
-        args.query,
-    )?;
+    let query = args.query.select(&resolved)?;
     let method = args.method.resolve(&resolved)?;
     if !(args.cell.is_finite() && args.cell >= 0.01 && args.cell <= 100.0) {
         return Err(bad(format!(
@@ -484,18 +466,6 @@ fn report(
         report.add_replan(r);
     }
     report
-}
-
-/// Writes `report` as JSON to `target` (a file, a device or stdout), if given.
-pub(super) fn write_json(
-    target: Option<&OutputTarget>,
-    report: &PlanReport,
-) -> Result<(), Failure> {
-    let Some(target) = target else {
-        return Ok(());
-    };
-    let text = serde_json::to_vec_pretty(report).map_err(|e| output_failed(target.path(), e))?;
-    Ok(target.write(&text)?)
 }
 
 fn print_replan(out: &mut String, r: &Replanned, has_query: bool) {

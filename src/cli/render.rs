@@ -11,7 +11,7 @@ use clap::Args;
 use rayon::prelude::*;
 
 use super::outputs::{Claims, final_path};
-use super::query::{check_query, select_query};
+use super::query::{QueryArgs, check_query};
 use super::{Failure, MapArgs, Resolved, bad, plan_failure};
 use crate::baselines::{Baseline, BaselineRun, Limits, planner};
 use crate::pipeline::{self, MethodConfig, NoObserver, prepare};
@@ -24,15 +24,8 @@ pub(super) struct RenderArgs {
     /// Directory for the figures (created if missing).
     #[arg(long)]
     out: PathBuf,
-    /// Which of the scenario's queries to draw (0-based; default the first).
-    #[arg(long, conflicts_with_all = ["start", "goal"], allow_negative_numbers = true)]
-    query: Option<usize>,
-    /// Start X,Y in metres (with --goal), e.g. for a plain map.
-    #[arg(long, requires = "goal", allow_hyphen_values = true)]
-    start: Option<String>,
-    /// Goal X,Y in metres (with --start).
-    #[arg(long, requires = "start", allow_hyphen_values = true)]
-    goal: Option<String>,
+    #[command(flatten)]
+    query: QueryArgs,
     /// Seed of iSOA, SOA and the sampling baselines.
     #[arg(long, default_value_t = MethodConfig::DEFAULT_SEED)]
     seed: u64,
@@ -84,18 +77,15 @@ pub(super) fn run(args: &RenderArgs) -> Result<(), Failure> {
     let dir = Claims::new(&[&args.map.input]).claim_dir(&args.out, "--out")?;
     let resolved = Resolved::from_args(&args.map)?;
     let r = resolved.robot_radius;
-    let eps = resolved.epsilon.resolve(r);
+    // The paper's method, as `plan` runs it with its defaults and this seed.
+    let mut config = resolved.method_config();
+    config.seed = args.seed;
+    let eps = config.epsilon_m();
     let eps_list = match &args.eps {
         Some(text) => parse_eps(text)?,
         None => vec![eps / 2.0, eps, eps * 2.0],
     };
-    let query = select_query(
-        &resolved,
-        args.start.as_deref(),
-        args.goal.as_deref(),
-        args.query,
-    )?
-    .ok_or_else(|| {
+    let query = args.query.select(&resolved)?.ok_or_else(|| {
         bad(format!(
             "render needs a query: {} has no [[query]]; give --start X,Y --goal X,Y",
             args.map.input.display()
@@ -103,14 +93,10 @@ pub(super) fn run(args: &RenderArgs) -> Result<(), Failure> {
     })?;
     let (map, _) = resolved.load_map()?;
     check_query(&map, query, r)?;
-    let (s, g) = (query.start, query.goal);
     let out = dir.path();
     let name = &resolved.scenario.name;
     let seed = args.seed;
 
-    // The paper's method, as `plan` runs it with its defaults and this seed.
-    let mut config = resolved.method_config();
-    config.seed = seed;
     let prepared = prepare(&map, eps, r)?;
     let run = pipeline::plan(&prepared, &map, query, &config, &mut NoObserver)
         .map_err(|e| plan_failure(e, eps))?;
@@ -126,7 +112,7 @@ pub(super) fn run(args: &RenderArgs) -> Result<(), Failure> {
     );
     let baselines: Vec<BaselineRun> = BASELINES
         .iter()
-        .map(|&b| planner::run(b, &map, r, (s, g), seed, &Limits::default()))
+        .map(|&b| planner::run(b, &map, r, query, seed, &Limits::default()))
         .collect();
     let computed_ms = t0.elapsed().as_secs_f64() * 1e3;
 
@@ -254,6 +240,8 @@ fn planner_rows(
     baselines: &[BaselineRun],
 ) -> Vec<PlannerBar> {
     let t = &run.timing;
+    // The optimised polyline's time, and the trajectory's: made from the tightened path when
+    // there is one, so stage 5b counts towards it.
     let route_opt = t.route + t.optimize;
     let bar = |planner: &str, length_m: f64, plan_ms: f64| PlannerBar {
         planner: planner.to_string(),
@@ -267,7 +255,7 @@ fn planner_rows(
         bar(
             &format!("{name}+bezier"),
             run.smoothed.trajectory.length(),
-            route_opt + t.smooth,
+            route_opt + t.tighten + t.smooth,
         ),
     ];
     if let Some(r) = &evaluation.cspace_optimum {

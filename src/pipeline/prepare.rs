@@ -165,7 +165,11 @@ pub fn prepare_with(
             contours: ms(t0, t1),
             approx: ms(t1, t2),
             inflate: ms(t_refine, t3),
-            refine: ms(t_field, t_refine),
+            refine: if options.paper {
+                0.0
+            } else {
+                ms(t_field, t_refine)
+            },
             maklink: ms(t3, t4),
             index: ms(t2, t_field) + ms(t4, t5),
         },
