@@ -100,16 +100,38 @@ pub fn inflate(
     workspace: Rect,
     params: &InflateParams,
 ) -> Result<Cspace, InflateError> {
-    let joins = vec![params.max_join_angle; polygons.len()];
-    inflate_joined(polygons, &joins, workspace, params)
+    inflate_joined(polygons, &FineFans::default(), workspace, params)
 }
 
-/// [`inflate`] with each polygon's own largest join angle (`join_angles[k]` for polygon k,
-/// rad; stage 2b gives the polygons it refines a finer one, so their corners exceed the
-/// disc-swept set by less).
+/// Where corner fans are finer than the inflation's `max_join_angle`: at the vertices within
+/// `reach` of one of a polygon's `points` (stage 2b's refined stretches), so the corners near a
+/// passage exceed the disc-swept set by less, and every other corner keeps its few vertices.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct FineFans {
+    /// The finer join angle, rad.
+    pub join_angle: f64,
+    /// How far from a point a vertex gets it, m.
+    pub reach: f64,
+    /// Per polygon, the points near which its fans are fine (empty: none).
+    pub points: Vec<Vec<Point>>,
+}
+
+impl FineFans {
+    /// The fine join angle at vertex `v` of polygon `polygon`, if it has one.
+    pub fn at(&self, polygon: usize, v: Point) -> Option<f64> {
+        let points = self.points.get(polygon)?;
+        let r2 = self.reach * self.reach;
+        points
+            .iter()
+            .any(|q| q.distance_squared(v) <= r2)
+            .then_some(self.join_angle)
+    }
+}
+
+/// [`inflate`] with finer corner fans where `fans` says (stage 2b).
 pub fn inflate_joined(
     polygons: &[Polygon],
-    join_angles: &[f64],
+    fans: &FineFans,
     workspace: Rect,
     params: &InflateParams,
 ) -> Result<Cspace, InflateError> {
@@ -131,9 +153,9 @@ pub fn inflate_joined(
         pieces.push(to_geo(poly));
         if grow > 0.0 {
             rings.clear();
-            let join = join_angles.get(k).copied().unwrap_or(params.max_join_angle);
+            let join = |v: Point| fans.at(k, v).unwrap_or(params.max_join_angle);
             for ring in std::iter::once(&poly.exterior).chain(&poly.holes) {
-                swept_pieces(ring, grow, join, &mut rings);
+                swept_pieces(ring, grow, &join, &mut rings);
             }
             pieces.extend(rings.iter().map(|r| ring_to_geo(r)));
         }
@@ -193,7 +215,12 @@ fn tidy(p: Polygon) -> Polygon {
 
 /// The pieces whose union with the ring's region is its region grown by `r`: an outer
 /// rectangle per edge and a circumscribing fan per convex corner (all counter-clockwise).
-pub(super) fn swept_pieces(ring: &[Point], r: f64, max_join_angle: f64, out: &mut Vec<Vec<Point>>) {
+pub(super) fn swept_pieces(
+    ring: &[Point],
+    r: f64,
+    max_join_angle: &dyn Fn(Point) -> f64,
+    out: &mut Vec<Vec<Point>>,
+) {
     let n = ring.len();
     for (a, b) in ring_edges(ring) {
         let t = (b - a).normalize_or_zero();
@@ -206,7 +233,7 @@ pub(super) fn swept_pieces(ring: &[Point], r: f64, max_join_angle: f64, out: &mu
         if cross(t0, t1) <= 0.0 && t0.dot(t1) > -1.0 + 1e-12 {
             continue; // reflex or straight: covered by the edge rectangles
         }
-        out.push(corner_fan(v, t0, t1, r, max_join_angle));
+        out.push(corner_fan(v, t0, t1, r, max_join_angle(v)));
     }
 }
 

@@ -15,7 +15,9 @@ pub use douglas_peucker::{
     Tolerance, douglas_peucker_closed, douglas_peucker_closed_simple, douglas_peucker_ring,
     douglas_peucker_ring_with,
 };
-pub use inflate::{Cspace, CspaceObstacle, InflateError, InflateParams, inflate, inflate_joined};
+pub use inflate::{
+    Cspace, CspaceObstacle, FineFans, InflateError, InflateParams, inflate, inflate_joined,
+};
 pub use mdp::{
     Construction, MdpParams, MdpRing, mdp_hole, mdp_hole_with, mdp_hole_with_params, mdp_outer,
     mdp_outer_with, mdp_outer_with_params,

@@ -27,7 +27,7 @@
 //! obstacle refines it there. Blobs that only widen an obstacle (the redundant area along its
 //! side) are kept: they are the paper's trade-off of vertices against area.
 
-use super::inflate::swept_pieces;
+use super::inflate::{FineFans, swept_pieces};
 use super::{
     ApproxError, ApproxObstacle, InflateParams, PointTolerances, approximate_obstacle_with,
 };
@@ -46,24 +46,13 @@ pub struct Refinement {
     pub unresolved: usize,
     /// Pixel centres found swallowed in the first round.
     pub swallowed: usize,
-    /// The largest join angle of the corner fans of the refined obstacles, rad (the others
-    /// keep the inflation's): their corners exceed the disc-swept set by at most a quarter
-    /// pixel.
+    /// The largest join angle of the corner fans near the refined stretches, rad (elsewhere
+    /// the inflation's): those corners exceed the disc-swept set by at most a quarter pixel.
     pub join_angle: f64,
-}
-
-impl Refinement {
-    /// The join angle of each of `count` obstacles' corner fans: [`Self::join_angle`] for
-    /// the refined ones, `coarse` for the others.
-    pub fn join_angles(&self, count: usize, coarse: f64) -> Vec<f64> {
-        let mut joins = vec![coarse; count];
-        for o in &self.obstacles {
-            if let Some(j) = joins.get_mut(o.obstacle) {
-                *j = self.join_angle.min(coarse);
-            }
-        }
-        joins
-    }
+    /// Where the fans are fine: the configuration space is to be grown with them
+    /// ([`super::inflate_joined`]).
+    #[serde(skip)]
+    pub fans: FineFans,
 }
 
 /// One obstacle whose outline was approximated more finely near a closed passage.
@@ -121,7 +110,13 @@ pub fn refine(
     let fine_join =
         (2.0 * (1.0 / (1.0 + res / (4.0 * r.max(1e-12)))).acos()).min(params.max_join_angle);
     let fine_excess = params.corner_excess_at(fine_join);
-    let mut joins = vec![params.max_join_angle; approx.len()];
+    // Fine fans at the vertices near a fine contour point: the stretch's own vertices and the
+    // ones where it meets the coarse outline (an mDP vertex is within ε of its contour).
+    let mut fans = FineFans {
+        join_angle: fine_join,
+        reach: epsilon + res,
+        points: vec![Vec::new(); approx.len()],
+    };
     let mut grid = Grid::new(map, field, r + fine + fine_excess + 1e-6);
     let keep: Vec<Point> = keep_free
         .iter()
@@ -145,7 +140,7 @@ pub fn refine(
     // The cells whose cover may have changed since the last round (`None`: all).
     let mut dirty: Option<Rect> = None;
     for round in 0..=MAX_ROUNDS {
-        grid.cover(approx, params, &joins, &boxes, dirty, &mut pieces);
+        grid.cover(approx, params, &fans, &boxes, dirty, &mut pieces);
         let mut blocking = grid.blocking(dirty.is_some(), &mut carried);
         if round == 0 {
             out.swallowed = grid.covered.len();
@@ -160,7 +155,7 @@ pub fn refine(
         for &p in &keep {
             let covering = (0..approx.len()).find(|&m| {
                 boxes[m].is_some_and(|b| b.contains(p))
-                    && grown_contains(&approx[m].mdp, params, joins[m], p, &mut pieces)
+                    && grown_contains(&approx[m].mdp, params, &fans, m, p, &mut pieces)
             });
             if let Some(m) = covering {
                 blocked.push((p, m, Rect::new(p, p)));
@@ -216,19 +211,29 @@ pub fn refine(
                     &mut approx[m],
                     approximate_obstacle_with(&obstacles[m], tol, &map.bounds())?,
                 );
-                if joins[m] != fine_join {
-                    // Finer fans at every corner: the cover may change around each vertex.
-                    joins[m] = fine_join;
-                    let pad = Point::splat(reach + res);
-                    let rings = std::iter::once(&before.mdp.exterior).chain(&before.mdp.holes);
-                    moved.extend(rings.flatten().map(|&v| Rect::new(v - pad, v + pad)));
-                }
+                // Finer fans near the new fine points: the cover may change around each of
+                // the polygon's vertices there.
+                let o = &obstacles[m];
+                fans.points[m] = std::iter::once((&o.outer, &tol.outer))
+                    .chain(o.holes.iter().zip(&tol.holes))
+                    .flat_map(|(ring, t)| ring.iter().zip(t).filter(|(_, e)| **e <= fine))
+                    .map(|(q, _)| *q)
+                    .collect();
+                let pad = Point::splat(reach + res);
+                let rings = std::iter::once(&before.mdp.exterior).chain(&before.mdp.holes);
+                moved.extend(
+                    rings
+                        .flatten()
+                        .filter(|&&v| fans.at(m, v).is_some())
+                        .map(|&v| Rect::new(v - pad, v + pad)),
+                );
                 moved_vertices(&before.mdp, &approx[m].mdp, reach + res, &mut moved);
                 boxes[m] = grown_box(&approx[m].mdp, reach);
             }
         }
         dirty = Some(grid.mark_dirty(&moved));
     }
+    out.fans = fans;
     out.obstacles = tolerances
         .iter()
         .enumerate()
@@ -306,12 +311,19 @@ fn moved_vertices(before: &Polygon, after: &Polygon, reach: f64, out: &mut Vec<R
 
 /// The pieces whose union is `poly` grown as [`super::inflate`] grows it, into `out`
 /// (`poly`'s own rings first, as one even-odd shape, then one ring per piece).
-fn grown_pieces(poly: &Polygon, params: &InflateParams, join: f64, out: &mut Vec<Vec<Point>>) {
+fn grown_pieces(
+    poly: &Polygon,
+    params: &InflateParams,
+    fans: &FineFans,
+    m: usize,
+    out: &mut Vec<Vec<Point>>,
+) {
     out.clear();
     let grow = params.grow();
     if grow > 0.0 {
+        let join = |v: Point| fans.at(m, v).unwrap_or(params.max_join_angle);
         for ring in std::iter::once(&poly.exterior).chain(&poly.holes) {
-            swept_pieces(ring, grow, join, out);
+            swept_pieces(ring, grow, &join, out);
         }
     }
 }
@@ -320,14 +332,15 @@ fn grown_pieces(poly: &Polygon, params: &InflateParams, join: f64, out: &mut Vec
 fn grown_contains(
     poly: &Polygon,
     params: &InflateParams,
-    join: f64,
+    fans: &FineFans,
+    m: usize,
     p: Point,
     pieces: &mut Vec<Vec<Point>>,
 ) -> bool {
     if contains(poly, p) {
         return true;
     }
-    grown_pieces(poly, params, join, pieces);
+    grown_pieces(poly, params, fans, m, pieces);
     pieces
         .iter()
         .any(|ring| contains(&Polygon::new(ring.clone(), vec![]), p))
@@ -553,7 +566,7 @@ impl Grid {
         &mut self,
         approx: &[ApproxObstacle],
         params: &InflateParams,
-        joins: &[f64],
+        fans: &FineFans,
         boxes: &[Option<Rect>],
         dirty: Option<Rect>,
         pieces: &mut Vec<Vec<Point>>,
@@ -581,7 +594,7 @@ impl Grid {
             }
             let tag = m as u32 + 1;
             self.fill_polygon(&a.mdp, dirty, tag, only_dirty, &mut xs, &mut edges);
-            grown_pieces(&a.mdp, params, joins[m], pieces);
+            grown_pieces(&a.mdp, params, fans, m, pieces);
             for ring in pieces.iter() {
                 if bounding_box(ring).as_ref().is_some_and(within) {
                     self.rasterise(ring, tag, only_dirty, &mut xs);
@@ -965,8 +978,7 @@ mod tests {
         assert_eq!(out.obstacles.len(), 2, "{out:?}");
         assert!(params.corner_excess_at(out.join_angle) <= 0.025 + params.margin + 1e-12);
         let mdp: Vec<Polygon> = approx.iter().map(|a| a.mdp.clone()).collect();
-        let joins = out.join_angles(mdp.len(), params.max_join_angle);
-        let cspace = crate::approx::inflate_joined(&mdp, &joins, map.bounds(), &params).unwrap();
+        let cspace = crate::approx::inflate_joined(&mdp, &out.fans, map.bounds(), &params).unwrap();
         assert_eq!(cspace.obstacles.len(), 2, "the passage is open");
         assert!(cspace.obstacles.iter().all(|o| !contains(&o.polygon, gap)));
     }
@@ -985,8 +997,7 @@ mod tests {
         let cspace = inflate(&mdp, map.bounds(), &params).unwrap();
         let mut grid = Grid::new(&map, &field, 0.5);
         let boxes: Vec<Option<Rect>> = approx.iter().map(|a| grown_box(&a.mdp, 1.0)).collect();
-        let joins = vec![params.max_join_angle; approx.len()];
-        grid.cover(&approx, &params, &joins, &boxes, None, &mut Vec::new());
+        grid.cover(&approx, &params, &FineFans::default(), &boxes, None, &mut Vec::new());
         let (mut inside, mut marked) = (0, 0);
         for row in 0..map.height() {
             for col in 0..map.width() {

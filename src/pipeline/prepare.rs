@@ -135,11 +135,8 @@ pub fn prepare_with(
     };
     let t_refine = Instant::now();
     let mdp: Vec<_> = approx.iter().map(|a| a.mdp.clone()).collect();
-    let joins = match &refinement {
-        Some(r) => r.join_angles(mdp.len(), params.max_join_angle),
-        None => vec![params.max_join_angle; mdp.len()],
-    };
-    let cspace = crate::approx::inflate_joined(&mdp, &joins, map.bounds(), &params)?;
+    let fans = refinement.as_ref().map(|r| r.fans.clone()).unwrap_or_default();
+    let cspace = crate::approx::inflate_joined(&mdp, &fans, map.bounds(), &params)?;
     let t3 = Instant::now();
     let maklink = crate::maklink::decompose(&cspace)?;
     let t4 = Instant::now();

@@ -139,13 +139,9 @@ pub fn replan(
     if request.time_full_rebuild {
         let t = Instant::now();
         let mut all: Vec<Polygon> = prepared.approx.iter().map(|a| a.mdp.clone()).collect();
-        let mut joins = match &prepared.refinement {
-            Some(r) => r.join_angles(all.len(), params.max_join_angle),
-            None => vec![params.max_join_angle; all.len()],
-        };
         all.extend(polys.iter().cloned());
-        joins.resize(all.len(), params.max_join_angle);
-        let rebuilt = crate::approx::inflate_joined(&all, &joins, map_bounds, &params)
+        let fans = (prepared.refinement.as_ref()).map(|r| r.fans.clone()).unwrap_or_default();
+        let rebuilt = crate::approx::inflate_joined(&all, &fans, map_bounds, &params)
             .map_err(PrepareError::from)?;
         crate::maklink::decompose(&rebuilt).map_err(PrepareError::from)?;
         timing.full_rebuild = ms(t);
