@@ -6,9 +6,9 @@
 //! trade-off; changing the free space's topology is not. The test works on the pixel centres:
 //!
 //! - *free* centres: true clearance to the occupied squares and the wall ≥ T = R + f + e,
-//!   f = 0.05 px the finest DP tolerance and e ≤ ¼ px the corner excess of the fans the
-//!   refined obstacles are grown with (R·(1/cos(φ/2) − 1), φ chosen for it; the others keep
-//!   the inflation's 45°). T < R + ½ px, so a passage one pixel wider than 2R whose centre
+//!   f = 0.05 px the finest DP tolerance and e ≤ 0.44 px the corner excess of the fans at
+//!   the refined stretches' vertices (R·(1/cos(φ/2) − 1): the inflation's 45° while R ≤ 5.3
+//!   px, finer for larger robots; everywhere else the fans keep 45°). T < R + ½ px, so a passage one pixel wider than 2R whose centre
 //!   line runs through pixel centres (walls along the pixel grid) is found, and most narrower
 //!   ones; a diagonal passage needs about √2/2 px more for its free centres to stay
 //!   8-connected;
@@ -47,7 +47,7 @@ pub struct Refinement {
     /// Pixel centres found swallowed in the first round.
     pub swallowed: usize,
     /// The largest join angle of the corner fans near the refined stretches, rad (elsewhere
-    /// the inflation's): those corners exceed the disc-swept set by at most a quarter pixel.
+    /// the inflation's): those corners exceed the disc-swept set by at most 0.44 px.
     pub join_angle: f64,
     /// Where the fans are fine: the configuration space is to be grown with them
     /// ([`super::inflate_joined`]).
@@ -75,6 +75,8 @@ pub enum RefineError {
 
 /// Most rounds; each doubles the stretch of outline refined around a blocking point.
 const MAX_ROUNDS: usize = 3;
+/// The most a corner fan near a refined stretch may exceed the disc-swept set, in pixels.
+const FAN_EXCESS_PX: f64 = 0.44;
 /// The tolerance near a closed passage, in pixels: the outline is followed to within this
 /// (and the inflation's corner excess), so any passage whose centre line keeps R plus that
 /// much clearance stays open.
@@ -104,11 +106,17 @@ pub fn refine(
     let res = map.resolution();
     let fine = res * FINE_PX;
     let excess = params.corner_excess();
-    // Refined obstacles get fans fine enough to exceed the disc-swept set by ≤ res/4:
-    // R·(1/cos(φ/2) − 1) ≤ res/4. The test threshold R + f + that excess is then below
-    // R + res/2, the centre clearance of a passage one pixel wider than 2R.
-    let fine_join =
-        (2.0 * (1.0 / (1.0 + res / (4.0 * r.max(1e-12)))).acos()).min(params.max_join_angle);
+    // The fans near refined stretches exceed the disc-swept set by ≤ 0.44 px:
+    // R·(1/cos(φ/2) − 1) ≤ 0.44·res (the inflation's 45° where that already holds, R ≤ 5.3
+    // px). The test threshold R + f + that excess is then below R + res/2, the centre
+    // clearance of a passage one pixel wider than 2R.
+    let max_excess = FAN_EXCESS_PX * res;
+    let fine_join = if params.corner_excess_at(params.max_join_angle) - params.margin <= max_excess
+    {
+        params.max_join_angle
+    } else {
+        (2.0 * (1.0 / (1.0 + max_excess / r)).acos()).min(params.max_join_angle)
+    };
     let fine_excess = params.corner_excess_at(fine_join);
     // Fine fans at the vertices near a fine contour point: the stretch's own vertices and the
     // ones where it meets the coarse outline (an mDP vertex is within ε of its contour).
@@ -954,7 +962,7 @@ mod tests {
         // R = 0.8 m at 0.1 m/px: the inflation's 45° fans exceed the disc-swept set by 66 mm,
         // more than half a pixel. Two 1 m blocks 2R + 1 px apart: the centre line's clearance
         // is R + 50 mm. A test threshold with that excess (R + 71 mm) would not see the
-        // passage; with the refined obstacles' quarter-pixel fans (R + 30 mm) it does.
+        // passage; with the fans of ≤ 0.44 px at the refined stretches (R + 49 mm) it does.
         let map = OccupancyMap::from_fn(100, 70, 0.1, |c, r| {
             (30..40).contains(&r) && ((30..40).contains(&c) || (57..67).contains(&c))
         });
@@ -976,7 +984,7 @@ mod tests {
         let out = refine(&map, &field, &obstacles, &mut approx, eps, &params, &[]).unwrap();
         assert_eq!(out.unresolved, 0, "{out:?}");
         assert_eq!(out.obstacles.len(), 2, "{out:?}");
-        assert!(params.corner_excess_at(out.join_angle) <= 0.025 + params.margin + 1e-12);
+        assert!(params.corner_excess_at(out.join_angle) <= 0.044 + params.margin + 1e-12);
         let mdp: Vec<Polygon> = approx.iter().map(|a| a.mdp.clone()).collect();
         let cspace = crate::approx::inflate_joined(&mdp, &out.fans, map.bounds(), &params).unwrap();
         assert_eq!(cspace.obstacles.len(), 2, "the passage is open");
@@ -997,7 +1005,14 @@ mod tests {
         let cspace = inflate(&mdp, map.bounds(), &params).unwrap();
         let mut grid = Grid::new(&map, &field, 0.5);
         let boxes: Vec<Option<Rect>> = approx.iter().map(|a| grown_box(&a.mdp, 1.0)).collect();
-        grid.cover(&approx, &params, &FineFans::default(), &boxes, None, &mut Vec::new());
+        grid.cover(
+            &approx,
+            &params,
+            &FineFans::default(),
+            &boxes,
+            None,
+            &mut Vec::new(),
+        );
         let (mut inside, mut marked) = (0, 0);
         for row in 0..map.height() {
             for col in 0..map.width() {

@@ -135,7 +135,10 @@ pub fn prepare_with(
     };
     let t_refine = Instant::now();
     let mdp: Vec<_> = approx.iter().map(|a| a.mdp.clone()).collect();
-    let fans = refinement.as_ref().map(|r| r.fans.clone()).unwrap_or_default();
+    let fans = refinement
+        .as_ref()
+        .map(|r| r.fans.clone())
+        .unwrap_or_default();
     let cspace = crate::approx::inflate_joined(&mdp, &fans, map.bounds(), &params)?;
     let t3 = Instant::now();
     let maklink = crate::maklink::decompose(&cspace)?;

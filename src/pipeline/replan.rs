@@ -140,7 +140,9 @@ pub fn replan(
         let t = Instant::now();
         let mut all: Vec<Polygon> = prepared.approx.iter().map(|a| a.mdp.clone()).collect();
         all.extend(polys.iter().cloned());
-        let fans = (prepared.refinement.as_ref()).map(|r| r.fans.clone()).unwrap_or_default();
+        let fans = (prepared.refinement.as_ref())
+            .map(|r| r.fans.clone())
+            .unwrap_or_default();
         let rebuilt = crate::approx::inflate_joined(&all, &fans, map_bounds, &params)
             .map_err(PrepareError::from)?;
         crate::maklink::decompose(&rebuilt).map_err(PrepareError::from)?;
