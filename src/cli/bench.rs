@@ -27,9 +27,10 @@ pub(super) struct BenchArgs {
     /// Seeded runs per scenario, query and planner (run i uses seed SEED + i).
     #[arg(long, default_value_t = 50, allow_negative_numbers = true)]
     runs: usize,
-    /// Planners, comma-separated: isoa, soa, exact (the method with that optimiser), astar,
-    /// bidir-astar, dstar-lite, bfs (grid; NAME@CELL for cells of CELL m, default 1 m), rrt,
-    /// bitstar.
+    /// Planners, comma-separated: isoa, soa, exact (the method with that optimiser;
+    /// NAME@EPS for an mDP tolerance of EPS m), paper (the paper's configuration exactly, as
+    /// `plan --paper`), astar, bidir-astar, dstar-lite, bfs (grid; NAME@CELL for cells of
+    /// CELL m, default 1 m), rrt, bitstar.
     #[arg(long, default_value = DEFAULT_PLANNERS)]
     planners: String,
     /// Output directory.

@@ -97,7 +97,8 @@ pub(super) fn run(args: &RenderArgs) -> Result<(), Failure> {
     let name = &resolved.scenario.name;
     let seed = args.seed;
 
-    let prepared = prepare(&map, eps, r)?;
+    // As `plan` prepares it: a scenario's `paper = true` is the paper's pipeline here too.
+    let prepared = config.prepare(&map)?;
     let run = pipeline::plan(&prepared, &map, query, &config, &mut NoObserver)
         .map_err(|e| plan_failure(e, eps))?;
     let evaluation = pipeline::evaluate(&prepared, query, &run.routes);
