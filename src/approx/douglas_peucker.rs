@@ -175,9 +175,9 @@ fn simplify_chain(
 mod tests {
     use super::*;
 
-    #[test]
-    fn square_with_a_bump_keeps_the_bump_only_for_small_epsilon() {
-        let ring = vec![
+    /// A 2 × 2 square with a 0.3 bump on its right side.
+    fn square_with_a_bump() -> Vec<Point> {
+        vec![
             Point::new(0., 0.),
             Point::new(2., 0.),
             Point::new(2., 0.9),
@@ -185,7 +185,12 @@ mod tests {
             Point::new(2., 1.1),
             Point::new(2., 2.),
             Point::new(0., 2.),
-        ];
+        ]
+    }
+
+    #[test]
+    fn square_with_a_bump_keeps_the_bump_only_for_small_epsilon() {
+        let ring = square_with_a_bump();
         assert_eq!(douglas_peucker_ring(&ring, 0.1).len(), 7);
         assert_eq!(douglas_peucker_ring(&ring, 0.28).len(), 5);
         assert_eq!(douglas_peucker_ring(&ring, 0.5).len(), 4);
@@ -195,18 +200,12 @@ mod tests {
     fn per_point_tolerance_refines_only_where_it_is_fine() {
         // Two bumps of 0.3 on a 2 × 2 square: at ε = 0.5 neither is kept; with 0.1 at the
         // right bump's points only, that bump alone is kept.
-        let ring = vec![
-            Point::new(0., 0.),
-            Point::new(2., 0.),
-            Point::new(2., 0.9),
-            Point::new(2.3, 1.0),
-            Point::new(2., 1.1),
-            Point::new(2., 2.),
-            Point::new(0., 2.),
+        let mut ring = square_with_a_bump();
+        ring.extend([
             Point::new(0., 1.1),
             Point::new(-0.3, 1.0),
             Point::new(0., 0.9),
-        ];
+        ]);
         let coarse = douglas_peucker_ring(&ring, 0.5);
         let uniform = vec![0.5; ring.len()];
         assert_eq!(

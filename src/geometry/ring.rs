@@ -37,8 +37,14 @@ pub enum Containment {
 /// Point-in-ring test (crossing number), orientation-independent; points within `tol` of an
 /// edge are [`Containment::Boundary`].
 pub fn point_in_ring(p: Point, ring: &[Point], tol: f64) -> Containment {
+    classify(p, tol, ring_edges(ring))
+}
+
+/// The crossing-number test over `edges`: [`Containment::Boundary`] if one is within `tol`
+/// of `p`, else inside iff an odd number of them cross the ray to the right of `p`.
+fn classify(p: Point, tol: f64, edges: impl Iterator<Item = (Point, Point)>) -> Containment {
     let mut inside = false;
-    for (a, b) in ring_edges(ring) {
+    for (a, b) in edges {
         let near = p.x >= a.x.min(b.x) - tol
             && p.x <= a.x.max(b.x) + tol
             && p.y >= a.y.min(b.y) - tol
@@ -102,54 +108,22 @@ impl<'a> RingStripes<'a> {
         }
     }
 
-    /// [`point_in_ring`]`(p, ring, tol)`, looking only at `p`'s stripe.
+    /// [`point_in_ring`]`(p, ring, tol)`, looking only at `p`'s stripe (the nearest one when
+    /// `p` is outside the ring's y range: no edge crosses its ray there, only nearness counts).
     pub fn containment(&self, p: Point) -> Containment {
         let n = self.ring.len();
-        let stripe = ((p.y - self.min_y) / self.height).floor();
-        if n == 0 || !(stripe >= 0.0 && stripe < self.stripes.len() as f64) {
-            // Outside the ring's y range (or NaN): only the nearest stripe can be near.
-            let k = if stripe.is_nan() || stripe < 0.0 {
-                0
-            } else {
-                self.stripes.len() - 1
-            };
-            return if n > 0 && self.near_edge(p, &self.stripes[k]) {
-                Containment::Boundary
-            } else {
-                Containment::Outside
-            };
+        if n == 0 {
+            return Containment::Outside;
         }
-        let edges = &self.stripes[stripe as usize];
-        if self.near_edge(p, edges) {
-            return Containment::Boundary;
-        }
-        let mut inside = false;
-        for &k in edges {
-            let (a, b) = (self.ring[k], self.ring[(k + 1) % n]);
-            if (a.y > p.y) != (b.y > p.y) {
-                let x = a.x + (p.y - a.y) * (b.x - a.x) / (b.y - a.y);
-                if x > p.x {
-                    inside = !inside;
-                }
-            }
-        }
-        if inside {
-            Containment::Inside
-        } else {
-            Containment::Outside
-        }
-    }
-
-    fn near_edge(&self, p: Point, edges: &[usize]) -> bool {
-        let (n, tol) = (self.ring.len(), self.tol);
-        edges.iter().any(|&k| {
-            let (a, b) = (self.ring[k], self.ring[(k + 1) % n]);
-            p.x >= a.x.min(b.x) - tol
-                && p.x <= a.x.max(b.x) + tol
-                && p.y >= a.y.min(b.y) - tol
-                && p.y <= a.y.max(b.y) + tol
-                && distance_point_segment(p, a, b) <= tol
-        })
+        let last = (self.stripes.len() - 1) as f64;
+        // A NaN y clamps to NaN, which casts to stripe 0.
+        let stripe = ((p.y - self.min_y) / self.height).floor().clamp(0.0, last) as usize;
+        let edges = self.stripes[stripe].iter();
+        classify(
+            p,
+            self.tol,
+            edges.map(|&k| (self.ring[k], self.ring[(k + 1) % n])),
+        )
     }
 }
 
