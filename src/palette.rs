@@ -16,6 +16,8 @@ pub const CONTOUR: Rgb = [40, 40, 40];
 pub const CONTOUR_RECORDING: Rgb = [255, 200, 0];
 pub const DP: Rgb = [170, 60, 200];
 pub const MDP: Rgb = [0, 170, 220];
+/// Stage 2b: contour points whose tolerance was lowered, and the sub-pixel passages' saddles.
+pub const REFINED: Rgb = [255, 60, 160];
 pub const CSPACE: Rgb = [240, 140, 20];
 pub const WORKSPACE: Rgb = [150, 150, 150];
 pub const LINES: Rgb = [40, 170, 60];

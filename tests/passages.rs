@@ -138,3 +138,57 @@ fn tighten_is_timed_only_when_it_runs_and_is_counted_in_the_method_total() {
         );
     }
 }
+
+/// Blocks [3, 4] × [2, 3] m and [4.5, 5.5] × [3.9, 4.9] m (0.1 m/px): their facing corners
+/// (4, 3) and (4.5, 3.9) are √(0.5² + 0.9²) = 1.0296 m apart, 0.148 px more than 2R for
+/// R = 0.5 m. No pixel centre between them has clearance R + ½ px, so only the saddle test of
+/// stage 2b sees this passage (depot's first query runs through one like it).
+fn diagonal_corners(c: usize, r: usize) -> bool {
+    let (x, y) = (c as f64 + 0.5, 60.0 - r as f64 - 0.5);
+    ((30.0..40.0).contains(&x) && (20.0..30.0).contains(&y))
+        || ((45.0..55.0).contains(&x) && (39.0..49.0).contains(&y))
+}
+
+#[test]
+fn a_passage_less_than_a_pixel_wider_than_the_robot_is_kept_open() {
+    let map = OccupancyMap::from_fn(100, 60, 0.1, diagonal_corners);
+    let r = 0.5;
+    // Across the bottleneck at (4.25, 3.45), perpendicular to the corners' offset (0.5, 0.9).
+    let s = Point::new(4.25, 3.45);
+    let u = Point::new(0.9, -0.5).normalize();
+    let q = Query {
+        start: s - u * 2.5,
+        goal: s + u * 2.5,
+    };
+    let mut lengths = Vec::new();
+    for paper in [false, true] {
+        let mut config = MethodConfig::new(r);
+        config.paper = paper;
+        let prepared = config.prepare(&map).unwrap();
+        if !paper {
+            let refinement = prepared.refinement.as_ref().unwrap();
+            assert_eq!(refinement.sub_pixel_refined, 1, "{refinement:?}");
+            assert_eq!(refinement.sub_pixel_unresolved, 0);
+        }
+        let run = plan(&prepared, &map, q, &config, &mut NoObserver).unwrap();
+        assert!(run.smoothed.certificate.certified);
+        lengths.push(run.smoothed.trajectory.length());
+    }
+    let exact = gullpath::reference::ExactReference::new(&map, r)
+        .unwrap()
+        .query(q.start, q.goal)
+        .unwrap();
+    // The true optimum is the straight line through the bottleneck.
+    assert!((exact.upper_m - 5.0).abs() < 1e-6, "{exact:?}");
+    assert!(
+        lengths[0] <= exact.upper_m * 1.005,
+        "default {} m",
+        lengths[0]
+    );
+    assert!(lengths[0] >= exact.lower_m);
+    assert!(
+        lengths[1] > 5.3,
+        "paper {} m: it should go round",
+        lengths[1]
+    );
+}

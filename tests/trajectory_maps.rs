@@ -83,14 +83,12 @@ fn certified_on_the_generated_maps() {
 
 #[test]
 fn certified_on_the_paper_scenarios_and_real_robot_maps() {
-    // depot query 0 is the known miss of issue 13: +6.0 %. The optimum squeezes between a wall
-    // and a box corner through a bottleneck 8 mm wider than 2R, less than a pixel: no pixel
-    // centre there has even R + 3 mm of clearance, so stage 2b cannot see it (its guarantee
-    // starts at one pixel wider than 2R). Every other query here is within 0.1 %.
+    // depot query 0 squeezes between a wall and a box corner through a bottleneck 8 mm wider
+    // than 2R, less than a pixel: stage 2b's saddle test keeps it open (it was +6.0 % before).
     let n = check("maps/scenario1.toml")
         + check("maps/scenario2.toml")
         + check("maps/ros/tb3_sandbox.toml")
-        + check_within("maps/ros/depot.toml", 1.065)
+        + check("maps/ros/depot.toml")
         + check("maps/ros/willow.toml");
     assert_eq!(n, 25);
 }

@@ -105,7 +105,8 @@ pub fn inflate(
 
 /// Where corner fans are finer than the inflation's `max_join_angle`: at the vertices within
 /// `reach` of one of a polygon's `points` (stage 2b's refined stretches), so the corners near a
-/// passage exceed the disc-swept set by less, and every other corner keeps its few vertices.
+/// passage exceed the disc-swept set by less, and every other corner keeps its few vertices;
+/// finer still near a [`FanSpot`] (a passage less than a pixel wider than 2R).
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct FineFans {
     /// The finer join angle, rad.
@@ -114,17 +115,35 @@ pub struct FineFans {
     pub reach: f64,
     /// Per polygon, the points near which its fans are fine (empty: none).
     pub points: Vec<Vec<Point>>,
+    /// Single points near which every polygon's fans are finer still.
+    pub spots: Vec<FanSpot>,
+}
+
+/// A point near which the corner fans of every polygon take at most `join_angle` per tangent
+/// segment: at the vertices within `reach` of `at`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FanSpot {
+    pub at: Point,
+    pub reach: f64,
+    pub join_angle: f64,
 }
 
 impl FineFans {
-    /// The fine join angle at vertex `v` of polygon `polygon`, if it has one.
+    /// The fine join angle at vertex `v` of polygon `polygon`, if it has one (the finest of
+    /// the stretches' and the spots' that reach it).
     pub fn at(&self, polygon: usize, v: Point) -> Option<f64> {
-        let points = self.points.get(polygon)?;
         let r2 = self.reach * self.reach;
-        points
+        let stretch = self
+            .points
+            .get(polygon)
+            .is_some_and(|points| points.iter().any(|q| q.distance_squared(v) <= r2))
+            .then_some(self.join_angle);
+        self.spots
             .iter()
-            .any(|q| q.distance_squared(v) <= r2)
-            .then_some(self.join_angle)
+            .filter(|s| s.at.distance_squared(v) <= s.reach * s.reach)
+            .map(|s| s.join_angle)
+            .chain(stretch)
+            .reduce(f64::min)
     }
 }
 

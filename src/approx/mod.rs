@@ -9,6 +9,7 @@ pub mod douglas_peucker;
 pub mod inflate;
 pub mod mdp;
 pub mod refine;
+mod saddles;
 pub mod sweep;
 
 pub use douglas_peucker::{
@@ -16,7 +17,7 @@ pub use douglas_peucker::{
     douglas_peucker_ring_with,
 };
 pub use inflate::{
-    Cspace, CspaceObstacle, FineFans, InflateError, InflateParams, inflate, inflate_joined,
+    Cspace, CspaceObstacle, FanSpot, FineFans, InflateError, InflateParams, inflate, inflate_joined,
 };
 pub use mdp::{
     Construction, MdpParams, MdpRing, mdp_hole, mdp_hole_with, mdp_hole_with_params, mdp_outer,

@@ -24,14 +24,20 @@
 //! Rounds repeat until no blob changes the topology (the stretch doubles each time an obstacle
 //! blocks again); a round after the first tests only the blobs near vertices that moved.
 //! Query points with clearance ≥ R (`keep_free`) are checked the same way: one inside an
-//! obstacle refines it there. Blobs that only widen an obstacle (the redundant area along its
+//! obstacle refines it there. So are the bottlenecks of passages less than about a pixel
+//! wider than 2R, which no pixel centre shows (saddles.rs): a covered one refines the outline
+//! near it to a quarter of its slack (clearance − R) and gets fans fine enough for another
+//! quarter, once. Blobs that only widen an obstacle (the redundant area along its
 //! side) are kept: they are the paper's trade-off of vertices against area.
 
-use super::inflate::{FineFans, swept_pieces};
+use super::inflate::{FanSpot, FineFans, swept_pieces};
+use super::saddles::{Saddle, sub_pixel_saddles};
 use super::{
     ApproxError, ApproxObstacle, InflateParams, PointTolerances, approximate_obstacle_with,
 };
-use crate::geometry::{Point, Polygon, Rect, bounding_box, distance_segment_polygon};
+use crate::geometry::{
+    Point, Polygon, Rect, bounding_box, distance_point_segment, distance_segment_polygon,
+};
 use crate::map::{DistanceField, OccupancyMap, TracedObstacle};
 
 /// What the refinement changed.
@@ -49,6 +55,15 @@ pub struct Refinement {
     /// The largest join angle of the corner fans near the refined stretches, rad (elsewhere
     /// the inflation's): those corners exceed the disc-swept set by at most 0.44 px.
     pub join_angle: f64,
+    /// Bottlenecks of passages less than about a pixel wider than 2R, where no pixel centre
+    /// passes the test: saddles of the true clearance, with clearance ≥ R + the finest slack
+    /// the fans can keep (saddles.rs).
+    pub sub_pixel_saddles: usize,
+    /// Those found covered by a grown polygon and refined (fine outline and fans near them).
+    pub sub_pixel_refined: usize,
+    /// Those still covered after it: covered by the traced outline itself (a pixel the tracer
+    /// adds where two obstacle pixels touch at a corner, or a fallback union's growth).
+    pub sub_pixel_unresolved: usize,
     /// Where the fans are fine: the configuration space is to be grown with them
     /// ([`super::inflate_joined`]).
     #[serde(skip)]
@@ -81,6 +96,9 @@ const FAN_EXCESS_PX: f64 = 0.44;
 /// (and the inflation's corner excess), so any passage whose centre line keeps R plus that
 /// much clearance stays open.
 const FINE_PX: f64 = 0.05;
+/// The finest join angle of the fans near a witness (1°): a slack below what it keeps is not
+/// kept open.
+const MIN_SPOT_JOIN: f64 = std::f64::consts::PI / 180.0;
 
 /// Refines the mDP polygons `approx` in place, before they are grown, until no blob of free
 /// pixel centres swallowed by their growth with `params` changes the free space's topology
@@ -124,13 +142,34 @@ pub fn refine(
         join_angle: fine_join,
         reach: epsilon + res,
         points: vec![Vec::new(); approx.len()],
+        spots: Vec::new(),
     };
-    let mut grid = Grid::new(map, field, r + fine + fine_excess + 1e-6);
-    let keep: Vec<Point> = keep_free
+    let threshold = r + fine + fine_excess + 1e-6;
+    let mut near = Vec::new();
+    let mut grid = Grid::new(map, field, threshold, (r - res).max(0.0), &mut near);
+    // Witnesses: points free in the true model that no grown polygon may cover, the query
+    // points with clearance ≥ R and the bottlenecks of passages too narrow for the pixel test
+    // (saddles.rs). A covered one refines the outlines near it, and gets corner fans fine
+    // enough for its slack (clearance − R) when that is at least `min_slack`.
+    let min_slack = 4.0 * params.corner_excess_at(MIN_SPOT_JOIN) + 1e-6;
+    let mut witnesses: Vec<Saddle> = keep_free
         .iter()
-        .copied()
-        .filter(|&p| map.bounds().contains(p) && map.clearance(p, r + res) >= r)
+        .filter(|&&p| map.bounds().contains(p))
+        .map(|&p| Saddle {
+            point: p,
+            clearance: map.clearance(p, threshold + res),
+        })
+        .filter(|w| w.clearance >= r)
         .collect();
+    let queries = witnesses.len();
+    witnesses.extend(sub_pixel_saddles(
+        map,
+        field,
+        &near,
+        r + min_slack,
+        threshold,
+    ));
+    let mut spotted = vec![false; witnesses.len()];
     let mut tolerances: Vec<Option<PointTolerances>> = vec![None; approx.len()];
     // How many times each obstacle was refined (its reach doubles each time).
     let mut times = vec![0u32; approx.len()];
@@ -141,6 +180,7 @@ pub fn refine(
     let mut pieces = Vec::new();
     let mut out = Refinement {
         join_angle: fine_join,
+        sub_pixel_saddles: witnesses.len() - queries,
         ..Refinement::default()
     };
     // Blocking points of blobs no change has reached since they were found.
@@ -156,19 +196,50 @@ pub fn refine(
         blocking.extend(carried.iter().copied());
         carried = blocking.clone();
         grid.clear_dirty();
-        let mut blocked: Vec<(Point, usize, Rect)> = blocking
+        // Each with the tolerance its stretch needs, and whether it just got its fine fans
+        // (a change of its own).
+        let mut blocked: Vec<(Point, usize, Rect, f64, bool)> = blocking
             .iter()
-            .map(|b| (b.point, b.owner, b.extent))
+            .map(|b| (b.point, b.owner, b.extent, fine, false))
             .collect();
-        for &p in &keep {
+        let mut moved = Vec::new();
+        let mut still_covered = 0;
+        for (k, w) in witnesses.iter().enumerate() {
+            let p = w.point;
             let covering = (0..approx.len()).find(|&m| {
                 boxes[m].is_some_and(|b| b.contains(p))
-                    && grown_contains(&approx[m].mdp, params, &fans, m, p, &mut pieces)
+                    && grown_contains(&approx[m].mdp, params, &fans, m, p, reach, &mut pieces)
             });
-            if let Some(m) = covering {
-                blocked.push((p, m, Rect::new(p, p)));
+            let Some(m) = covering else { continue };
+            let slack = w.clearance - r;
+            let saddle = k >= queries;
+            let fresh = !spotted[k] && slack >= min_slack && round < MAX_ROUNDS;
+            if saddle && !fresh {
+                // A saddle gets one attempt: what still covers it is the traced outline itself
+                // (a pixel the tracer added at a diagonal touch, or a fallback union).
+                still_covered += 1;
+                continue;
             }
+            if fresh {
+                // The outline near p is followed to within a quarter of the slack (the mDP
+                // edge may end up twice that outside the contour), the fans at the vertices
+                // whose fan could reach p exceed the disc by at most another quarter.
+                let budget = slack / 4.0 - params.margin;
+                let join = (2.0 * (1.0 / (1.0 + budget / r.max(1e-12))).acos()).min(fine_join);
+                let spot = FanSpot {
+                    at: p,
+                    reach: reach + res,
+                    join_angle: join,
+                };
+                let pad = Point::splat(spot.reach + reach + res);
+                moved.push(Rect::new(p - pad, p + pad));
+                fans.spots.push(spot);
+                spotted[k] = true;
+                out.sub_pixel_refined += usize::from(saddle);
+            }
+            blocked.push((p, m, Rect::new(p, p), fine.min(slack / 4.0), fresh));
         }
+        out.sub_pixel_unresolved = still_covered;
         if round == MAX_ROUNDS {
             out.unresolved = blocked.len();
             break;
@@ -177,8 +248,8 @@ pub fn refine(
         // polygon reaches it.
         let mut changed = vec![false; approx.len()];
         let mut unresolved = 0;
-        for &(p, owner, extent) in &blocked {
-            let mut found = false;
+        for &(p, owner, extent, tolerance, fresh) in &blocked {
+            let mut found = fresh;
             for m in 0..approx.len() {
                 let near = m == owner
                     || (boxes[m].is_some_and(|b| b.contains(p))
@@ -194,8 +265,8 @@ pub fn refine(
                     .chain(o.holes.iter().zip(tol.holes.iter_mut()));
                 for (ring, t) in rings {
                     for (q, e) in ring.iter().zip(t.iter_mut()) {
-                        if *e > fine && distance_to_rect(*q, &extent) <= reach {
-                            *e = fine;
+                        if *e > tolerance && distance_to_rect(*q, &extent) <= reach {
+                            *e = tolerance;
                             changed[m] = true;
                             found = true;
                         }
@@ -205,13 +276,12 @@ pub fn refine(
             unresolved += usize::from(!found);
         }
         out.unresolved = unresolved;
-        if !changed.contains(&true) {
+        if !changed.contains(&true) && moved.is_empty() {
             break;
         }
         out.rounds = round + 1;
-        // Re-approximate the changed obstacles; the cells near the vertices that moved are
-        // the only ones whose cover can change.
-        let mut moved = Vec::new();
+        // Re-approximate the changed obstacles; the cells near the vertices that moved (and
+        // near the new fan spots) are the only ones whose cover can change.
         for m in (0..approx.len()).filter(|&m| changed[m]) {
             times[m] += 1;
             if let Some(tol) = &tolerances[m] {
@@ -336,22 +406,52 @@ fn grown_pieces(
     }
 }
 
-/// Whether `p` is inside `poly` grown as [`super::inflate`] grows it.
+/// Whether `p` is inside `poly` grown as [`super::inflate`] grows it: inside `poly`, or in a
+/// piece of an edge or corner within `reach` (the growth's farthest) of p. Only those pieces
+/// are built, so a long outline costs one pass over its vertices.
 fn grown_contains(
     poly: &Polygon,
     params: &InflateParams,
     fans: &FineFans,
     m: usize,
     p: Point,
+    reach: f64,
     pieces: &mut Vec<Vec<Point>>,
 ) -> bool {
     if contains(poly, p) {
         return true;
     }
-    grown_pieces(poly, params, fans, m, pieces);
-    pieces
-        .iter()
-        .any(|ring| contains(&Polygon::new(ring.clone(), vec![]), p))
+    let grow = params.grow();
+    if grow <= 0.0 {
+        return false;
+    }
+    let join = |v: Point| fans.at(m, v).unwrap_or(params.max_join_angle);
+    for ring in std::iter::once(&poly.exterior).chain(&poly.holes) {
+        let n = ring.len();
+        for k in 0..n {
+            let (v, q) = (ring[k], ring[(k + 1) % n]);
+            if distance_point_segment(p, v, q) > reach {
+                continue;
+            }
+            // The edge v → q with its two corners: the pieces of the window (prev, v, q, next)
+            // that belong to this edge.
+            let window = [ring[(k + n - 1) % n], v, q, ring[(k + 2) % n]];
+            pieces.clear();
+            swept_pieces(&window, grow, &join, pieces);
+            // swept_pieces on the closed window: edge 1 (v → q) is piece 1; the corners at v
+            // and q are the fans of window vertices 1 and 2, when convex.
+            let corner_of = |piece: &Vec<Point>| piece.first().is_some_and(|&c| c == v || c == q);
+            if pieces
+                .iter()
+                .enumerate()
+                .filter(|(i, piece)| *i == 1 || (*i >= 4 && corner_of(piece)))
+                .any(|(_, piece)| contains(&Polygon::new(piece.clone(), vec![]), p))
+            {
+                return true;
+            }
+        }
+    }
+    false
 }
 
 /// Per-cell flags of [`Grid`]: one byte a cell, so a round touches no other per-pixel memory.
@@ -402,7 +502,16 @@ struct Grid {
 }
 
 impl Grid {
-    fn new(map: &OccupancyMap, field: &DistanceField, threshold: f64) -> Grid {
+    /// The grid of `map`'s free centres (clearance ≥ `threshold`); the centres that are not
+    /// free but may have clearance ≥ `band` (estimated from the field: those near a sub-pixel
+    /// passage's bottleneck) go to `near` as (row, col).
+    fn new(
+        map: &OccupancyMap,
+        field: &DistanceField,
+        threshold: f64,
+        band: f64,
+        near: &mut Vec<(u32, u32)>,
+    ) -> Grid {
         let (w, h, res, origin) = (map.width(), map.height(), map.resolution(), map.origin());
         let stride = w + 2;
         let mut cells = vec![0u8; stride * (h + 2)];
@@ -415,47 +524,60 @@ impl Grid {
         let t = threshold / res;
         let surely_free = (t + std::f64::consts::FRAC_1_SQRT_2).powi(2);
         let never_free = (t + 0.5 - 1e-9).max(0.0).powi(2);
-        // The columns whose centre is ≥ threshold from the side walls.
-        let col_lo = ((bounds.min.x + threshold - origin.x) / res - 0.5)
-            .ceil()
-            .max(0.0) as usize;
-        let col_hi = ((bounds.max.x - threshold - origin.x) / res - 0.5).floor();
-        let col_end = if col_hi < 0.0 {
-            0
-        } else {
-            (col_hi as usize + 1).min(w)
+        let band_d2 = (band / res + 0.5).max(0.0).powi(2);
+        // The columns whose centre is ≥ `reach` from the side walls.
+        let columns = |reach: f64| {
+            let lo = ((bounds.min.x + reach - origin.x) / res - 0.5)
+                .ceil()
+                .max(0.0) as usize;
+            let hi = ((bounds.max.x - reach - origin.x) / res - 0.5).floor();
+            let end = if hi < 0.0 {
+                0
+            } else {
+                (hi as usize + 1).min(w)
+            };
+            lo..end.max(lo)
         };
+        let (free_cols, band_cols) = (columns(threshold), columns(band));
         let mut runs = Vec::new();
         let mut row_start = Vec::with_capacity(h + 1);
         for row in 0..h {
             row_start.push(runs.len());
             let y = origin.y + (h - row) as f64 * res - res / 2.0;
-            if (y - bounds.min.y).min(bounds.max.y - y) < threshold {
+            let wall = (y - bounds.min.y).min(bounds.max.y - y);
+            if wall < band {
                 continue;
             }
+            let row_free = wall >= threshold;
             let base = (row + 1) * stride + 1;
             let mut run: Option<u32> = None;
-            for col in col_lo..col_end {
-                let d2 = field.squared_centre_distance(row, col);
-                let free = d2 >= surely_free
-                    || (d2 >= never_free && {
-                        let x = origin.x + (col as f64 + 0.5) * res;
-                        map.clearance(Point::new(x, y), threshold + res) >= threshold
-                    });
+            let d2s = &field.squared_row(row)[band_cols.clone()];
+            for (col, &d2) in band_cols.clone().zip(d2s) {
+                let free = d2 >= surely_free && row_free && free_cols.contains(&col)
+                    || (d2 >= never_free
+                        && d2 < surely_free
+                        && row_free
+                        && free_cols.contains(&col)
+                        && {
+                            let x = origin.x + (col as f64 + 0.5) * res;
+                            map.clearance(Point::new(x, y), threshold + res) >= threshold
+                        });
                 if free {
                     cells[base + col] = flag::FREE;
-                }
-                match (free, run) {
-                    (true, None) => run = Some(col as u32),
-                    (false, Some(first)) => {
-                        runs.push((first, col as u32 - 1));
-                        run = None;
+                    if run.is_none() {
+                        run = Some(col as u32);
                     }
-                    _ => {}
+                    continue;
+                }
+                if d2 >= band_d2 {
+                    near.push((row as u32, col as u32));
+                }
+                if let Some(first) = run.take() {
+                    runs.push((first, col as u32 - 1));
                 }
             }
             if let Some(first) = run {
-                runs.push((first, col_end as u32 - 1));
+                runs.push((first, band_cols.end as u32 - 1));
             }
         }
         row_start.push(runs.len());
@@ -1003,7 +1125,7 @@ mod tests {
         let approx = super::super::approximate(&obstacles, 1.0, &map.bounds()).unwrap();
         let mdp: Vec<Polygon> = approx.iter().map(|a| a.mdp.clone()).collect();
         let cspace = inflate(&mdp, map.bounds(), &params).unwrap();
-        let mut grid = Grid::new(&map, &field, 0.5);
+        let mut grid = Grid::new(&map, &field, 0.5, 0.5, &mut Vec::new());
         let boxes: Vec<Option<Rect>> = approx.iter().map(|a| grown_box(&a.mdp, 1.0)).collect();
         grid.cover(
             &approx,
@@ -1046,7 +1168,7 @@ mod tests {
         // pocket's own cells are kept).
         let map = OccupancyMap::from_fn(20, 20, 1.0, |_, _| false);
         let field = DistanceField::new(&map);
-        let mut grid = Grid::new(&map, &field, 0.0);
+        let mut grid = Grid::new(&map, &field, 0.0, 0.0, &mut Vec::new());
         for row in 5..15 {
             for col in 5..15 {
                 let ring = !(7..13).contains(&row) || !(7..13).contains(&col);
@@ -1058,7 +1180,7 @@ mod tests {
         }
         assert!(!grid.blocking(false, &mut Vec::new()).is_empty());
         // A covered strip along an obstacle only widens it: no block.
-        let mut grid = Grid::new(&map, &field, 0.0);
+        let mut grid = Grid::new(&map, &field, 0.0, 0.0, &mut Vec::new());
         for row in 5..15 {
             for col in 3..8 {
                 let i = grid.index(row, col);

@@ -119,6 +119,11 @@ impl DistanceField {
         self.squared[row * self.width + col]
     }
 
+    /// Row `row`'s squared centre distances, pixels² (column 0 first).
+    pub fn squared_row(&self, row: usize) -> &[f64] {
+        &self.squared[row * self.width..(row + 1) * self.width]
+    }
+
     /// Distance from the centre of pixel (row, col) to the nearest occupied centre, m.
     pub fn centre_distance(&self, row: usize, col: usize) -> f64 {
         self.squared[row * self.width + col].sqrt() * self.resolution

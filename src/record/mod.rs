@@ -41,6 +41,10 @@ pub mod entity {
     pub const CONTOURS: &str = "world/contours";
     pub const DP: &str = "world/dp";
     pub const MDP: &str = "world/mdp";
+    /// Stage 2b: the contour points refined near closed passages.
+    pub const REFINED: &str = "world/mdp/refined";
+    /// Stage 2b: the bottlenecks of sub-pixel passages kept open.
+    pub const SADDLES: &str = "world/mdp/saddles";
     pub const CSPACE: &str = "world/cspace";
     pub const CSPACE_WORKSPACE: &str = "world/cspace/workspace";
     pub const MAKLINK_LINES: &str = "world/maklink/lines";

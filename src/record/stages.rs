@@ -94,6 +94,20 @@ pub fn log_polygons(
             &strips(polygon_strips(&o.polygon), CSPACE, 1.5),
         )?;
     }
+    if let Some(r) = &prepared.refinement {
+        rec.log(
+            entity::REFINED,
+            &rerun::Points2D::new(r.fans.points.iter().flatten().map(|&p| xy32(p)))
+                .with_colors([color(REFINED)])
+                .with_radii([rerun::Radius::new_ui_points(2.0)]),
+        )?;
+        rec.log(
+            entity::SADDLES,
+            &rerun::Points2D::new(r.fans.spots.iter().map(|s| xy32(s.at)))
+                .with_colors([color(REFINED)])
+                .with_radii([rerun::Radius::new_ui_points(5.0)]),
+        )?;
+    }
     let ws = prepared.cspace.workspace;
     rec.log(
         entity::CSPACE_WORKSPACE,
@@ -172,6 +186,24 @@ pub fn log_prepared(
             t.inflate
         ),
     )?;
+    if let Some(r) = &prepared.refinement {
+        log_text(
+            rec,
+            &format!(
+                "stage 2b refinement: {} obstacles refined in {} rounds ({} contour points), {} free centres swallowed at first, {} unresolved; \
+                 {} sub-pixel passages ({} refined, {} still covered by the traced outline) ({:.2} ms)",
+                r.obstacles.len(),
+                r.rounds,
+                r.obstacles.iter().map(|o| o.refined_points).sum::<usize>(),
+                r.swallowed,
+                r.unresolved,
+                r.sub_pixel_saddles,
+                r.sub_pixel_refined,
+                r.sub_pixel_unresolved,
+                t.refine
+            ),
+        )?;
+    }
     let m = &prepared.maklink;
     log_maklink(rec, m)?;
     log_text(
