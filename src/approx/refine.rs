@@ -31,7 +31,7 @@
 //! side) are kept: they are the paper's trade-off of vertices against area.
 
 use super::inflate::{FanSpot, FineFans, swept_pieces};
-use super::saddles::{Saddle, sub_pixel_saddles};
+use super::saddles::{Ridges, Saddle, sub_pixel_saddles};
 use super::{
     ApproxError, ApproxObstacle, InflateParams, PointTolerances, approximate_obstacle_with,
 };
@@ -162,13 +162,7 @@ pub fn refine(
         .filter(|w| w.clearance >= r)
         .collect();
     let queries = witnesses.len();
-    witnesses.extend(sub_pixel_saddles(
-        map,
-        field,
-        &near,
-        r + min_slack,
-        threshold,
-    ));
+    witnesses.extend(sub_pixel_saddles(map, &near, r + min_slack, threshold));
     let mut spotted = vec![false; witnesses.len()];
     let mut tolerances: Vec<Option<PointTolerances>> = vec![None; approx.len()];
     // How many times each obstacle was refined (its reach doubles each time).
@@ -470,6 +464,9 @@ mod flag {
     pub const FOUR: u8 = 32;
 }
 
+/// Centres tested at once on the fast path of [`Grid::new`].
+const CHUNK: usize = 16;
+
 /// Side of the square tiles, in cells, by which the cells near moved vertices are tracked.
 const TILE: usize = 8;
 
@@ -503,8 +500,8 @@ struct Grid {
 
 impl Grid {
     /// The grid of `map`'s free centres (clearance ≥ `threshold`); the centres that are not
-    /// free but may have clearance ≥ `band` (estimated from the field: those near a sub-pixel
-    /// passage's bottleneck) go to `near` as (row, col).
+    /// free but may have clearance ≥ `band` (estimated from the field) and are ridge cells
+    /// (those near a sub-pixel passage's bottleneck) go to `near` as (row, col).
     fn new(
         map: &OccupancyMap,
         field: &DistanceField,
@@ -525,6 +522,30 @@ impl Grid {
         let surely_free = (t + std::f64::consts::FRAC_1_SQRT_2).powi(2);
         let never_free = (t + 0.5 - 1e-9).max(0.0).powi(2);
         let band_d2 = (band / res + 0.5).max(0.0).powi(2);
+        // The field's squared distances are whole numbers: d2 ≥ surely_free ⟺ d2 ≥ its ceiling.
+        let surely_free_u = surely_free.ceil().min(f64::from(u32::MAX)) as u32;
+        // In the band, the squares that can be nearer than t: occupied centres at an offset
+        // (dx, dy) with dx² + dy² below `surely_free` (farther ones are ≥ t away) and both
+        // non-zero (on an axis the square is √(dx² + dy²) − ½ ≥ t away), whose square is
+        // (|dx| − ½)² + (|dy| − ½)² < t² away; those nearer than the nearest centre d are
+        // not occupied. Sorted by dx² + dy², so a centre checks only those at ≥ d.
+        let k = (t + 1.0).ceil() as i32;
+        let mut danger: Vec<(f64, isize, isize)> = (-k..=k)
+            .flat_map(|dy| (-k..=k).map(move |dx| (dx, dy)))
+            .filter(|&(dx, dy)| dx != 0 && dy != 0)
+            .filter_map(|(dx, dy)| {
+                let q = f64::from(dx * dx + dy * dy);
+                let e = (f64::from(dx.abs()) - 0.5).powi(2) + (f64::from(dy.abs()) - 0.5).powi(2);
+                (q < surely_free && e < t * t).then_some((q, dy as isize, dx as isize))
+            })
+            .collect();
+        danger.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let exactly_free = |row: usize, col: usize, d2: f64| {
+            let first = danger.partition_point(|&(q, _, _)| q < d2);
+            !danger[first..]
+                .iter()
+                .any(|&(_, dr, dc)| map.is_occupied(row as isize + dr, col as isize + dc))
+        };
         // The columns whose centre is ≥ `reach` from the side walls.
         let columns = |reach: f64| {
             let lo = ((bounds.min.x + reach - origin.x) / res - 0.5)
@@ -541,7 +562,23 @@ impl Grid {
         let (free_cols, band_cols) = (columns(threshold), columns(band));
         let mut runs = Vec::new();
         let mut row_start = Vec::with_capacity(h + 1);
+        // Candidates for the ridge test, (row, col), tested once the pass has read the field
+        // two rows below them (so the rows it reads are still in cache).
+        let ridges = Ridges::new(map, field);
+        let mut pending: std::collections::VecDeque<(u32, u32)> = Default::default();
+        let mut flush = |pending: &mut std::collections::VecDeque<(u32, u32)>, upto: usize| {
+            while let Some(&(r, c)) = pending.front() {
+                if r as usize + 3 > upto {
+                    break;
+                }
+                pending.pop_front();
+                if ridges.is_ridge(r as usize, c as usize) {
+                    near.push((r, c));
+                }
+            }
+        };
         for row in 0..h {
+            flush(&mut pending, row);
             row_start.push(runs.len());
             let y = origin.y + (h - row) as f64 * res - res / 2.0;
             let wall = (y - bounds.min.y).min(bounds.max.y - y);
@@ -551,35 +588,49 @@ impl Grid {
             let row_free = wall >= threshold;
             let base = (row + 1) * stride + 1;
             let mut run: Option<u32> = None;
-            let d2s = &field.squared_row(row)[band_cols.clone()];
-            for (col, &d2) in band_cols.clone().zip(d2s) {
+            let d2s = field.squared_row(row);
+            let mut col = band_cols.start;
+            while col < band_cols.end {
+                // Most centres are far from every obstacle: whole chunks of surely free ones
+                // are flagged at once (a compare that vectorises, then a fill).
+                if row_free && col >= free_cols.start && col + CHUNK <= free_cols.end {
+                    let chunk = &d2s[col..col + CHUNK];
+                    if chunk
+                        .iter()
+                        .fold(true, |all, &d| all & (d >= surely_free_u))
+                    {
+                        cells[base + col..base + col + CHUNK].fill(flag::FREE);
+                        run.get_or_insert(col as u32);
+                        col += CHUNK;
+                        continue;
+                    }
+                }
+                // u32::MAX (nothing occupied) is far beyond every threshold.
+                let d2 = f64::from(d2s[col]);
                 let free = d2 >= surely_free && row_free && free_cols.contains(&col)
                     || (d2 >= never_free
                         && d2 < surely_free
                         && row_free
                         && free_cols.contains(&col)
-                        && {
-                            let x = origin.x + (col as f64 + 0.5) * res;
-                            map.clearance(Point::new(x, y), threshold + res) >= threshold
-                        });
+                        && exactly_free(row, col, d2));
                 if free {
                     cells[base + col] = flag::FREE;
-                    if run.is_none() {
-                        run = Some(col as u32);
+                    run.get_or_insert(col as u32);
+                } else {
+                    if d2 >= band_d2 {
+                        pending.push_back((row as u32, col as u32));
                     }
-                    continue;
+                    if let Some(first) = run.take() {
+                        runs.push((first, col as u32 - 1));
+                    }
                 }
-                if d2 >= band_d2 {
-                    near.push((row as u32, col as u32));
-                }
-                if let Some(first) = run.take() {
-                    runs.push((first, col as u32 - 1));
-                }
+                col += 1;
             }
             if let Some(first) = run {
                 runs.push((first, band_cols.end as u32 - 1));
             }
         }
+        flush(&mut pending, usize::MAX);
         row_start.push(runs.len());
         let s = stride as isize;
         Grid {
@@ -893,16 +944,12 @@ impl Grid {
             let blocks = !touches_kept
                 || self.euler_change(&rim) != 0
                 || self.encloses_background(&blob, &mut stack);
-            for &i in &blob {
-                self.cells[i] &= !(flag::IN_BLOB | flag::FOUR);
-            }
             if blocks {
-                // One point per covering polygon of the blob.
-                blob.sort_unstable();
+                // One point per covering polygon of the blob (its cells are still IN_BLOB).
                 let mut owners: Vec<(u32, usize)> = self
                     .covered
                     .iter()
-                    .filter(|(i, _)| blob.binary_search(i).is_ok())
+                    .filter(|&&(i, _)| self.has(i, flag::IN_BLOB))
                     .map(|&(i, tag)| (tag, i))
                     .collect();
                 owners.sort_unstable();
@@ -918,6 +965,9 @@ impl Grid {
                     owner: tag as usize - 1,
                     extent,
                 }));
+            }
+            for &i in &blob {
+                self.cells[i] &= !(flag::IN_BLOB | flag::FOUR);
             }
         }
         carried.retain(|b| !self.has(b.cell, flag::VISITED) && !self.is_dirty(b.cell));
@@ -1200,6 +1250,50 @@ mod tests {
             }
         }
         assert!(!grid.blocking(false, &mut Vec::new()).is_empty());
+    }
+
+    #[test]
+    fn free_centres_are_those_with_the_threshold_clearance_in_the_pixel_model() {
+        // Speckle (1 pixel in 17, or 90) at 0.1 m/px: the band between "surely free" and
+        // "never free" of the field is decided by the occupied squares near each centre.
+        // 0.165, 0.22, 0.3 and 0.44 m put offsets (1, 2), (2, 2), (2, 3) and (3, 4) in the band.
+        let cases = [
+            (17, 0.0),
+            (17, 0.05),
+            (17, 0.165),
+            (17, 0.22),
+            (17, 0.26),
+            (40, 0.3),
+            (90, 0.44),
+        ];
+        for (density, threshold) in cases {
+            let map = OccupancyMap::from_fn(120, 90, 0.1, |c, r| {
+                let x = ((r * 120 + c) as u64 + 7)
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                (x >> 33).is_multiple_of(density)
+            });
+            let field = DistanceField::new(&map);
+            let grid = Grid::new(&map, &field, threshold, threshold, &mut Vec::new());
+            let mut free = 0;
+            for row in 0..map.height() {
+                for col in 0..map.width() {
+                    let i = grid.index(row, col);
+                    let c = grid.centre(i);
+                    let clearance = map.clearance(c, threshold + 1.0);
+                    if (clearance - threshold).abs() < 1e-9 {
+                        continue;
+                    }
+                    assert_eq!(
+                        grid.has(i, flag::FREE),
+                        clearance >= threshold,
+                        "({row}, {col}) at {threshold} m: clearance {clearance}"
+                    );
+                    free += usize::from(clearance >= threshold);
+                }
+            }
+            assert!(free > 0, "{threshold}");
+        }
     }
 
     #[test]

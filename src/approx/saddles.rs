@@ -29,61 +29,88 @@ pub(super) struct Saddle {
 /// Rounds of alternating nearest points.
 const ITERATIONS: usize = 8;
 
-/// The saddles with true clearance in [`min_clearance`, `threshold`) near the ridge cells among
-/// `candidates` ((row, col) of pixel centres that failed the pixel test), at most one per pixel.
+/// The ridge test of the module docs on the distance field's cells.
+pub(super) struct Ridges<'a> {
+    field: &'a DistanceField,
+    w: isize,
+    h: isize,
+}
+
+impl<'a> Ridges<'a> {
+    pub(super) fn new(map: &OccupancyMap, field: &'a DistanceField) -> Self {
+        Self {
+            field,
+            w: map.width() as isize,
+            h: map.height() as isize,
+        }
+    }
+
+    /// The distance from the centre of (row, col) to the wall, px (negative outside the map).
+    fn wall(&self, row: isize, col: isize) -> f64 {
+        (col as f64 + 0.5)
+            .min((self.w - col) as f64 - 0.5)
+            .min(row as f64 + 0.5)
+            .min((self.h - row) as f64 - 0.5)
+    }
+
+    fn inside(&self, row: isize, col: isize) -> bool {
+        row >= 0 && col >= 0 && row < self.h && col < self.w
+    }
+
+    /// Whether the clearance estimate of (row, col), px (to the nearest occupied square, at
+    /// most half a pixel off, and to the wall), is at most `level`; compared squared.
+    fn at_most(&self, row: isize, col: isize, level: f64) -> bool {
+        self.wall(row, col) <= level
+            || (self.inside(row, col)
+                && level + 0.5 >= 0.0
+                && self
+                    .field
+                    .squared_centre_distance(row as usize, col as usize)
+                    <= (level + 0.5) * (level + 0.5))
+    }
+
+    /// Whether the centre (row, col) is a ridge cell: along one of the four grid directions
+    /// the estimate falls by at least half a pixel per pixel over two steps on both sides. It
+    /// reads the field two rows above and below: called two rows behind a row-by-row pass,
+    /// those rows are still in cache.
+    pub(super) fn is_ridge(&self, row: usize, col: usize) -> bool {
+        let (row, col) = (row as isize, col as isize);
+        let g = (self
+            .field
+            .squared_centre_distance(row as usize, col as usize)
+            .sqrt()
+            - 0.5)
+            .min(self.wall(row, col));
+        [(0, 1), (1, 0), (1, 1), (1, -1)].iter().any(|&(dr, dc)| {
+            let level = g - if dr != 0 && dc != 0 { 2f64.sqrt() } else { 1.0 };
+            self.at_most(row + 2 * dr, col + 2 * dc, level)
+                && self.at_most(row - 2 * dr, col - 2 * dc, level)
+        })
+    }
+}
+
+/// The saddles with true clearance in [`min_clearance`, `threshold`) found from the ridge
+/// cells `ridges` ((row, col) of pixel centres that failed the pixel test, [`Ridges`]), at
+/// most one per pixel.
 pub(super) fn sub_pixel_saddles(
     map: &OccupancyMap,
-    field: &DistanceField,
-    candidates: &[(u32, u32)],
+    ridges: &[(u32, u32)],
     min_clearance: f64,
     threshold: f64,
 ) -> Vec<Saddle> {
     let res = map.resolution();
     let (w, h) = (map.width() as isize, map.height() as isize);
-    // Clearance estimate of a centre, px: to the nearest occupied square (at most half a pixel
-    // off) and to the wall (exact; negative outside the map). `at_most(row, col, level)` is
-    // `estimate ≤ level`, compared squared (no root for the neighbours).
-    let wall = |row: isize, col: isize| -> f64 {
-        (col as f64 + 0.5)
-            .min((w - col) as f64 - 0.5)
-            .min(row as f64 + 0.5)
-            .min((h - row) as f64 - 0.5)
-    };
     let inside = |row: isize, col: isize| row >= 0 && col >= 0 && row < h && col < w;
-    let at_most = |row: isize, col: isize, level: f64| -> bool {
-        wall(row, col) <= level
-            || (inside(row, col)
-                && level + 0.5 >= 0.0
-                && field.squared_centre_distance(row as usize, col as usize)
-                    <= (level + 0.5) * (level + 0.5))
-    };
     let bounds = map.bounds();
     let reach = (threshold / res).ceil() as isize + 3;
     let mut found: Vec<Saddle> = Vec::new();
     let mut taken = std::collections::HashSet::new();
     let mut sites: Vec<Rect> = Vec::new();
-    for &(row, col) in candidates {
+    for &(row, col) in ridges {
         let (row, col) = (row as isize, col as isize);
-        let g = if inside(row, col) {
-            (field
-                .squared_centre_distance(row as usize, col as usize)
-                .sqrt()
-                - 0.5)
-                .min(wall(row, col))
-        } else {
-            continue;
-        };
-        let ridge = [(0, 1), (1, 0), (1, 1), (1, -1)].iter().any(|&(dr, dc)| {
-            let level = g - if dr != 0 && dc != 0 { 2f64.sqrt() } else { 1.0 };
-            at_most(row + 2 * dr, col + 2 * dc, level) && at_most(row - 2 * dr, col - 2 * dc, level)
-        });
-        if !ridge {
-            continue;
-        }
         // The occupied squares on an obstacle's outline within reach (an inner square is never
         // the nearest), and the four walls.
         sites.clear();
-        let reach = reach.min(g.ceil() as isize + 4);
         for r in (row - reach).max(0)..=(row + reach).min(h - 1) {
             for c in (col - reach).max(0)..=(col + reach).min(w - 1) {
                 let outline = || {
@@ -190,10 +217,12 @@ mod tests {
         let field = DistanceField::new(&map);
         let r = 0.38;
         // Corners (2.0, 3.0) and (2.6, 3.6): 0.6·√2 = 0.8485 m apart, half 0.4243 m.
+        let ridges = Ridges::new(&map, &field);
         let all: Vec<(u32, u32)> = (0..60u32)
             .flat_map(|r| (0..60u32).map(move |c| (r, c)))
+            .filter(|&(r, c)| ridges.is_ridge(r as usize, c as usize))
             .collect();
-        let found = sub_pixel_saddles(&map, &field, &all, r, r + 0.2);
+        let found = sub_pixel_saddles(&map, &all, r, r + 0.2);
         let best = found
             .iter()
             .find(|s| s.point.distance(Point::new(2.3, 3.3)) < 0.05)
@@ -219,10 +248,13 @@ mod tests {
             (r >= 30 && c < 30) || (c < 10 && r >= 5)
         });
         let field = DistanceField::new(&map);
+        let ridges = Ridges::new(&map, &field);
         let all: Vec<(u32, u32)> = (0..40u32)
             .flat_map(|r| (0..40u32).map(move |c| (r, c)))
+            .filter(|&(r, c)| ridges.is_ridge(r as usize, c as usize))
             .collect();
-        let found = sub_pixel_saddles(&map, &field, &all, 0.3, 0.5);
+        assert!(!all.is_empty(), "the bisector is a ridge");
+        let found = sub_pixel_saddles(&map, &all, 0.3, 0.5);
         // Only the wall-to-obstacle gaps at the map's border may give saddles; none near the
         // inside corner at (1.0, 1.0).
         assert!(

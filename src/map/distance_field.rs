@@ -9,16 +9,23 @@
 use super::OccupancyMap;
 use crate::geometry::Point;
 
-/// Squared distances, in pixels², from each pixel centre to the nearest occupied centre.
+/// Squared distances, in pixels², from each pixel centre to the nearest occupied centre: whole
+/// numbers (dx² + dy²), kept as `u32` (4 bytes a pixel; half the memory and bandwidth of f64).
 #[derive(Debug, Clone, PartialEq)]
 pub struct DistanceField {
     width: usize,
     height: usize,
     resolution: f64,
     origin: Point,
-    /// Row-major like the map (row 0 at the top); `f64::INFINITY` when nothing is occupied.
-    squared: Vec<f64>,
+    /// Row-major like the map (row 0 at the top); [`NONE`] when nothing is occupied, at most
+    /// [`SATURATED`] (a map more than 65,535 px from corner to corner).
+    squared: Vec<u32>,
 }
+
+/// "Nothing occupied" in [`DistanceField::squared`].
+const NONE: u32 = u32::MAX;
+/// The largest squared distance kept; larger ones are stored as this (a lower bound).
+const SATURATED: u32 = u32::MAX - 1;
 
 /// The 1D squared distance transform of `f` (0 at occupied samples, ∞ elsewhere) into `out`.
 fn transform_1d(f: &[f64], out: &mut [f64], v: &mut [usize], z: &mut [f64]) {
@@ -74,35 +81,46 @@ impl DistanceField {
         let (mut f, mut out) = (vec![0.0f64; n], vec![0.0f64; n]);
         // Phase 1 (Meijster et al. 2000): the vertical distance to the nearest occupied pixel
         // of each column, by a downward and an upward sweep over whole rows (cache-friendly).
-        let mut vertical = vec![f64::INFINITY; w * h];
+        // In whole pixels, u32 like the result; `NONE` where the column has no occupied pixel.
+        let mut vertical = vec![NONE; w * h];
         for r in 0..h {
             for c in 0..w {
                 vertical[r * w + c] = if occ[r * w + c] {
-                    0.0
+                    0
                 } else if r > 0 {
-                    vertical[(r - 1) * w + c] + 1.0
+                    vertical[(r - 1) * w + c].saturating_add(1)
                 } else {
-                    f64::INFINITY
+                    NONE
                 };
             }
         }
         for r in (0..h.saturating_sub(1)).rev() {
             for c in 0..w {
-                let below = vertical[(r + 1) * w + c] + 1.0;
+                let below = vertical[(r + 1) * w + c].saturating_add(1);
                 if below < vertical[r * w + c] {
                     vertical[r * w + c] = below;
                 }
             }
         }
         // Phase 2: along each row, the lower envelope of the parabolas (c − c')² + vertical².
-        let mut squared = vertical;
+        let mut squared = vec![NONE; w * h];
         for r in 0..h {
-            let row = &mut squared[r * w..(r + 1) * w];
-            for (x, y) in f[..w].iter_mut().zip(row.iter()) {
-                *x = y * y;
+            let row = &vertical[r * w..(r + 1) * w];
+            for (x, &y) in f[..w].iter_mut().zip(row.iter()) {
+                *x = if y == NONE {
+                    f64::INFINITY
+                } else {
+                    f64::from(y) * f64::from(y)
+                };
             }
             transform_1d(&f[..w], &mut out[..w], &mut v, &mut z);
-            row.copy_from_slice(&out[..w]);
+            for (s, &d) in squared[r * w..(r + 1) * w].iter_mut().zip(&out[..w]) {
+                *s = if d.is_finite() {
+                    d.min(f64::from(SATURATED)) as u32
+                } else {
+                    NONE
+                };
+            }
         }
         DistanceField {
             width: w,
@@ -116,17 +134,21 @@ impl DistanceField {
     /// The squared distance from the centre of pixel (row, col) to the nearest occupied
     /// centre, in pixels² (∞ when nothing is occupied).
     pub fn squared_centre_distance(&self, row: usize, col: usize) -> f64 {
-        self.squared[row * self.width + col]
+        match self.squared[row * self.width + col] {
+            NONE => f64::INFINITY,
+            d => f64::from(d),
+        }
     }
 
-    /// Row `row`'s squared centre distances, pixels² (column 0 first).
-    pub fn squared_row(&self, row: usize) -> &[f64] {
+    /// Row `row`'s squared centre distances, pixels² (column 0 first; `u32::MAX` when nothing
+    /// is occupied, so every comparison "at least" holds).
+    pub fn squared_row(&self, row: usize) -> &[u32] {
         &self.squared[row * self.width..(row + 1) * self.width]
     }
 
     /// Distance from the centre of pixel (row, col) to the nearest occupied centre, m.
     pub fn centre_distance(&self, row: usize, col: usize) -> f64 {
-        self.squared[row * self.width + col].sqrt() * self.resolution
+        self.squared_centre_distance(row, col).sqrt() * self.resolution
     }
 
     /// A lower bound of the distance from `p` (inside the map) to the nearest occupied pixel
@@ -152,6 +174,9 @@ impl DistanceField {
         let col = (q.x.floor() as usize).min(self.width - 1);
         let row = self.height - 1 - (q.y.floor() as usize).min(self.height - 1);
         let outside = (p - self.origin) / self.resolution - q;
+        if self.squared[row * self.width + col] == SATURATED {
+            return f64::INFINITY;
+        }
         self.centre_distance(row, col) + self.resolution * (1.0 + outside.length())
     }
 }
@@ -193,7 +218,11 @@ mod tests {
                             dr * dr + dc * dc
                         })
                         .fold(f64::INFINITY, f64::min);
-                    assert_eq!(field.squared[r * w + c], brute, "seed {seed} ({r}, {c})");
+                    assert_eq!(
+                        field.squared_centre_distance(r, c),
+                        brute,
+                        "seed {seed} ({r}, {c})"
+                    );
                 }
             }
             // The lower bound never exceeds the exact distance to the squares.
