@@ -145,8 +145,27 @@ pub fn refine(
         spots: Vec::new(),
     };
     let threshold = r + fine + fine_excess + 1e-6;
+    // Each mDP polygon's box grown by the growth's reach: a point outside is not covered.
+    let reach = params.grow() / (params.max_join_angle / 2.0).cos() + 1e-6;
+    let mut boxes: Vec<Option<Rect>> = approx.iter().map(|a| grown_box(&a.mdp, reach)).collect();
+    // The grid's verdicts are needed within two cells of a covered centre (a blob, its rim
+    // and their 2 × 2 windows), so only within the boxes, with a margin that also holds the
+    // refined polygons (they stay within a fine tolerance of the same contours).
+    let pad = Point::splat(4.0 * res);
+    let regions: Vec<Rect> = boxes
+        .iter()
+        .flatten()
+        .map(|b| Rect::new(b.min - pad, b.max + pad))
+        .collect();
     let mut near = Vec::new();
-    let mut grid = Grid::new(map, field, threshold, (r - res).max(0.0), &mut near);
+    let mut grid = Grid::new(
+        map,
+        field,
+        threshold,
+        (r - res).max(0.0),
+        &regions,
+        &mut near,
+    );
     // Witnesses: points free in the true model that no grown polygon may cover, the query
     // points with clearance ≥ R and the bottlenecks of passages too narrow for the pixel test
     // (saddles.rs). A covered one refines the outlines near it, and gets corner fans fine
@@ -168,9 +187,6 @@ pub fn refine(
     // How many times each obstacle was refined (its reach doubles each time).
     let mut times = vec![0u32; approx.len()];
     let base_reach = r + excess + 2.0 * epsilon + res;
-    // Each mDP polygon's box grown by the growth's reach: a point outside is not covered.
-    let reach = params.grow() / (params.max_join_angle / 2.0).cos() + 1e-6;
-    let mut boxes: Vec<Option<Rect>> = approx.iter().map(|a| grown_box(&a.mdp, reach)).collect();
     let mut pieces = Vec::new();
     let mut out = Refinement {
         join_angle: fine_join,
@@ -499,14 +515,17 @@ struct Grid {
 }
 
 impl Grid {
-    /// The grid of `map`'s free centres (clearance ≥ `threshold`); the centres that are not
-    /// free but may have clearance ≥ `band` (estimated from the field) and are ridge cells
-    /// (those near a sub-pixel passage's bottleneck) go to `near` as (row, col).
+    /// The grid of `map`'s free centres (clearance ≥ `threshold`) inside the regions
+    /// `within` (elsewhere no centre is free: the refinement looks only near the grown
+    /// polygons); the centres there that are not free but may have clearance ≥ `band`
+    /// (estimated from the field) and are ridge cells (those near a sub-pixel passage's
+    /// bottleneck) go to `near` as (row, col).
     fn new(
         map: &OccupancyMap,
         field: &DistanceField,
         threshold: f64,
         band: f64,
+        within: &[Rect],
         near: &mut Vec<(u32, u32)>,
     ) -> Grid {
         let (w, h, res, origin) = (map.width(), map.height(), map.resolution(), map.origin());
@@ -577,57 +596,98 @@ impl Grid {
                 }
             }
         };
+        // The regions' cells, (first row, last row, first column, last column), by first row:
+        // a sweep keeps those on the current row.
+        let top = origin.y + h as f64 * res;
+        let mut regions: Vec<(usize, usize, usize, usize)> = within
+            .iter()
+            .filter_map(|r| {
+                let row_lo = ((top - r.max.y) / res - 0.5).ceil().max(0.0);
+                let row_hi = ((top - r.min.y) / res - 0.5).floor().min(h as f64 - 1.0);
+                let col_lo = ((r.min.x - origin.x) / res - 0.5).ceil().max(0.0);
+                let col_hi = ((r.max.x - origin.x) / res - 0.5)
+                    .floor()
+                    .min(w as f64 - 1.0);
+                (row_hi >= row_lo && col_hi >= col_lo).then_some((
+                    row_lo as usize,
+                    row_hi as usize,
+                    col_lo as usize,
+                    col_hi as usize,
+                ))
+            })
+            .collect();
+        regions.sort_unstable();
+        let (mut next, mut active, mut spans) = (0, Vec::new(), Vec::new());
         for row in 0..h {
             flush(&mut pending, row);
             row_start.push(runs.len());
+            while next < regions.len() && regions[next].0 <= row {
+                active.push(regions[next]);
+                next += 1;
+            }
+            active.retain(|a| a.1 >= row);
             let y = origin.y + (h - row) as f64 * res - res / 2.0;
             let wall = (y - bounds.min.y).min(bounds.max.y - y);
-            if wall < band {
+            if wall < band || active.is_empty() {
                 continue;
+            }
+            // This row's columns inside a region (merged) and off the walls.
+            spans.clear();
+            spans.extend(active.iter().map(|a| (a.2, a.3 + 1)));
+            spans.sort_unstable();
+            let mut merged: Vec<(usize, usize)> = Vec::with_capacity(spans.len());
+            for &(lo, hi) in &spans {
+                match merged.last_mut() {
+                    Some(last) if lo <= last.1 => last.1 = last.1.max(hi),
+                    _ => merged.push((lo, hi)),
+                }
             }
             let row_free = wall >= threshold;
             let base = (row + 1) * stride + 1;
-            let mut run: Option<u32> = None;
             let d2s = field.squared_row(row);
-            let mut col = band_cols.start;
-            while col < band_cols.end {
-                // Most centres are far from every obstacle: whole chunks of surely free ones
-                // are flagged at once (a compare that vectorises, then a fill).
-                if row_free && col >= free_cols.start && col + CHUNK <= free_cols.end {
-                    let chunk = &d2s[col..col + CHUNK];
-                    if chunk
-                        .iter()
-                        .fold(true, |all, &d| all & (d >= surely_free_u))
-                    {
-                        cells[base + col..base + col + CHUNK].fill(flag::FREE);
+            for &(lo, hi) in &merged {
+                let (start, end) = (lo.max(band_cols.start), hi.min(band_cols.end));
+                let mut run: Option<u32> = None;
+                let mut col = start;
+                while col < end {
+                    // Most centres are far from every obstacle: whole chunks of surely free
+                    // ones are flagged at once (a compare that vectorises, then a fill).
+                    if row_free && col >= free_cols.start && col + CHUNK <= free_cols.end.min(end) {
+                        let chunk = &d2s[col..col + CHUNK];
+                        if chunk
+                            .iter()
+                            .fold(true, |all, &d| all & (d >= surely_free_u))
+                        {
+                            cells[base + col..base + col + CHUNK].fill(flag::FREE);
+                            run.get_or_insert(col as u32);
+                            col += CHUNK;
+                            continue;
+                        }
+                    }
+                    // u32::MAX (nothing occupied) is far beyond every threshold.
+                    let d2 = f64::from(d2s[col]);
+                    let free = d2 >= surely_free && row_free && free_cols.contains(&col)
+                        || (d2 >= never_free
+                            && d2 < surely_free
+                            && row_free
+                            && free_cols.contains(&col)
+                            && exactly_free(row, col, d2));
+                    if free {
+                        cells[base + col] = flag::FREE;
                         run.get_or_insert(col as u32);
-                        col += CHUNK;
-                        continue;
+                    } else {
+                        if d2 >= band_d2 {
+                            pending.push_back((row as u32, col as u32));
+                        }
+                        if let Some(first) = run.take() {
+                            runs.push((first, col as u32 - 1));
+                        }
                     }
+                    col += 1;
                 }
-                // u32::MAX (nothing occupied) is far beyond every threshold.
-                let d2 = f64::from(d2s[col]);
-                let free = d2 >= surely_free && row_free && free_cols.contains(&col)
-                    || (d2 >= never_free
-                        && d2 < surely_free
-                        && row_free
-                        && free_cols.contains(&col)
-                        && exactly_free(row, col, d2));
-                if free {
-                    cells[base + col] = flag::FREE;
-                    run.get_or_insert(col as u32);
-                } else {
-                    if d2 >= band_d2 {
-                        pending.push_back((row as u32, col as u32));
-                    }
-                    if let Some(first) = run.take() {
-                        runs.push((first, col as u32 - 1));
-                    }
+                if let Some(first) = run {
+                    runs.push((first, end as u32 - 1));
                 }
-                col += 1;
-            }
-            if let Some(first) = run {
-                runs.push((first, band_cols.end as u32 - 1));
             }
         }
         flush(&mut pending, usize::MAX);
@@ -1175,7 +1235,7 @@ mod tests {
         let approx = super::super::approximate(&obstacles, 1.0, &map.bounds()).unwrap();
         let mdp: Vec<Polygon> = approx.iter().map(|a| a.mdp.clone()).collect();
         let cspace = inflate(&mdp, map.bounds(), &params).unwrap();
-        let mut grid = Grid::new(&map, &field, 0.5, 0.5, &mut Vec::new());
+        let mut grid = Grid::new(&map, &field, 0.5, 0.5, &[map.bounds()], &mut Vec::new());
         let boxes: Vec<Option<Rect>> = approx.iter().map(|a| grown_box(&a.mdp, 1.0)).collect();
         grid.cover(
             &approx,
@@ -1218,7 +1278,7 @@ mod tests {
         // pocket's own cells are kept).
         let map = OccupancyMap::from_fn(20, 20, 1.0, |_, _| false);
         let field = DistanceField::new(&map);
-        let mut grid = Grid::new(&map, &field, 0.0, 0.0, &mut Vec::new());
+        let mut grid = Grid::new(&map, &field, 0.0, 0.0, &[map.bounds()], &mut Vec::new());
         for row in 5..15 {
             for col in 5..15 {
                 let ring = !(7..13).contains(&row) || !(7..13).contains(&col);
@@ -1230,7 +1290,7 @@ mod tests {
         }
         assert!(!grid.blocking(false, &mut Vec::new()).is_empty());
         // A covered strip along an obstacle only widens it: no block.
-        let mut grid = Grid::new(&map, &field, 0.0, 0.0, &mut Vec::new());
+        let mut grid = Grid::new(&map, &field, 0.0, 0.0, &[map.bounds()], &mut Vec::new());
         for row in 5..15 {
             for col in 3..8 {
                 let i = grid.index(row, col);
@@ -1274,7 +1334,14 @@ mod tests {
                 (x >> 33).is_multiple_of(density)
             });
             let field = DistanceField::new(&map);
-            let grid = Grid::new(&map, &field, threshold, threshold, &mut Vec::new());
+            let grid = Grid::new(
+                &map,
+                &field,
+                threshold,
+                threshold,
+                &[map.bounds()],
+                &mut Vec::new(),
+            );
             let mut free = 0;
             for row in 0..map.height() {
                 for col in 0..map.width() {
