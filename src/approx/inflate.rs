@@ -11,7 +11,7 @@
 
 use crate::geometry::geo_bridge::{from_geo, ring_to_geo, to_geo};
 use crate::geometry::{
-    Containment, EPS, Point, Polygon, Rect, cross, remove_collinear, ring_edges,
+    Containment, EPS, Point, Polygon, Rect, bounding_box, cross, remove_collinear, ring_edges,
 };
 
 /// Parameters of the inflation.
@@ -181,27 +181,55 @@ pub fn inflate_joined(
     }
     let merged = geo::unary_union(&pieces);
     let inner_geo = to_geo(&Polygon::new(inner.ring(), vec![]));
+    // Each polygon by the x of its first vertex, so an obstacle tests only the polygons whose
+    // first vertex is in its box (not all of them: that was quadratic on speckled maps).
+    let mut firsts: Vec<(f64, usize)> = polygons
+        .iter()
+        .enumerate()
+        .filter_map(|(k, p)| p.exterior.first().map(|v| (v.x, k)))
+        .collect();
+    firsts.sort_by(|a, b| a.0.total_cmp(&b.0));
     let mut obstacles: Vec<CspaceObstacle> = merged
         .0
         .iter()
         .map(|g| {
             let polygon = tidy(from_geo(g));
-            let clipped = geo::BooleanOps::intersection(g, &inner_geo)
-                .0
-                .iter()
-                .map(|c| tidy(from_geo(c)))
-                .filter(|c| c.area() > EPS)
-                .collect();
-            let members = polygons
-                .iter()
-                .enumerate()
-                .filter(|(_, p)| {
-                    p.exterior
-                        .first()
-                        .is_some_and(|&v| polygon.containment(v, 1e-6) != Containment::Outside)
-                })
-                .map(|(k, _)| k)
-                .collect();
+            let bounds = bounding_box(&polygon.exterior);
+            // Only an obstacle reaching the workspace's shrunk border needs clipping.
+            let inside = bounds.is_some_and(|b| {
+                b.min.x > inner.min.x
+                    && b.min.y > inner.min.y
+                    && b.max.x < inner.max.x
+                    && b.max.y < inner.max.y
+            });
+            let clipped = if inside {
+                vec![polygon.clone()]
+            } else {
+                geo::BooleanOps::intersection(g, &inner_geo)
+                    .0
+                    .iter()
+                    .map(|c| tidy(from_geo(c)))
+                    .filter(|c| c.area() > EPS)
+                    .collect()
+            };
+            let mut members: Vec<usize> = match bounds {
+                Some(b) => {
+                    let lo = firsts.partition_point(|f| f.0 < b.min.x - 1e-6);
+                    firsts[lo..]
+                        .iter()
+                        .take_while(|f| f.0 <= b.max.x + 1e-6)
+                        .map(|f| f.1)
+                        .filter(|&k| {
+                            let v = polygons[k].exterior[0];
+                            v.y >= b.min.y - 1e-6
+                                && v.y <= b.max.y + 1e-6
+                                && polygon.containment(v, 1e-6) != Containment::Outside
+                        })
+                        .collect()
+                }
+                None => Vec::new(),
+            };
+            members.sort_unstable();
             CspaceObstacle {
                 polygon,
                 members,

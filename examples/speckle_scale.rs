@@ -1,0 +1,87 @@
+//! Issue 14's scaling maps: square maps with 0.4 % random speckle (a fixed seed), R = 0.05 m at
+//! 0.05 m/px, ε auto. Prints, per size, the obstacles, each preparation stage's time, the
+//! Maklink lines, the peak memory so far, and the log-log slope of preparation time against
+//! the obstacle count between consecutive sizes.
+//!
+//! `cargo run --release --example speckle_scale -- 1000 2000` (sizes in pixels; default 1000 2000)
+
+use std::time::Instant;
+
+use gullpath::map::OccupancyMap;
+use gullpath::pipeline::MethodConfig;
+use rand::{Rng, SeedableRng};
+
+/// A `size` × `size` px map at 0.05 m/px with each pixel occupied with probability 0.4 %
+/// (seeded, so the same size gives the same map).
+fn speckle(size: usize, seed: u64) -> OccupancyMap {
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let occupied: Vec<bool> = (0..size * size).map(|_| rng.random_bool(0.004)).collect();
+    OccupancyMap::from_fn(size, size, 0.05, |c, r| occupied[r * size + c])
+}
+
+/// Peak resident memory of this process so far, MiB (Linux; 0 elsewhere).
+fn peak_rss_mib() -> f64 {
+    std::fs::read_to_string("/proc/self/status")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("VmHWM:"))
+                .and_then(|l| l.split_whitespace().nth(1)?.parse::<f64>().ok())
+        })
+        .map_or(0.0, |kib| kib / 1024.0)
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let sizes: Vec<usize> = std::env::args()
+        .skip(1)
+        .map(|a| a.parse())
+        .collect::<Result<_, _>>()?;
+    let sizes = if sizes.is_empty() {
+        vec![1000, 2000]
+    } else {
+        sizes
+    };
+    let config = MethodConfig::new(0.05);
+    println!(
+        "{:>6} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>8} {:>7}",
+        "px",
+        "obstacles",
+        "contours",
+        "approx",
+        "inflate",
+        "refine",
+        "maklink",
+        "index",
+        "total_ms",
+        "lines",
+        "rss_MiB"
+    );
+    let mut last: Option<(f64, f64)> = None;
+    for size in sizes {
+        let map = speckle(size, 1);
+        let t = Instant::now();
+        let prepared = config.prepare(&map)?;
+        let wall = t.elapsed().as_secs_f64() * 1e3;
+        let p = &prepared.timing;
+        let n = prepared.obstacles.len() as f64;
+        println!(
+            "{size:>6} {n:>9} {:>9.1} {:>9.1} {:>9.1} {:>9.1} {:>9.1} {:>9.1} {wall:>9.1} {:>8} {:>7.0}",
+            p.contours,
+            p.approx,
+            p.inflate,
+            p.refine,
+            p.maklink,
+            p.index,
+            prepared.maklink.lines.len(),
+            peak_rss_mib()
+        );
+        if let Some((n0, t0)) = last {
+            println!(
+                "       slope of log(time) over log(obstacles): {:.2}",
+                (wall / t0).ln() / (n / n0).ln()
+            );
+        }
+        last = Some((n, wall));
+    }
+    Ok(())
+}
