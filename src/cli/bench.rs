@@ -3,7 +3,7 @@
 //! `results.csv`, `results.json` in the output directory, with Tables 1–2 (the ε sweep).
 //! `--shard I/N` runs a deterministic slice; `--merge DIR…` joins the slices.
 
-use std::io::{IsTerminal, Write as _};
+use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
 use clap::Args;
@@ -139,7 +139,7 @@ pub(super) fn run(args: &BenchArgs) -> Result<(), Failure> {
         shard,
     };
     let jobs = job_count(&scenarios, &config);
-    let bar = progress_bar(jobs as u64);
+    let bar = super::progress::bar(jobs as u64);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
@@ -191,19 +191,6 @@ fn load_scenario(path: &Path, limits: &InputLimits) -> Result<BenchScenario, Fai
         added: s.added_obstacles.clone(),
         map,
     })
-}
-
-fn progress_bar(n: u64) -> indicatif::ProgressBar {
-    if !std::io::stderr().is_terminal() {
-        return indicatif::ProgressBar::hidden();
-    }
-    let bar = indicatif::ProgressBar::new(n);
-    if let Ok(style) = indicatif::ProgressStyle::with_template(
-        "{elapsed_precise} [{bar:40}] {pos}/{len} runs, eta {eta}",
-    ) {
-        bar.set_style(style.progress_chars("=> "));
-    }
-    bar
 }
 
 /// Tables 1–2 of the paper on `scenario`'s map: the ε sweep on its largest obstacle

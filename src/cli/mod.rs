@@ -19,6 +19,7 @@ mod movingai;
 mod optimizer_args;
 mod outputs;
 mod plan;
+mod progress;
 mod query;
 mod render;
 mod summary;

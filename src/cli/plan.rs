@@ -238,11 +238,16 @@ fn execute(
         paper: config.paper,
         keep_free: query.iter().flat_map(|q| [q.start, q.goal]).collect(),
     };
-    let prepared = pipeline::prepare_with(&map, eps, r, &options)?;
+    let spinner = super::progress::spinner("preparing the map (stages 1–3)");
+    let prepared = pipeline::prepare_with(&map, eps, r, &options);
+    spinner.finish_and_clear();
+    let prepared = prepared?;
+    let spinner = super::progress::spinner("exact reference (pixel model)");
     let (exact, exact_build_ms) = match query {
         Some(_) => exact_reference(settings.reference, &prepared, &map, r),
         None => (None, 0.0),
     };
+    spinner.finish_and_clear();
     let recording = outputs.rrd.as_ref().map(Recording::create).transpose()?;
     let rrd_path = outputs.rrd.as_ref().map(OutputTarget::path);
     let rec_err =
