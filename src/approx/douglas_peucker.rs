@@ -10,8 +10,9 @@ use crate::geometry::{
 
 /// The DP tolerance: one ε for the whole ring (the paper's), or one per contour point (stage
 /// 2b refines a ring only near where it closed a passage). A chain is kept as one edge when
-/// no point deviates by more than its own tolerance; otherwise it is split at the point that
-/// exceeds its tolerance most (with one ε: the farthest point, as the paper has it).
+/// no point deviates by more than its own tolerance; otherwise it is split at its farthest
+/// point (as the paper has it) when that one exceeds its tolerance, else at the point that
+/// exceeds its tolerance most, so a finer stretch adds vertices only near itself.
 #[derive(Debug, Clone, Copy)]
 pub enum Tolerance<'a> {
     Uniform(f64),
@@ -48,8 +49,13 @@ pub fn douglas_peucker_closed_simple(ring: &[Point], epsilon: f64) -> Vec<usize>
 
 /// [`douglas_peucker_closed_simple`] with a per-point tolerance.
 pub fn douglas_peucker_closed_simple_with(ring: &[Point], epsilon: Tolerance<'_>) -> Vec<usize> {
+    make_simple(ring, douglas_peucker_closed_with(ring, epsilon))
+}
+
+/// The splits of [`douglas_peucker_closed_simple`] applied to `kept`, the plain closed DP of
+/// `ring` (so a caller that needs both runs DP once).
+pub fn make_simple(ring: &[Point], mut kept: Vec<usize>) -> Vec<usize> {
     let n = ring.len();
-    let mut kept = douglas_peucker_closed_with(ring, epsilon);
     for _ in 0..n {
         let m = kept.len();
         if m < 3 {
@@ -142,26 +148,37 @@ fn simplify_chain(
         let (pa, pb) = (ring[a % n], ring[b % n]);
         let dir = pb - pa;
         let len = dir.length();
-        let (far, dmax) = (a + 1..b)
-            .map(|k| {
-                let d = if len > 0.0 {
-                    cross(dir, ring[k % n] - pa).abs() / len
-                } else {
-                    ring[k % n].distance(pa)
-                };
-                match epsilon {
-                    Tolerance::Uniform(_) => (k, d),
-                    Tolerance::PerPoint(t) => (k, d - t[k % n]),
-                }
-            })
-            .fold((a, f64::NEG_INFINITY), |best, cur| {
-                if cur.1 > best.1 { cur } else { best }
-            });
-        let split = match epsilon {
-            Tolerance::Uniform(e) => dmax > e,
-            Tolerance::PerPoint(_) => dmax > 0.0,
+        let deviation = |k: usize| {
+            if len > 0.0 {
+                cross(dir, ring[k % n] - pa).abs() / len
+            } else {
+                ring[k % n].distance(pa)
+            }
         };
-        if split {
+        // The farthest point, as the paper has it; with a tolerance per point, where it is
+        // within its own tolerance, the point exceeding its tolerance most (if any). So a
+        // chain the one-ε DP would split is split where that DP splits it, and the extra
+        // vertices of a finer stretch stay within the chains that hold it: refining one
+        // stretch leaves the rest of the outline as it was.
+        let (mut far, mut dmax) = (a, f64::NEG_INFINITY);
+        let (mut over, mut excess) = (a, 0.0);
+        for k in a + 1..b {
+            let d = deviation(k);
+            if d > dmax {
+                (far, dmax) = (k, d);
+            }
+            if let Tolerance::PerPoint(t) = epsilon
+                && d - t[k % n] > excess
+            {
+                (over, excess) = (k, d - t[k % n]);
+            }
+        }
+        let split = match epsilon {
+            Tolerance::Uniform(e) => Some(far).filter(|_| dmax > e),
+            Tolerance::PerPoint(t) if dmax > t[far % n] => Some(far),
+            Tolerance::PerPoint(_) => Some(over).filter(|_| excess > 0.0),
+        };
+        if let Some(far) = split {
             found.push(far);
             stack.push((a, far));
             stack.push((far, b));
@@ -222,6 +239,35 @@ mod tests {
         assert!(!coarse.contains(&Point::new(2.3, 1.0)), "{coarse:?}");
     }
 
+
+    #[test]
+    fn a_finer_stretch_keeps_every_vertex_of_the_coarse_simplification() {
+        // A wobbly ring of 400 points: lowering the tolerance on 20 of them keeps every
+        // vertex the one-ε DP keeps and adds vertices only in the chains holding the stretch.
+        let ring: Vec<Point> = (0..400)
+            .map(|k| {
+                let a = std::f64::consts::TAU * k as f64 / 400.0;
+                let r = 10.0 + 0.4 * (7.0 * a).sin() + 0.15 * (23.0 * a).cos();
+                Point::new(r * a.cos(), r * a.sin())
+            })
+            .collect();
+        let coarse = douglas_peucker_closed(&ring, 0.5);
+        let mut local = vec![0.5; ring.len()];
+        for t in &mut local[100..120] {
+            *t = 0.01;
+        }
+        let fine = douglas_peucker_closed_with(&ring, Tolerance::PerPoint(&local));
+        assert!(coarse.iter().all(|k| fine.contains(k)), "{coarse:?} ⊄ {fine:?}");
+        assert!(fine.len() > coarse.len() + 5, "{} vs {}", fine.len(), coarse.len());
+        // The added vertices lie between the coarse vertices around the stretch.
+        let (lo, hi) = (
+            coarse.iter().copied().filter(|&k| k <= 100).max().unwrap_or(0),
+            coarse.iter().copied().filter(|&k| k >= 119).min().unwrap_or(400),
+        );
+        for k in fine.iter().filter(|k| !coarse.contains(k)) {
+            assert!((lo..=hi).contains(k), "vertex {k} outside {lo}..={hi}");
+        }
+    }
     #[test]
     fn thin_ring_collapses_to_two_points() {
         let ring = vec![

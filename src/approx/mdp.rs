@@ -27,7 +27,9 @@
 //! so their edges shift into the hole and the free region only shrinks. A hole whose shrunken
 //! polygon is not valid is filled (dropped), which keeps the result conservative.
 
-use super::douglas_peucker::{Tolerance, douglas_peucker_closed_simple_with};
+use super::douglas_peucker::{
+    Tolerance, douglas_peucker_closed_simple_with, douglas_peucker_closed_with, make_simple,
+};
 use crate::geometry::{
     Containment, EPS, Point, cross, distance_point_segment, farthest_pair, line_intersection,
     point_in_ring, region_within, remove_collinear, ring_edges, ring_is_simple, segments_cross,
@@ -121,7 +123,17 @@ pub fn mdp_outer_with_params(
     epsilon: Tolerance<'_>,
     params: &MdpParams,
 ) -> MdpRing {
-    let dp = douglas_peucker_closed_simple_with(contour, epsilon);
+    mdp_outer_from_dp(
+        contour,
+        douglas_peucker_closed_with(contour, epsilon),
+        params,
+    )
+}
+
+/// [`mdp_outer_with_params`] from the contour's plain closed DP (`douglas_peucker_closed_with`),
+/// for a caller that keeps that too.
+pub fn mdp_outer_from_dp(contour: &[Point], plain_dp: Vec<usize>, params: &MdpParams) -> MdpRing {
+    let dp = make_simple(contour, plain_dp);
     if dp.len() < 3 {
         return MdpRing {
             ring: oriented_box(contour, params.safety),

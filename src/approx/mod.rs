@@ -13,15 +13,15 @@ mod saddles;
 pub mod sweep;
 
 pub use douglas_peucker::{
-    Tolerance, douglas_peucker_closed, douglas_peucker_closed_simple, douglas_peucker_ring,
-    douglas_peucker_ring_with,
+    Tolerance, douglas_peucker_closed, douglas_peucker_closed_simple, douglas_peucker_closed_with,
+    douglas_peucker_ring, douglas_peucker_ring_with,
 };
 pub use inflate::{
     Cspace, CspaceObstacle, FanSpot, FineFans, InflateError, InflateParams, inflate, inflate_joined,
 };
 pub use mdp::{
     Construction, MdpParams, MdpRing, mdp_hole, mdp_hole_with, mdp_hole_with_params, mdp_outer,
-    mdp_outer_with, mdp_outer_with_params,
+    mdp_outer_from_dp, mdp_outer_with, mdp_outer_with_params,
 };
 pub use refine::{RefineError, RefinedObstacle, Refinement, refine};
 
@@ -153,8 +153,10 @@ fn approximate_rings<'a>(
     hole_tolerance: impl Fn(usize) -> Tolerance<'a>,
     map: &Rect,
 ) -> ApproxObstacle {
-    let outer = mdp_outer_with(&obstacle.outer, outer_tolerance);
-    let dp = douglas_peucker_ring_with(&obstacle.outer, outer_tolerance);
+    // One DP run for both the DP polygon and the mDP ring built on it.
+    let plain = douglas_peucker_closed_with(&obstacle.outer, outer_tolerance);
+    let dp = plain.iter().map(|&k| obstacle.outer[k]).collect();
+    let outer = mdp_outer_from_dp(&obstacle.outer, plain, &MdpParams::default());
     let mut holes = Vec::new();
     let mut filled_holes = 0;
     for (h, hole) in obstacle.holes.iter().enumerate() {

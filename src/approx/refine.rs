@@ -510,6 +510,8 @@ struct Grid {
     dirty: Vec<bool>,
     /// The dirty tiles.
     dirty_tiles: Vec<usize>,
+    /// Summed-area table of `dirty`, (tiles per row + 1) × (tile rows + 1).
+    dirty_sum: Vec<u32>,
     /// Tiles per row.
     tiles_w: usize,
 }
@@ -520,7 +522,7 @@ impl Grid {
     /// polygons); the centres there that are not free but may have clearance ≥ `band`
     /// (estimated from the field) and are ridge cells (those near a sub-pixel passage's
     /// bottleneck) go to `near` as (row, col).
-    fn new(
+        fn new(
         map: &OccupancyMap,
         field: &DistanceField,
         threshold: f64,
@@ -543,6 +545,9 @@ impl Grid {
         let band_d2 = (band / res + 0.5).max(0.0).powi(2);
         // The field's squared distances are whole numbers: d2 ≥ surely_free ⟺ d2 ≥ its ceiling.
         let surely_free_u = surely_free.ceil().min(f64::from(u32::MAX)) as u32;
+        // Below both `never_free` and `band_d2` a centre is neither free nor a ridge
+        // candidate: d2 < dull_u ⟺ d2 < both (whole numbers).
+        let dull_u = never_free.min(band_d2).ceil().min(f64::from(u32::MAX)) as u32;
         // In the band, the squares that can be nearer than t: occupied centres at an offset
         // (dx, dy) with dx² + dy² below `surely_free` (farther ones are ≥ t away) and both
         // non-zero (on an axis the square is √(dx² + dy²) − ½ ≥ t away), whose square is
@@ -664,6 +669,18 @@ impl Grid {
                             continue;
                         }
                     }
+                    // Inside and next to the obstacles, whole chunks are neither free nor
+                    // in the ridge band: they end the run and are skipped.
+                    if col + CHUNK <= end {
+                        let chunk = &d2s[col..col + CHUNK];
+                        if chunk.iter().fold(true, |all, &d| all & (d < dull_u)) {
+                            if let Some(first) = run.take() {
+                                runs.push((first, col as u32 - 1));
+                            }
+                            col += CHUNK;
+                            continue;
+                        }
+                    }
                     // u32::MAX (nothing occupied) is far beyond every threshold.
                     let d2 = f64::from(d2s[col]);
                     let free = d2 >= surely_free && row_free && free_cols.contains(&col)
@@ -705,6 +722,7 @@ impl Grid {
             covered: Vec::new(),
             dirty: vec![false; stride.div_ceil(TILE) * (h + 2).div_ceil(TILE)],
             dirty_tiles: Vec::new(),
+            dirty_sum: Vec::new(),
             tiles_w: stride.div_ceil(TILE),
         }
     }
@@ -747,7 +765,7 @@ impl Grid {
     }
 
     /// Marks the tiles holding cells of `rects` dirty; returns the box around the rects.
-    fn mark_dirty(&mut self, rects: &[Rect]) -> Rect {
+        fn mark_dirty(&mut self, rects: &[Rect]) -> Rect {
         let mut all = Rect::new(Point::splat(f64::INFINITY), Point::splat(f64::NEG_INFINITY));
         for rect in rects {
             all = Rect::new(all.min.min(rect.min), all.max.max(rect.max));
@@ -765,7 +783,44 @@ impl Grid {
                 }
             }
         }
+        // Summed-area table of the dirty tiles, for `touches_dirty`.
+        let tw = self.tiles_w;
+        let th = self.dirty.len() / tw;
+        self.dirty_sum.clear();
+        self.dirty_sum.resize((tw + 1) * (th + 1), 0);
+        for tr in 0..th {
+            for tc in 0..tw {
+                let here = u32::from(self.dirty[tr * tw + tc]);
+                self.dirty_sum[(tr + 1) * (tw + 1) + tc + 1] = here
+                    + self.dirty_sum[tr * (tw + 1) + tc + 1]
+                    + self.dirty_sum[(tr + 1) * (tw + 1) + tc]
+                    - self.dirty_sum[tr * (tw + 1) + tc];
+            }
+        }
         all
+    }
+
+    /// Whether a cell whose centre lies in `rect` may be in a dirty tile (whole tiles are
+    /// tested), from the summed-area table `mark_dirty` left.
+    fn touches_dirty(&self, rect: &Rect) -> bool {
+        let Some((rows, cols)) = self.cells_in(rect) else {
+            return false;
+        };
+        let tw = self.tiles_w + 1;
+        let th = self.dirty_sum.len() / tw;
+        if th == 0 {
+            return false;
+        }
+        let (r0, r1) = (
+            (rows.start() + 1) / TILE,
+            ((rows.end() + 1) / TILE + 1).min(th - 1),
+        );
+        let (c0, c1) = (
+            (cols.start() + 1) / TILE,
+            ((cols.end() + 1) / TILE + 1).min(tw - 1),
+        );
+        let sum = |r: usize, c: usize| i64::from(self.dirty_sum[r * tw + c]);
+        sum(r1, c1) - sum(r0, c1) - sum(r1, c0) + sum(r0, c0) > 0
     }
 
     fn clear_dirty(&mut self) {
@@ -803,7 +858,7 @@ impl Grid {
 
     /// Marks every free centre inside a grown mDP polygon with its owner. With `dirty`, only
     /// the `DIRTY` cells (inside that box) are marked again: elsewhere nothing moved.
-    fn cover(
+        fn cover(
         &mut self,
         approx: &[ApproxObstacle],
         params: &InflateParams,
@@ -821,23 +876,18 @@ impl Grid {
             !clear
         });
         self.covered = covered;
-        let within = |b: &Rect| {
-            dirty.is_none_or(|d| {
-                b.min.x <= d.max.x && b.max.x >= d.min.x && b.min.y <= d.max.y && b.max.y >= d.min.y
-            })
-        };
         let only_dirty = dirty.is_some();
         let mut xs = Vec::new();
         let mut edges = Vec::new();
         for (m, a) in approx.iter().enumerate() {
-            if !boxes[m].as_ref().is_some_and(within) {
+            if !boxes[m].is_some_and(|b| !only_dirty || self.touches_dirty(&b)) {
                 continue;
             }
             let tag = m as u32 + 1;
             self.fill_polygon(&a.mdp, dirty, tag, only_dirty, &mut xs, &mut edges);
             grown_pieces(&a.mdp, params, fans, m, pieces);
             for ring in pieces.iter() {
-                if bounding_box(ring).as_ref().is_some_and(within) {
+                if bounding_box(ring).is_some_and(|b| !only_dirty || self.touches_dirty(&b)) {
                     self.rasterise(ring, tag, only_dirty, &mut xs);
                 }
             }
@@ -846,7 +896,7 @@ impl Grid {
 
     /// Marks the free centres inside `poly` (even-odd over its rings), in the rows of
     /// `rows_of` if given: an active-edge scan, so each row costs only the edges it crosses.
-    fn fill_polygon(
+        fn fill_polygon(
         &mut self,
         poly: &Polygon,
         rows_of: Option<Rect>,
@@ -901,7 +951,7 @@ impl Grid {
     }
 
     /// Marks the free centres inside the small ring `ring` (even-odd) with `tag`.
-    fn rasterise(&mut self, ring: &[Point], tag: u32, only_dirty: bool, xs: &mut Vec<f64>) {
+        fn rasterise(&mut self, ring: &[Point], tag: u32, only_dirty: bool, xs: &mut Vec<f64>) {
         let Some(bb) = bounding_box(ring) else {
             return;
         };
@@ -967,7 +1017,7 @@ impl Grid {
     /// With `only_dirty`, only the blobs with a cell in a dirty tile are tested (the others are as
     /// they were), and the `carried` blockings of blobs tested again are dropped (they are
     /// found again if they still block).
-    fn blocking(&mut self, only_dirty: bool, carried: &mut Vec<Blocking>) -> Vec<Blocking> {
+        fn blocking(&mut self, only_dirty: bool, carried: &mut Vec<Blocking>) -> Vec<Blocking> {
         let mut out = Vec::new();
         let mut stack = Vec::new();
         let mut blob = Vec::new();
@@ -1041,7 +1091,7 @@ impl Grid {
     /// Whether a 4-connected part of the blob (its cells flagged `IN_BLOB`) has no
     /// 4-neighbour that is neither kept nor in the blob: then that part is a whole background
     /// component (a hole or a pocket).
-    fn encloses_background(&mut self, blob: &[usize], stack: &mut Vec<usize>) -> bool {
+        fn encloses_background(&mut self, blob: &[usize], stack: &mut Vec<usize>) -> bool {
         let s = (self.w + 2) as isize;
         let four = [-s, -1, 1, s];
         for &seed in blob {
@@ -1079,7 +1129,7 @@ impl Grid {
     /// every other window holding a blob cell holds a cell outside the blob, which is an 8-
     /// neighbour of it: so only the windows of the blob's `rim` (cells with a neighbour
     /// outside the blob) are counted.
-    fn euler_change(&mut self, rim: &[usize]) -> i64 {
+        fn euler_change(&mut self, rim: &[usize]) -> i64 {
         // Padded indices: row and column 0 and the last ones are the pad (never kept).
         let stride = self.w + 2;
         let window = |cells: &[u8], i: usize, with_blob: bool| -> i64 {

@@ -21,30 +21,33 @@ pub fn overlapping_pairs(
     tol: f64,
     mut visit: impl FnMut(usize, usize) -> bool,
 ) -> bool {
-    sweep(&[segments], tol, |a, b| visit(a.1.min(b.1), a.1.max(b.1)))
+    sweep(&[segments], tol, false, |a, b| {
+        visit(a.1.min(b.1), a.1.max(b.1))
+    })
 }
 
 /// Calls `visit(i, j)` for every segment `i` of `a` and `j` of `b` whose bounding boxes, grown
-/// by `tol`, overlap, until `visit` returns true; returns whether it did.
+/// by `tol`, overlap, until `visit` returns true; returns whether it did. Pairs within one set
+/// are never looked at, so a long contour against a few long edges costs about what the
+/// overlapping pairs do.
 pub fn overlapping_pairs_between(
     a: &[(Point, Point)],
     b: &[(Point, Point)],
     tol: f64,
     mut visit: impl FnMut(usize, usize) -> bool,
 ) -> bool {
-    sweep(&[a, b], tol, |x, y| {
-        if x.0 == y.0 {
-            return false;
-        }
+    sweep(&[a, b], tol, true, |x, y| {
         let (from_a, from_b) = if x.0 == 0 { (x, y) } else { (y, x) };
         visit(from_a.1, from_b.1)
     })
 }
 
-/// The sweep over all sets' boxes by their left side; `visit((set, index), (set, index))`.
+/// The sweep over all sets' boxes by their left side; `visit((set, index), (set, index))`,
+/// only for pairs from different sets when `across`. Each set keeps its own active list.
 fn sweep(
     sets: &[&[(Point, Point)]],
     tol: f64,
+    across: bool,
     mut visit: impl FnMut((u8, usize), (u8, usize)) -> bool,
 ) -> bool {
     let grow = Point::splat(tol);
@@ -64,17 +67,24 @@ fn sweep(
         })
         .collect();
     entries.sort_by(|x, y| x.min.x.total_cmp(&y.min.x));
-    let mut active: Vec<usize> = Vec::new();
+    let mut active: Vec<Vec<usize>> = vec![Vec::new(); sets.len()];
     for (k, e) in entries.iter().enumerate() {
-        active.retain(|&j| entries[j].max.x >= e.min.x);
-        for &j in &active {
-            let o = &entries[j];
-            if o.max.y >= e.min.y && o.min.y <= e.max.y && visit((o.set, o.index), (e.set, e.index))
-            {
-                return true;
+        for (set, list) in active.iter_mut().enumerate() {
+            if across && set == usize::from(e.set) {
+                continue;
+            }
+            list.retain(|&j| entries[j].max.x >= e.min.x);
+            for &j in list.iter() {
+                let o = &entries[j];
+                if o.max.y >= e.min.y
+                    && o.min.y <= e.max.y
+                    && visit((o.set, o.index), (e.set, e.index))
+                {
+                    return true;
+                }
             }
         }
-        active.push(k);
+        active[usize::from(e.set)].push(k);
     }
     false
 }
