@@ -239,7 +239,6 @@ mod tests {
         assert!(!coarse.contains(&Point::new(2.3, 1.0)), "{coarse:?}");
     }
 
-
     #[test]
     fn a_finer_stretch_keeps_every_vertex_of_the_coarse_simplification() {
         // A wobbly ring of 400 points: lowering the tolerance on 20 of them keeps every
@@ -257,12 +256,30 @@ mod tests {
             *t = 0.01;
         }
         let fine = douglas_peucker_closed_with(&ring, Tolerance::PerPoint(&local));
-        assert!(coarse.iter().all(|k| fine.contains(k)), "{coarse:?} ⊄ {fine:?}");
-        assert!(fine.len() > coarse.len() + 5, "{} vs {}", fine.len(), coarse.len());
+        assert!(
+            coarse.iter().all(|k| fine.contains(k)),
+            "{coarse:?} ⊄ {fine:?}"
+        );
+        assert!(
+            fine.len() > coarse.len() + 5,
+            "{} vs {}",
+            fine.len(),
+            coarse.len()
+        );
         // The added vertices lie between the coarse vertices around the stretch.
         let (lo, hi) = (
-            coarse.iter().copied().filter(|&k| k <= 100).max().unwrap_or(0),
-            coarse.iter().copied().filter(|&k| k >= 119).min().unwrap_or(400),
+            coarse
+                .iter()
+                .copied()
+                .filter(|&k| k <= 100)
+                .max()
+                .unwrap_or(0),
+            coarse
+                .iter()
+                .copied()
+                .filter(|&k| k >= 119)
+                .min()
+                .unwrap_or(400),
         );
         for k in fine.iter().filter(|k| !coarse.contains(k)) {
             assert!((lo..=hi).contains(k), "vertex {k} outside {lo}..={hi}");

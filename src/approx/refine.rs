@@ -522,7 +522,7 @@ impl Grid {
     /// polygons); the centres there that are not free but may have clearance ≥ `band`
     /// (estimated from the field) and are ridge cells (those near a sub-pixel passage's
     /// bottleneck) go to `near` as (row, col).
-        fn new(
+    fn new(
         map: &OccupancyMap,
         field: &DistanceField,
         threshold: f64,
@@ -765,7 +765,7 @@ impl Grid {
     }
 
     /// Marks the tiles holding cells of `rects` dirty; returns the box around the rects.
-        fn mark_dirty(&mut self, rects: &[Rect]) -> Rect {
+    fn mark_dirty(&mut self, rects: &[Rect]) -> Rect {
         let mut all = Rect::new(Point::splat(f64::INFINITY), Point::splat(f64::NEG_INFINITY));
         for rect in rects {
             all = Rect::new(all.min.min(rect.min), all.max.max(rect.max));
@@ -858,7 +858,7 @@ impl Grid {
 
     /// Marks every free centre inside a grown mDP polygon with its owner. With `dirty`, only
     /// the `DIRTY` cells (inside that box) are marked again: elsewhere nothing moved.
-        fn cover(
+    fn cover(
         &mut self,
         approx: &[ApproxObstacle],
         params: &InflateParams,
@@ -896,7 +896,7 @@ impl Grid {
 
     /// Marks the free centres inside `poly` (even-odd over its rings), in the rows of
     /// `rows_of` if given: an active-edge scan, so each row costs only the edges it crosses.
-        fn fill_polygon(
+    fn fill_polygon(
         &mut self,
         poly: &Polygon,
         rows_of: Option<Rect>,
@@ -951,7 +951,7 @@ impl Grid {
     }
 
     /// Marks the free centres inside the small ring `ring` (even-odd) with `tag`.
-        fn rasterise(&mut self, ring: &[Point], tag: u32, only_dirty: bool, xs: &mut Vec<f64>) {
+    fn rasterise(&mut self, ring: &[Point], tag: u32, only_dirty: bool, xs: &mut Vec<f64>) {
         let Some(bb) = bounding_box(ring) else {
             return;
         };
@@ -1017,7 +1017,7 @@ impl Grid {
     /// With `only_dirty`, only the blobs with a cell in a dirty tile are tested (the others are as
     /// they were), and the `carried` blockings of blobs tested again are dropped (they are
     /// found again if they still block).
-        fn blocking(&mut self, only_dirty: bool, carried: &mut Vec<Blocking>) -> Vec<Blocking> {
+    fn blocking(&mut self, only_dirty: bool, carried: &mut Vec<Blocking>) -> Vec<Blocking> {
         let mut out = Vec::new();
         let mut stack = Vec::new();
         let mut blob = Vec::new();
@@ -1091,7 +1091,7 @@ impl Grid {
     /// Whether a 4-connected part of the blob (its cells flagged `IN_BLOB`) has no
     /// 4-neighbour that is neither kept nor in the blob: then that part is a whole background
     /// component (a hole or a pocket).
-        fn encloses_background(&mut self, blob: &[usize], stack: &mut Vec<usize>) -> bool {
+    fn encloses_background(&mut self, blob: &[usize], stack: &mut Vec<usize>) -> bool {
         let s = (self.w + 2) as isize;
         let four = [-s, -1, 1, s];
         for &seed in blob {
@@ -1129,22 +1129,30 @@ impl Grid {
     /// every other window holding a blob cell holds a cell outside the blob, which is an 8-
     /// neighbour of it: so only the windows of the blob's `rim` (cells with a neighbour
     /// outside the blob) are counted.
-        fn euler_change(&mut self, rim: &[usize]) -> i64 {
+    fn euler_change(&mut self, rim: &[usize]) -> i64 {
         // Padded indices: row and column 0 and the last ones are the pad (never kept).
         let stride = self.w + 2;
-        let window = |cells: &[u8], i: usize, with_blob: bool| -> i64 {
-            let cell = |i: usize| {
-                let c = cells[i];
-                c & (flag::FREE | flag::COVERED) == flag::FREE
-                    || (with_blob && c & flag::IN_BLOB != 0)
-            };
-            let q = [cell(i), cell(i + 1), cell(i + stride), cell(i + stride + 1)];
-            match q.iter().filter(|&&b| b).count() {
-                1 => 1,
-                3 => -1,
-                2 if q[0] == q[3] => -2,
-                _ => 0,
+        // Per 2 × 2 window, 4 × its Euler contribution by its 4-bit foreground mask (bit k:
+        // cell k of top-left, top-right, bottom-left, bottom-right): 1 for one cell, −1 for
+        // three, −2 for a diagonal pair.
+        const CONTRIBUTION: [i8; 16] = {
+            let mut t = [0i8; 16];
+            let mut m = 0;
+            while m < 16 {
+                t[m] = match (m as u32).count_ones() {
+                    1 => 1,
+                    3 => -1,
+                    2 if m == 0b1001 || m == 0b0110 => -2,
+                    _ => 0,
+                };
+                m += 1;
             }
+            t
+        };
+        // Per cell: bit 0 kept now, bit 1 kept once the blob is back.
+        let state = |c: u8| -> usize {
+            let kept = usize::from(c & (flag::FREE | flag::COVERED) == flag::FREE);
+            kept | ((kept | usize::from(c & flag::IN_BLOB != 0)) << 1)
         };
         let mut change = 0;
         let mut windows = Vec::with_capacity(rim.len() * 2);
@@ -1153,7 +1161,11 @@ impl Grid {
                 if self.cells[w] & flag::SEEN == 0 {
                     self.cells[w] |= flag::SEEN;
                     windows.push(w);
-                    change += window(&self.cells, w, true) - window(&self.cells, w, false);
+                    let q = [w, w + 1, w + stride, w + stride + 1].map(|j| state(self.cells[j]));
+                    let (before, after) = q.iter().enumerate().fold((0, 0), |(b, a), (k, &s)| {
+                        (b | (s & 1) << k, a | (s >> 1) << k)
+                    });
+                    change += i64::from(CONTRIBUTION[after]) - i64::from(CONTRIBUTION[before]);
                 }
             }
         }
