@@ -9,14 +9,10 @@ use std::time::Instant;
 
 use gullpath::map::OccupancyMap;
 use gullpath::pipeline::MethodConfig;
-use rand::{Rng, SeedableRng};
 
-/// A `size` × `size` px map at 0.05 m/px with each pixel occupied with probability 0.4 %
-/// (seeded, so the same size gives the same map).
+/// A `size` × `size` px map at 0.05 m/px with 0.4 % of its pixels occupied (seed 1).
 fn speckle(size: usize, seed: u64) -> OccupancyMap {
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-    let occupied: Vec<bool> = (0..size * size).map(|_| rng.random_bool(0.004)).collect();
-    OccupancyMap::from_fn(size, size, 0.05, |c, r| occupied[r * size + c])
+    gullpath::map::speckle::speckle(size, 0.05, 0.004, seed)
 }
 
 /// Peak resident memory of this process so far, MiB (Linux; 0 elsewhere).

@@ -12,6 +12,7 @@ mod input;
 mod movingai;
 mod ros;
 pub mod scenario;
+pub mod speckle;
 
 use std::path::{Path, PathBuf};
 

@@ -12,9 +12,16 @@
 //! the midpoint graph augmented with the signature: a state is (node, signature), and the
 //! first k states that reach the goal are the k shortest classes (within the limits of
 //! [`homotopy_routes`]).
+//!
+//! On noisy maps (thousands of speckles) a signature has an entry for most obstacles below the
+//! route, so the search carries it as a 64-bit sum of one random key per ray and crossing
+//! direction (a homomorphism of the signature group, as Zobrist hashing is of positions; two
+//! classes merge only on a 2⁻⁶⁴ collision, which can hide a class but never make a wrong
+//! route), and runs as A* towards the goal (the straight distance is a lower bound), so it
+//! expands only the states that can still be among the k shortest.
 
 use std::cmp::Reverse;
-use std::collections::{BinaryHeap, HashMap};
+use std::collections::BinaryHeap;
 
 use super::{Corridor, Node, QueryGraph, RouteError, proper_corridor};
 use crate::geometry::{Point, interior_point};
@@ -24,8 +31,12 @@ use crate::maklink::Maklink;
 /// times, sorted by ray.
 type Signature = Vec<(u32, i32)>;
 
-/// Most search states expanded before giving up on finding more classes.
+/// Most search states expanded before giving up on finding more classes; the Dijkstra route
+/// is then searched for alone.
 const MAX_STATES: usize = 200_000;
+/// Search states expanded per Maklink line, at most, before giving up on more classes (so the
+/// search stays a few times a plain shortest-path search on large maps).
+const STATES_PER_LINE: usize = 4;
 /// Classes whose midpoint route is longer than this many times the Dijkstra route's are not
 /// searched for (on maps with few classes the search would otherwise wind around every
 /// free-standing obstacle again and again before giving up).
@@ -76,6 +87,43 @@ fn add_crossings(reps: &[Point], p: Point, q: Point, sig: &mut Signature) {
     }
 }
 
+/// The random key of ray `k` (splitmix64 of its index: fixed, so runs are deterministic).
+fn ray_key(k: usize) -> u64 {
+    let mut z = (k as u64)
+        .wrapping_add(1)
+        .wrapping_mul(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// Adds segment p → q's crossings of the rays above `reps` to the hashed signature `sig`:
+/// Σ (net crossings of ray k) · key(k), wrapping.
+fn add_hashed_crossings(reps: &[Point], keys: &[u64], p: Point, q: Point, sig: &mut u64) {
+    let (lo, hi, up) = if p.x < q.x {
+        (p.x, q.x, true)
+    } else {
+        (q.x, p.x, false)
+    };
+    if lo == hi {
+        return;
+    }
+    let first = reps.partition_point(|r| r.x <= lo);
+    for (k, r) in reps.iter().enumerate().skip(first) {
+        if r.x > hi {
+            break;
+        }
+        let y = p.y + (q.y - p.y) * (r.x - p.x) / (q.x - p.x);
+        if y >= r.y {
+            *sig = if up {
+                sig.wrapping_add(keys[k])
+            } else {
+                sig.wrapping_sub(keys[k])
+            };
+        }
+    }
+}
+
 /// The crossing signature of a polyline.
 pub fn signature(maklink: &Maklink, points: &[Point]) -> Vec<(u32, i32)> {
     let reps = representatives(maklink);
@@ -113,25 +161,33 @@ pub fn homotopy_routes(
     k: usize,
 ) -> Result<Vec<Corridor>, RouteError> {
     let g = QueryGraph::new(maklink, start, goal)?;
+    let to_goal = DistancesToGoal::new(&g);
+    let Some(first) = to_goal.route(&g) else {
+        // Not connected at all.
+        return Ok(Vec::new());
+    };
     let reps = representatives(maklink);
-    let mut states: Vec<(Node, Signature, Option<usize>)> = vec![(Node::Start, vec![], None)];
+    let keys: Vec<u64> = (0..reps.len()).map(ray_key).collect();
+    let mut states: Vec<(Node, u64, Option<usize>)> = vec![(Node::Start, 0, None)];
     let mut dist: Vec<u64> = vec![0];
-    let mut index: HashMap<(Node, Signature), usize> = HashMap::new();
-    index.insert((Node::Start, vec![]), 0);
-    let mut heap = BinaryHeap::from([Reverse((0u64, 0usize))]);
+    let mut index: hashbrown::HashMap<(Node, u64), usize> = hashbrown::HashMap::new();
+    index.insert((Node::Start, 0), 0);
+    let mut heap = BinaryHeap::from([Reverse((to_goal.of(Node::Start), 0usize))]);
     let mut out: Vec<Corridor> = Vec::with_capacity(k);
     let mut expanded = 0;
-    let mut limit = u64::MAX;
+    let limit = (to_goal.of(Node::Start) as f64 * MAX_STRETCH) as u64;
+    let budget = MAX_STATES.min(STATES_PER_LINE * maklink.lines.len() + 10_000);
     let per_node = 2 * k + 2;
     let mut popped = vec![0usize; maklink.lines.len() + 2];
-    while let Some(Reverse((d, s))) = heap.pop() {
-        if d > dist[s] {
+    while let Some(Reverse((f, s))) = heap.pop() {
+        let (node, sig, _) = states[s];
+        let d = dist[s];
+        if f > d + to_goal.of(node) {
             continue;
         }
-        if d > limit {
+        if f > limit {
             break;
         }
-        let node = states[s].0;
         if node == Node::Goal {
             let mut nodes = vec![node];
             let mut at = states[s].2;
@@ -142,9 +198,6 @@ pub fn homotopy_routes(
             nodes.reverse();
             let c = g.corridor(&nodes);
             let c = proper_corridor(maklink, &c).unwrap_or(c);
-            if out.is_empty() {
-                limit = (d as f64 * MAX_STRETCH) as u64;
-            }
             if !out.iter().any(|o| o.lines == c.lines) {
                 out.push(c);
             }
@@ -153,46 +206,131 @@ pub fn homotopy_routes(
             }
             continue;
         }
-        // At most a few classes per node are expanded: its shortest arrivals. The first
-        // arrival at every node is its shortest, so the Dijkstra route is always found.
-        let slot = match node {
-            Node::Start => 0,
-            Node::Goal => 1,
-            Node::Line(i) => i + 2,
-        };
+        // At most a few classes per node are expanded: its shortest arrivals.
+        let slot = slot(node);
         if popped[slot] >= per_node {
             continue;
         }
         popped[slot] += 1;
         expanded += 1;
-        if expanded > MAX_STATES {
+        if expanded > budget {
             break;
         }
         let from = g.position(node);
         for (next, cost) in g.successors(&node) {
-            let mut sig = states[s].1.clone();
-            add_crossings(&reps, from, g.position(next), &mut sig);
+            let rest = to_goal.of(next);
+            if rest == u64::MAX {
+                continue;
+            }
+            let mut next_sig = sig;
+            add_hashed_crossings(&reps, &keys, from, g.position(next), &mut next_sig);
             let nd = d + cost;
-            let key = (next, sig);
-            match index.get(&key) {
-                Some(&t) if dist[t] <= nd => {}
-                Some(&t) => {
-                    dist[t] = nd;
-                    states[t].2 = Some(s);
-                    heap.push(Reverse((nd, t)));
+            match index.entry((next, next_sig)) {
+                hashbrown::hash_map::Entry::Occupied(e) => {
+                    let t = *e.get();
+                    if nd < dist[t] {
+                        dist[t] = nd;
+                        states[t].2 = Some(s);
+                        heap.push(Reverse((nd + rest, t)));
+                    }
                 }
-                None => {
+                hashbrown::hash_map::Entry::Vacant(e) => {
                     let t = states.len();
-                    states.push((next, key.1.clone(), Some(s)));
-                    index.insert(key, t);
+                    e.insert(t);
+                    states.push((next, next_sig, Some(s)));
                     dist.push(nd);
-                    heap.push(Reverse((nd, t)));
+                    heap.push(Reverse((nd + rest, t)));
                 }
             }
         }
     }
+    // The search finds the Dijkstra route's class first; when its budget ran out before
+    // that, the route is the one the distances to the goal give.
+    if out.is_empty() {
+        out.push(proper_corridor(maklink, &first).unwrap_or(first));
+    }
     out.sort_by(|a, b| a.length.total_cmp(&b.length));
     Ok(out)
+}
+
+/// The index of a node in per-node arrays: S, T, then the lines.
+fn slot(n: Node) -> usize {
+    match n {
+        Node::Start => 0,
+        Node::Goal => 1,
+        Node::Line(i) => i + 2,
+    }
+}
+
+/// Every node's shortest distance to the goal on the midpoint graph (Dijkstra's from T over
+/// the reversed edges, in the costs' nanometres; `u64::MAX` when T cannot be reached), and
+/// its next node on that route. It is the exact lower bound of the class search (A*): the
+/// search then expands only states that can still be among the k shortest, and never one
+/// that cannot reach T.
+struct DistancesToGoal {
+    dist: Vec<u64>,
+    next: Vec<Option<Node>>,
+}
+
+impl DistancesToGoal {
+    fn new(g: &QueryGraph) -> Self {
+        let n = g.adjacent.len() + 2;
+        let mut dist = vec![u64::MAX; n];
+        let mut next: Vec<Option<Node>> = vec![None; n];
+        let starts: std::collections::HashSet<usize> = g.start_lines.iter().copied().collect();
+        dist[slot(Node::Goal)] = 0;
+        let mut heap = BinaryHeap::from([Reverse((0u64, Node::Goal))]);
+        while let Some(Reverse((d, node))) = heap.pop() {
+            if d > dist[slot(node)] {
+                continue;
+            }
+            // The nodes with an edge into `node`.
+            let from: Vec<Node> = match node {
+                Node::Goal => {
+                    let mut v: Vec<Node> = g.goal_lines.iter().map(|&i| Node::Line(i)).collect();
+                    v.sort_unstable_by_key(|&n| slot(n));
+                    if g.direct {
+                        v.push(Node::Start);
+                    }
+                    v
+                }
+                Node::Line(i) => {
+                    let mut v: Vec<Node> = g.adjacent[i].iter().map(|&j| Node::Line(j)).collect();
+                    if starts.contains(&i) {
+                        v.push(Node::Start);
+                    }
+                    v
+                }
+                Node::Start => Vec::new(),
+            };
+            let at = g.position(node);
+            for m in from {
+                let nd = d + super::cost(g.position(m).distance(at));
+                if nd < dist[slot(m)] {
+                    dist[slot(m)] = nd;
+                    next[slot(m)] = Some(node);
+                    heap.push(Reverse((nd, m)));
+                }
+            }
+        }
+        Self { dist, next }
+    }
+
+    fn of(&self, n: Node) -> u64 {
+        self.dist[slot(n)]
+    }
+
+    /// The shortest route from S (`None` when T cannot be reached).
+    fn route(&self, g: &QueryGraph) -> Option<Corridor> {
+        if self.of(Node::Start) == u64::MAX {
+            return None;
+        }
+        let mut nodes = vec![Node::Start];
+        while let Some(&n) = nodes.last().filter(|&&n| n != Node::Goal) {
+            nodes.push(self.next[slot(n)]?);
+        }
+        Some(g.corridor(&nodes))
+    }
 }
 
 #[cfg(test)]

@@ -16,7 +16,7 @@ use crate::geometry::Point;
 use crate::maklink::Maklink;
 
 /// A node of the route graph.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Node {
     Start,
     Goal,
@@ -155,16 +155,20 @@ impl<'a> QueryGraph<'a> {
     }
 }
 
-/// The Dijkstra route from `start` to `goal`; `Ok(None)` when they are not connected.
+/// The Dijkstra route from `start` to `goal` (found by A*); `Ok(None)` when they are not
+/// connected.
 pub fn shortest_route(
     maklink: &Maklink,
     start: Point,
     goal: Point,
 ) -> Result<Option<Corridor>, RouteError> {
     let g = QueryGraph::new(maklink, start, goal)?;
-    let found = pathfinding::directed::dijkstra::dijkstra(
+    // A* with the straight distance to the goal (less a nanometre for the costs' rounding) as
+    // its lower bound: Dijkstra's route, expanding only what can still be on it.
+    let found = pathfinding::directed::astar::astar(
         &Node::Start,
         |n| g.successors(n),
+        |&n| (g.position(n).distance(goal) * 1e9).floor().max(1.0) as u64 - 1,
         |n| *n == Node::Goal,
     );
     Ok(found.map(|(nodes, _)| g.corridor(&nodes)))
