@@ -246,7 +246,10 @@ fn lengths(case: &Case, q: Query) -> Lengths {
         .unwrap_or_else(|e| panic!("{}: {e}", case.path.display()));
     Lengths {
         polyanya: polyanya_path(&case.meshes, q).map(|p| f64::from(p.length)),
-        visibility: cspace_optimum(&case.prepared, q).map(|p| p.length),
+        visibility: cspace_optimum(&case.prepared, q)
+            .ok()
+            .flatten()
+            .map(|p| p.length),
         exact_optimizer: run.best().length,
         certified: run.smoothed.certificate.certified,
     }

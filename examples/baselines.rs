@@ -44,7 +44,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .collect();
         let robot = Robot { map: &map, r };
         for (qi, q) in s.queries.iter().enumerate() {
-            let vis = cspace_optimum(&prepared, *q).map_or(f64::NAN, |p| p.length);
+            let vis = cspace_optimum(&prepared, *q)
+                .ok()
+                .flatten()
+                .map_or(f64::NAN, |p| p.length);
             let lower = json["queries"][qi]["lower_bound_m"].as_f64().unwrap_or(0.0);
             let mut report = |name: String, path: Option<Vec<Point>>, ms: f64, work: usize| {
                 let Some(path) = path else {

@@ -27,7 +27,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let prepared = prepare(&map, s.epsilon.resolve(r), r)?;
         for (qi, q) in s.queries.iter().enumerate() {
             let m = &prepared.maklink;
-            let vis = cspace_optimum(&prepared, *q).map_or(f64::NAN, |p| p.length);
+            let vis = cspace_optimum(&prepared, *q)
+                .ok()
+                .flatten()
+                .map_or(f64::NAN, |p| p.length);
             for (g, name) in ["yen", "homotopy"].iter().enumerate() {
                 let t = Instant::now();
                 let routes = if g == 0 {

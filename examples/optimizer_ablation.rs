@@ -121,7 +121,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let prepared = prepare(&map, s.epsilon.resolve(r), r)?;
         for q in &s.queries {
             let routes = homotopy_routes(&prepared.maklink, q.start, q.goal, k)?;
-            let reference = cspace_optimum(&prepared, *q);
+            let reference = cspace_optimum(&prepared, *q).ok().flatten();
             queries.push(Planned {
                 maklink: prepared.maklink.clone(),
                 routes,

@@ -50,7 +50,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let prepared = prepare(&map, s.epsilon.resolve(r), r)?;
         for (qi, q) in s.queries.iter().enumerate() {
             let routes = homotopy_routes(&prepared.maklink, q.start, q.goal, 4)?;
-            let vis = cspace_optimum(&prepared, *q).map_or(f64::NAN, |p| p.length);
+            let vis = cspace_optimum(&prepared, *q)
+                .ok()
+                .flatten()
+                .map_or(f64::NAN, |p| p.length);
             let o = optimize_corridors(
                 &prepared.maklink,
                 &routes,

@@ -279,6 +279,9 @@ pub struct ReferenceReport {
     /// Why there is no exact bracket (e.g. a passage within the enclosing margin).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub exact_unavailable: Option<String>,
+    /// Why there is no configuration-space optimum (its search gave up at its budget).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub visibility_unavailable: Option<String>,
 }
 
 #[derive(Debug, Serialize)]
@@ -499,9 +502,10 @@ impl PlanReport {
     pub fn add_reference(
         &mut self,
         cspace: Option<&crate::baselines::ShortestPath>,
+        cspace_unavailable: Option<&str>,
         exact: Option<&Result<crate::reference::ExactBracket, crate::reference::QueryError>>,
     ) {
-        if cspace.is_none() && exact.is_none() {
+        if cspace.is_none() && cspace_unavailable.is_none() && exact.is_none() {
             self.reference = None;
             return;
         }
@@ -513,6 +517,7 @@ impl PlanReport {
             exact_upper_m: bracket.map(|b| b.upper_m),
             exact_points: bracket.map(|b| ring(&b.points)),
             exact_unavailable: exact.and_then(|e| e.as_ref().err()).map(|e| e.to_string()),
+            visibility_unavailable: cspace_unavailable.map(str::to_string),
         });
         if let (Some(t), Some(b)) = (&mut self.trajectory, bracket) {
             t.gap_to_exact_percent = Some(crate::pipeline::gap_percent(t.length_m, b.upper_m));
@@ -538,7 +543,11 @@ impl PlanReport {
         }
         self.add_trajectory(&run.smoothed, params);
         if let Some(e) = evaluation {
-            self.add_reference(e.cspace_optimum.as_ref(), e.exact.as_ref());
+            self.add_reference(
+                e.cspace_optimum.as_ref(),
+                e.cspace_unavailable.as_deref(),
+                e.exact.as_ref(),
+            );
         }
     }
 
@@ -677,6 +686,7 @@ impl PlanReport {
         }
         self.add_reference(
             evaluation.cspace_optimum.as_ref(),
+            evaluation.cspace_unavailable.as_deref(),
             evaluation.exact.as_ref(),
         );
     }

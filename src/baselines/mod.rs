@@ -30,4 +30,4 @@ pub fn same_point(a: crate::geometry::Point, b: crate::geometry::Point) -> bool 
 pub use grid::Grid;
 pub use grid_path::GridSearch;
 pub use planner::{Baseline, BaselineRun, Limits, Visited};
-pub use visibility_graph::{ShortestPath, VisibilityGraph};
+pub use visibility_graph::{Budget, BudgetSpent, ShortestPath, VisibilityGraph};

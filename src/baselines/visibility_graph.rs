@@ -8,7 +8,10 @@
 //! boundary edge, and passes any corner it touches on the free side; edges come from a
 //! [`crate::geometry::SegmentGrid`] walked along the segment.
 
-use crate::geometry::{FreeSpaceIndex, Point, Polygon, Rect};
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
+
+use crate::geometry::{FreeSpaceIndex, Point, Polygon, Rect, cross};
 
 /// The shortest path and its length.
 #[derive(Debug, Clone, PartialEq)]
@@ -39,49 +42,156 @@ impl VisibilityGraph {
     /// The shortest path from `start` to `goal` (both in the free space), or `None` when they
     /// are not connected.
     pub fn shortest_path(&self, start: Point, goal: Point) -> Option<ShortestPath> {
+        self.shortest_path_within(start, goal, &Budget::UNLIMITED)
+            .ok()
+            .flatten()
+    }
+
+    /// [`Self::shortest_path`], giving up once `budget` is spent: `Err` then says how far it
+    /// got. A shortest path among polygons is taut, so each of its segments is tangent to the
+    /// obstacle at both its corner ends (the two boundary edges at a corner lie on one side of
+    /// the segment's line); only such *bitangent* candidates are queued (a few per cent of
+    /// all pairs), and a candidate's visibility, the expensive part, is checked only when the
+    /// search pops it (lazy A*: key g(u) + |uv| + |v − goal|, consistent, so the first valid
+    /// edge that reaches a node is its shortest).
+    pub fn shortest_path_within(
+        &self,
+        start: Point,
+        goal: Point,
+        budget: &Budget,
+    ) -> Result<Option<ShortestPath>, BudgetSpent> {
         if super::same_point(start, goal) {
-            return Some(ShortestPath {
+            return Ok(Some(ShortestPath {
                 points: vec![start],
                 length: 0.0,
-            });
+            }));
         }
-        #[derive(Clone, Copy, PartialEq, Eq, Hash)]
-        enum Node {
-            Start,
-            Goal,
-            Corner(usize),
-        }
-        let pos = |n: Node| match n {
-            Node::Start => (start, None),
-            Node::Goal => (goal, None),
-            Node::Corner(c) => (self.index.corner(c).p, Some(c)),
+        // Nodes: 0 = start, 1 = goal, 2 + k = reflex corner k.
+        let reflex = self.index.reflex();
+        let n = reflex.len() + 2;
+        let pos = |v: usize| match v {
+            0 => (start, None),
+            1 => (goal, None),
+            _ => (self.index.corner(reflex[v - 2]).p, Some(reflex[v - 2])),
         };
-        let nm = |d: f64| (d * 1e9).round() as u64;
-        let successors = |n: &Node| -> Vec<(Node, u64)> {
-            let from = pos(*n);
-            let mut out: Vec<(Node, u64)> = self
-                .index
-                .reflex()
-                .iter()
-                .map(|&c| Node::Corner(c))
-                .filter(|m| m != n)
-                .filter(|&m| self.index.visible(from, pos(m)))
-                .map(|m| (m, nm(from.0.distance(pos(m).0))))
-                .collect();
-            if *n != Node::Goal && self.index.visible(from, pos(Node::Goal)) {
-                out.push((Node::Goal, nm(from.0.distance(goal))));
+        // Whether the line through node v along d is tangent there (always at start and goal).
+        let tangent = |v: usize, d: Point| {
+            v < 2 || {
+                let c = self.index.corner(reflex[v - 2]);
+                let (a, b) = (cross(d, c.prev - c.p), cross(d, c.next - c.p));
+                !(a > 0.0 && b < 0.0 || a < 0.0 && b > 0.0)
             }
-            out
         };
-        let (nodes, _) = pathfinding::directed::astar::astar(
-            &Node::Start,
-            successors,
-            |n| nm(pos(*n).0.distance(goal)),
-            |n| *n == Node::Goal,
-        )?;
-        let points: Vec<Point> = nodes.iter().map(|&n| pos(n).0).collect();
-        let length = points.windows(2).map(|w| w[0].distance(w[1])).sum();
-        Some(ShortestPath { points, length })
+        let mut closed = vec![false; n];
+        let mut parent = vec![usize::MAX; n];
+        let mut heap = BinaryHeap::from([Entry {
+            key: start.distance(goal),
+            g: 0.0,
+            node: 0,
+            parent: usize::MAX,
+        }]);
+        let (mut checks, mut queued) = (0usize, 1usize);
+        while let Some(e) = heap.pop() {
+            if closed[e.node] {
+                continue;
+            }
+            if e.parent != usize::MAX {
+                checks += 1;
+                if checks > budget.checks {
+                    return Err(BudgetSpent { checks, queued });
+                }
+                if !self.index.visible(pos(e.parent), pos(e.node)) {
+                    continue;
+                }
+            }
+            closed[e.node] = true;
+            parent[e.node] = e.parent;
+            if e.node == 1 {
+                let mut nodes = vec![1];
+                while let Some(&v) = nodes.last().filter(|&&v| parent[v] != usize::MAX) {
+                    nodes.push(parent[v]);
+                }
+                let points: Vec<Point> = nodes.iter().rev().map(|&v| pos(v).0).collect();
+                let length = points.windows(2).map(|w| w[0].distance(w[1])).sum();
+                return Ok(Some(ShortestPath { points, length }));
+            }
+            let from = pos(e.node).0;
+            for (m, _) in closed.iter().enumerate().skip(1).filter(|(_, c)| !**c) {
+                let to = pos(m).0;
+                let d = to - from;
+                if !(tangent(e.node, d) && tangent(m, d)) {
+                    continue;
+                }
+                let g = e.g + from.distance(to);
+                heap.push(Entry {
+                    key: g + to.distance(goal),
+                    g,
+                    node: m,
+                    parent: e.node,
+                });
+                queued += 1;
+            }
+            if queued > budget.queued {
+                return Err(BudgetSpent { checks, queued });
+            }
+        }
+        Ok(None)
+    }
+}
+
+/// The most work a search may do: segments checked for visibility, and candidate edges
+/// queued (its memory, 32 bytes each).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Budget {
+    pub checks: usize,
+    pub queued: usize,
+}
+
+impl Budget {
+    pub const UNLIMITED: Budget = Budget {
+        checks: usize::MAX,
+        queued: usize::MAX,
+    };
+}
+
+/// A search stopped by its [`Budget`], with the work done.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+#[error(
+    "not computed: the configuration-space search gave up after {checks} visibility checks and {queued} queued edges (far more work than the plan; --reference off skips it)"
+)]
+pub struct BudgetSpent {
+    pub checks: usize,
+    pub queued: usize,
+}
+
+/// A queued candidate edge parent → node.
+#[derive(Debug, Clone, Copy)]
+struct Entry {
+    key: f64,
+    g: f64,
+    node: usize,
+    parent: usize,
+}
+
+impl PartialEq for Entry {
+    fn eq(&self, other: &Self) -> bool {
+        self.cmp(other) == Ordering::Equal
+    }
+}
+impl Eq for Entry {}
+impl PartialOrd for Entry {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+impl Ord for Entry {
+    /// Smallest key first (`BinaryHeap` is a max-heap), ties by larger g, then by node.
+    fn cmp(&self, other: &Self) -> Ordering {
+        other
+            .key
+            .total_cmp(&self.key)
+            .then(self.g.total_cmp(&other.g))
+            .then(other.node.cmp(&self.node))
     }
 }
 
@@ -103,6 +213,85 @@ mod tests {
 
     fn square(x0: f64, y0: f64, x1: f64, y1: f64) -> Vec<Point> {
         Rect::new(Point::new(x0, y0), Point::new(x1, y1)).ring()
+    }
+
+    /// The plain visibility graph: every reflex corner a successor of every node, each edge
+    /// checked when generated (what the bitangent search replaced).
+    fn eager(g: &VisibilityGraph, start: Point, goal: Point) -> Option<f64> {
+        let reflex = g.index.reflex();
+        let pos = |v: usize| match v {
+            0 => (start, None),
+            1 => (goal, None),
+            _ => (g.index.corner(reflex[v - 2]).p, Some(reflex[v - 2])),
+        };
+        let nm = |d: f64| (d * 1e9).round() as u64;
+        let (_, cost) = pathfinding::directed::astar::astar(
+            &0usize,
+            |&v| {
+                (1..reflex.len() + 2)
+                    .filter(|&m| m != v && g.index.visible(pos(v), pos(m)))
+                    .map(|m| (m, nm(pos(v).0.distance(pos(m).0))))
+                    .collect::<Vec<_>>()
+            },
+            |&v| nm(pos(v).0.distance(goal)),
+            |&v| v == 1,
+        )?;
+        Some(cost as f64 * 1e-9)
+    }
+
+    #[test]
+    fn bitangent_search_matches_the_plain_visibility_graph() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        for _ in 0..40 {
+            // Up to 8 disjoint random boxes, a start and a goal outside them.
+            let mut boxes: Vec<Rect> = Vec::new();
+            for _ in 0..rng.random_range(1..=8) {
+                let (x, y) = (rng.random_range(0.5..8.5), rng.random_range(0.5..4.5));
+                let b = Rect::new(
+                    Point::new(x, y),
+                    Point::new(x + rng.random_range(0.2..1.5), y + rng.random_range(0.2..1.5)),
+                );
+                let apart = |o: &Rect| {
+                    b.max.x + 0.1 < o.min.x
+                        || o.max.x + 0.1 < b.min.x
+                        || b.max.y + 0.1 < o.min.y
+                        || o.max.y + 0.1 < b.min.y
+                };
+                if b.max.x < 9.9 && b.max.y < 5.9 && boxes.iter().all(apart) {
+                    boxes.push(b);
+                }
+            }
+            let (free, area) = room_with(boxes.iter().map(Rect::ring).collect());
+            let g = VisibilityGraph::new(&free, &area);
+            let mut point = || loop {
+                let p = Point::new(rng.random_range(0.1..9.9), rng.random_range(0.1..5.9));
+                if boxes.iter().all(|b| !b.contains(p)) {
+                    return p;
+                }
+            };
+            let (s, t) = (point(), point());
+            let fast = g.shortest_path(s, t).map(|p| p.length);
+            let plain = eager(&g, s, t);
+            match (fast, plain) {
+                (Some(a), Some(b)) => assert!((a - b).abs() < 1e-6, "{a} vs {b} ({s:?} → {t:?})"),
+                (a, b) => assert_eq!(a.is_some(), b.is_some(), "{s:?} → {t:?}"),
+            }
+        }
+    }
+
+    #[test]
+    fn a_search_over_its_budget_says_so() {
+        let (free, area) = room_with(vec![square(4.0, 1.0, 6.0, 5.0)]);
+        let g = VisibilityGraph::new(&free, &area);
+        let (s, t) = (Point::new(1.0, 3.0), Point::new(9.0, 3.0));
+        let tight = Budget {
+            checks: 1,
+            queued: usize::MAX,
+        };
+        let spent = g.shortest_path_within(s, t, &tight).unwrap_err();
+        assert!(spent.to_string().contains("gave up"), "{spent}");
+        assert!(g.shortest_path_within(s, t, &Budget::UNLIMITED).unwrap().is_some());
     }
 
     #[test]

@@ -237,6 +237,8 @@ pub(super) fn run(
                         start: [query.start.x, query.start.y],
                         goal: [query.goal.x, query.goal.y],
                         visibility_optimum_m: crate::pipeline::cspace_optimum(prepared, query)
+                            .ok()
+                            .flatten()
                             .map(|p| p.length),
                         exact_lower_m: exact(prepared, query).map(|e| e.lower_m),
                         exact_upper_m: exact(prepared, query).map(|e| e.upper_m),

@@ -71,7 +71,11 @@ pub(super) fn run(args: &CompareArgs) -> Result<(), Failure> {
     let eps = method.epsilon_m();
     let prepared = prepare(&map, eps, r)?;
     let method_prep_ms = prepared.timing.total();
-    let reference = crate::pipeline::cspace_optimum(&prepared, query);
+    let reference = crate::pipeline::cspace_optimum(&prepared, query).unwrap_or_else(|spent| {
+        use std::io::Write;
+        let _ = writeln!(std::io::stderr(), "warning: c-space optimum {spent}");
+        None
+    });
     let options = PlanOptions {
         method,
         limits: Limits::default(),

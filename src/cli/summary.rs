@@ -214,6 +214,15 @@ pub(super) fn print_reference(out: &mut String, report: &PlanReport) {
             }
         }
     }
+    if let Some(why) = &r.visibility_unavailable {
+        say!(
+            out,
+            "{:<12} {:>10} {:>12}   ({why})",
+            "c-space opt.",
+            "",
+            "-"
+        );
+    }
     if let Some(v) = r.visibility_optimum_m {
         say!(
             out,

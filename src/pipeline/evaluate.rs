@@ -5,7 +5,7 @@
 
 use std::time::Instant;
 
-use crate::baselines::{ShortestPath, VisibilityGraph};
+use crate::baselines::{Budget, BudgetSpent, ShortestPath, VisibilityGraph};
 use crate::map::Query;
 use crate::optimize::CorridorOptimum;
 use crate::reference::{ExactBracket, ExactReference, QueryError};
@@ -21,6 +21,9 @@ pub struct Evaluation {
     /// The shortest path in the method's configuration space (the grown mDP polygons): the
     /// method's own optimum, not the truth of the pixels.
     pub cspace_optimum: Option<ShortestPath>,
+    /// Why there is no configuration-space optimum although one was asked for: its search
+    /// gave up at [`CSPACE_BUDGET`] (far more work than the plan).
+    pub cspace_unavailable: Option<String>,
     /// The exact bracket of the true optimum in the pixel model (design.md §1), when an exact
     /// reference was given ([`Evaluation::with_exact`]); the error says why there is none.
     pub exact: Option<Result<ExactBracket, QueryError>>,
@@ -55,7 +58,10 @@ impl Evaluation {
 pub fn evaluate(prepared: &Prepared, query: Query, routes: &[Corridor]) -> Evaluation {
     let t = Instant::now();
     let mut e = evaluate_corridors(prepared, routes);
-    e.cspace_optimum = cspace_optimum(prepared, query);
+    match cspace_optimum(prepared, query) {
+        Ok(optimum) => e.cspace_optimum = optimum,
+        Err(spent) => e.cspace_unavailable = Some(spent.to_string()),
+    }
     e.ms = super::plan::ms(t);
     e
 }
@@ -71,16 +77,33 @@ pub fn evaluate_corridors(prepared: &Prepared, routes: &[Corridor]) -> Evaluatio
     Evaluation {
         corridor_optima,
         cspace_optimum,
+        cspace_unavailable: None,
         exact: None,
         ms: super::plan::ms(t),
         exact_ms: 0.0,
     }
 }
 
-/// The shortest path from start to goal in `prepared`'s configuration space.
-pub fn cspace_optimum(prepared: &Prepared, query: Query) -> Option<ShortestPath> {
-    VisibilityGraph::new(&prepared.cspace.free, &prepared.cspace.workspace)
-        .shortest_path(query.start, query.goal)
+/// The most work the configuration-space optimum may take: about 2 s and 256 MB of queued
+/// edges on this project's 2-core machine (a 2000² px speckle map needs 52 k checks and
+/// 6.4 M edges; scenarios 1–3 a few hundred of each). Beyond it the reference says so
+/// instead of running for minutes.
+pub const CSPACE_BUDGET: Budget = Budget {
+    checks: 2_000_000,
+    queued: 8_000_000,
+};
+
+/// The shortest path from start to goal in `prepared`'s configuration space (`Ok(None)`:
+/// not connected), within [`CSPACE_BUDGET`].
+pub fn cspace_optimum(
+    prepared: &Prepared,
+    query: Query,
+) -> Result<Option<ShortestPath>, BudgetSpent> {
+    VisibilityGraph::new(&prepared.cspace.free, &prepared.cspace.workspace).shortest_path_within(
+        query.start,
+        query.goal,
+        &CSPACE_BUDGET,
+    )
 }
 
 /// How much longer `length` is than `reference`, in per cent: (length / reference − 1) × 100.
