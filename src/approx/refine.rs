@@ -36,7 +36,8 @@ use super::{
     ApproxError, ApproxObstacle, InflateParams, PointTolerances, approximate_obstacle_with,
 };
 use crate::geometry::{
-    Point, Polygon, Rect, bounding_box, distance_point_segment, distance_segment_polygon,
+    Point, Polygon, Rect, SegmentGrid, bounding_box, distance_point_segment,
+    distance_segment_polygon,
 };
 use crate::map::{DistanceField, OccupancyMap, TracedObstacle};
 
@@ -198,6 +199,7 @@ pub fn refine(
     // The cells whose cover may have changed since the last round (`None`: all).
     let mut dirty: Option<Rect> = None;
     for round in 0..=MAX_ROUNDS {
+        let index = BoxIndex::new(&boxes, &map.bounds());
         grid.cover(approx, params, &fans, &boxes, dirty, &mut pieces);
         let mut blocking = grid.blocking(dirty.is_some(), &mut carried);
         if round == 0 {
@@ -216,10 +218,9 @@ pub fn refine(
         let mut still_covered = 0;
         for (k, w) in witnesses.iter().enumerate() {
             let p = w.point;
-            let covering = (0..approx.len()).find(|&m| {
-                boxes[m].is_some_and(|b| b.contains(p))
-                    && grown_contains(&approx[m].mdp, params, &fans, m, p, reach, &mut pieces)
-            });
+            let covering = index
+                .containing(p, &boxes)
+                .find(|&m| grown_contains(&approx[m].mdp, params, &fans, m, p, reach, &mut pieces));
             let Some(m) = covering else { continue };
             let slack = w.clearance - r;
             let saddle = k >= queries;
@@ -260,13 +261,14 @@ pub fn refine(
         let mut unresolved = 0;
         for &(p, owner, extent, tolerance, fresh) in &blocked {
             let mut found = fresh;
-            for m in 0..approx.len() {
-                let near = m == owner
-                    || (boxes[m].is_some_and(|b| b.contains(p))
-                        && distance_segment_polygon(p, p, &approx[m].mdp) < r + excess + 1e-6);
-                if !near {
-                    continue;
-                }
+            let mut near: Vec<usize> = index
+                .containing(p, &boxes)
+                .filter(|&m| distance_segment_polygon(p, p, &approx[m].mdp) < r + excess + 1e-6)
+                .chain(std::iter::once(owner))
+                .collect();
+            near.sort_unstable();
+            near.dedup();
+            for m in near {
                 let reach = base_reach * f64::from(1u32 << times[m].min(20));
                 let tol = tolerances[m]
                     .get_or_insert_with(|| PointTolerances::uniform(&obstacles[m], epsilon));
@@ -341,6 +343,48 @@ pub fn refine(
         })
         .collect();
     Ok(out)
+}
+
+/// The grown boxes bucketed on a grid, so a point's covering candidates are found without
+/// testing every obstacle (noisy maps have tens of thousands).
+struct BoxIndex {
+    /// Each box as the segment between its corners (the grid buckets a segment by its box).
+    grid: SegmentGrid,
+    /// The obstacle of each segment.
+    ids: Vec<usize>,
+}
+
+impl BoxIndex {
+    fn new(boxes: &[Option<Rect>], area: &Rect) -> Self {
+        let (ids, segments): (Vec<usize>, Vec<(Point, Point)>) = boxes
+            .iter()
+            .enumerate()
+            .filter_map(|(m, b)| b.map(|b| (m, (b.min, b.max))))
+            .unzip();
+        Self {
+            grid: SegmentGrid::new(segments, area),
+            ids,
+        }
+    }
+
+    /// The obstacles whose box contains `p`, ascending.
+    fn containing<'a>(
+        &'a self,
+        p: Point,
+        boxes: &'a [Option<Rect>],
+    ) -> impl Iterator<Item = usize> + 'a {
+        let mut found = Vec::new();
+        self.grid.any_near(p, p, |k| {
+            let m = self.ids[k];
+            if boxes[m].is_some_and(|b| b.contains(p)) {
+                found.push(m);
+            }
+            false
+        });
+        found.sort_unstable();
+        found.dedup();
+        found.into_iter()
+    }
 }
 
 /// The bounding box of `poly` grown by `reach` on every side.
@@ -1023,6 +1067,9 @@ impl Grid {
         let mut blob = Vec::new();
         let mut rim = Vec::new();
         let offsets = self.offsets;
+        // The covered cells by index, for a blob's owners.
+        let mut by_cell = self.covered.clone();
+        by_cell.sort_unstable();
         for k in 0..self.covered.len() {
             let s = self.covered[k].0;
             if self.has(s, flag::VISITED) || (only_dirty && !self.is_dirty(s)) {
@@ -1055,12 +1102,13 @@ impl Grid {
                 || self.euler_change(&rim) != 0
                 || self.encloses_background(&blob, &mut stack);
             if blocks {
-                // One point per covering polygon of the blob (its cells are still IN_BLOB).
-                let mut owners: Vec<(u32, usize)> = self
-                    .covered
+                // One point per covering polygon of the blob: its first cell.
+                let mut owners: Vec<(u32, usize)> = blob
                     .iter()
-                    .filter(|&&(i, _)| self.has(i, flag::IN_BLOB))
-                    .map(|&(i, tag)| (tag, i))
+                    .filter_map(|&i| {
+                        let k = by_cell.binary_search_by_key(&i, |c| c.0).ok()?;
+                        Some((by_cell[k].1, i))
+                    })
                     .collect();
                 owners.sort_unstable();
                 owners.dedup_by_key(|o| o.0);

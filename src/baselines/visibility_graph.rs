@@ -250,7 +250,10 @@ mod tests {
                 let (x, y) = (rng.random_range(0.5..8.5), rng.random_range(0.5..4.5));
                 let b = Rect::new(
                     Point::new(x, y),
-                    Point::new(x + rng.random_range(0.2..1.5), y + rng.random_range(0.2..1.5)),
+                    Point::new(
+                        x + rng.random_range(0.2..1.5),
+                        y + rng.random_range(0.2..1.5),
+                    ),
                 );
                 let apart = |o: &Rect| {
                     b.max.x + 0.1 < o.min.x
@@ -291,7 +294,11 @@ mod tests {
         };
         let spent = g.shortest_path_within(s, t, &tight).unwrap_err();
         assert!(spent.to_string().contains("gave up"), "{spent}");
-        assert!(g.shortest_path_within(s, t, &Budget::UNLIMITED).unwrap().is_some());
+        assert!(
+            g.shortest_path_within(s, t, &Budget::UNLIMITED)
+                .unwrap()
+                .is_some()
+        );
     }
 
     #[test]
