@@ -382,12 +382,17 @@ impl PlanReport {
         timing: Timing,
     ) -> Self {
         let cs = &prepared.cspace;
-        let owner = |k: usize| {
-            cs.obstacles
-                .iter()
-                .position(|o| o.members.contains(&k))
-                .unwrap_or(0)
-        };
+        // The c-space obstacle each mDP polygon merged into (the first that lists it), built
+        // once: noisy maps have hundreds of thousands of both.
+        let mut owners = vec![None; prepared.approx.len()];
+        for (ci, o) in cs.obstacles.iter().enumerate() {
+            for &k in &o.members {
+                if let Some(slot) = owners.get_mut(k) {
+                    slot.get_or_insert(ci);
+                }
+            }
+        }
+        let owner = |k: usize| owners[k].unwrap_or(0);
         let obstacles = prepared
             .approx
             .iter()
