@@ -263,7 +263,9 @@ pub fn refine(
             let mut found = fresh;
             let mut near: Vec<usize> = index
                 .containing(p, &boxes)
-                .filter(|&m| distance_segment_polygon(p, p, &approx[m].mdp) < r + excess + 1e-6)
+                .filter(|&m| {
+                    m != owner && distance_segment_polygon(p, p, &approx[m].mdp) < r + excess + 1e-6
+                })
                 .chain(std::iter::once(owner))
                 .collect();
             near.sort_unstable();
@@ -1067,9 +1069,8 @@ impl Grid {
         let mut blob = Vec::new();
         let mut rim = Vec::new();
         let offsets = self.offsets;
-        // The covered cells by index, for a blob's owners.
-        let mut by_cell = self.covered.clone();
-        by_cell.sort_unstable();
+        // The covered cells by index, for a blocking blob's owners (sorted when first needed).
+        let mut by_cell: Vec<(usize, u32)> = Vec::new();
         for k in 0..self.covered.len() {
             let s = self.covered[k].0;
             if self.has(s, flag::VISITED) || (only_dirty && !self.is_dirty(s)) {
@@ -1103,6 +1104,10 @@ impl Grid {
                 || self.encloses_background(&blob, &mut stack);
             if blocks {
                 // One point per covering polygon of the blob: its first cell.
+                if by_cell.is_empty() {
+                    by_cell.clone_from(&self.covered);
+                    by_cell.sort_unstable();
+                }
                 let mut owners: Vec<(u32, usize)> = blob
                     .iter()
                     .filter_map(|&i| {
