@@ -526,6 +526,10 @@ mod flag {
     pub const FOUR: u8 = 32;
 }
 
+/// Blocking blobs per round whose owners are found by scanning the covered cells; past them
+/// the covered cells are sorted once and searched.
+const SCANNED_BLOCKING: usize = 16;
+
 /// Centres tested at once on the fast path of [`Grid::new`].
 const CHUNK: usize = 16;
 
@@ -1069,8 +1073,10 @@ impl Grid {
         let mut blob = Vec::new();
         let mut rim = Vec::new();
         let offsets = self.offsets;
-        // The covered cells by index, for a blocking blob's owners (sorted when first needed).
+        // The covered cells by index, for the owners of blocking blobs once there are many
+        // (the first few scan the covered cells: cheaper than sorting them).
         let mut by_cell: Vec<(usize, u32)> = Vec::new();
+        let mut blocked = 0;
         for k in 0..self.covered.len() {
             let s = self.covered[k].0;
             if self.has(s, flag::VISITED) || (only_dirty && !self.is_dirty(s)) {
@@ -1103,18 +1109,27 @@ impl Grid {
                 || self.euler_change(&rim) != 0
                 || self.encloses_background(&blob, &mut stack);
             if blocks {
-                // One point per covering polygon of the blob: its first cell.
-                if by_cell.is_empty() {
+                // One point per covering polygon of the blob (its cells are still IN_BLOB):
+                // its first cell.
+                blocked += 1;
+                if blocked > SCANNED_BLOCKING && by_cell.is_empty() {
                     by_cell.clone_from(&self.covered);
                     by_cell.sort_unstable();
                 }
-                let mut owners: Vec<(u32, usize)> = blob
-                    .iter()
-                    .filter_map(|&i| {
-                        let k = by_cell.binary_search_by_key(&i, |c| c.0).ok()?;
-                        Some((by_cell[k].1, i))
-                    })
-                    .collect();
+                let mut owners: Vec<(u32, usize)> = if by_cell.is_empty() {
+                    self.covered
+                        .iter()
+                        .filter(|&&(i, _)| self.has(i, flag::IN_BLOB))
+                        .map(|&(i, tag)| (tag, i))
+                        .collect()
+                } else {
+                    blob.iter()
+                        .filter_map(|&i| {
+                            let k = by_cell.binary_search_by_key(&i, |c| c.0).ok()?;
+                            Some((by_cell[k].1, i))
+                        })
+                        .collect()
+                };
                 owners.sort_unstable();
                 owners.dedup_by_key(|o| o.0);
                 let (first, last) = (self.centre(blob[0]), self.centre(blob[blob.len() - 1]));
