@@ -8,10 +8,10 @@
 //! boundary edge, and passes any corner it touches on the free side; edges come from a
 //! [`crate::geometry::SegmentGrid`] walked along the segment.
 
-use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
 use crate::geometry::{FreeSpaceIndex, Point, Polygon, Rect, cross};
+use crate::reference::bitangent::Entry;
 
 /// The shortest path and its length.
 #[derive(Debug, Clone, PartialEq)]
@@ -162,37 +162,6 @@ impl Budget {
 pub struct BudgetSpent {
     pub checks: usize,
     pub queued: usize,
-}
-
-/// A queued candidate edge parent → node.
-#[derive(Debug, Clone, Copy)]
-struct Entry {
-    key: f64,
-    g: f64,
-    node: usize,
-    parent: usize,
-}
-
-impl PartialEq for Entry {
-    fn eq(&self, other: &Self) -> bool {
-        self.cmp(other) == Ordering::Equal
-    }
-}
-impl Eq for Entry {}
-impl PartialOrd for Entry {
-    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
-        Some(self.cmp(other))
-    }
-}
-impl Ord for Entry {
-    /// Smallest key first (`BinaryHeap` is a max-heap), ties by larger g, then by node.
-    fn cmp(&self, other: &Self) -> Ordering {
-        other
-            .key
-            .total_cmp(&self.key)
-            .then(self.g.total_cmp(&other.g))
-            .then(other.node.cmp(&self.node))
-    }
 }
 
 #[cfg(test)]

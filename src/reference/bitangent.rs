@@ -27,12 +27,14 @@ pub struct GraphPath {
     pub checked_edges: usize,
 }
 
+/// A queued candidate edge parent → node of a lazy A* (also the configuration-space
+/// optimum's, `baselines::visibility_graph`).
 #[derive(Debug, Clone, Copy)]
-struct Entry {
-    key: f64,
-    g: f64,
-    node: usize,
-    parent: usize,
+pub(crate) struct Entry {
+    pub(crate) key: f64,
+    pub(crate) g: f64,
+    pub(crate) node: usize,
+    pub(crate) parent: usize,
 }
 
 impl PartialEq for Entry {

@@ -56,9 +56,10 @@ fn representatives(maklink: &Maklink) -> Vec<Point> {
     reps
 }
 
-/// Adds segment p → q's crossings of the rays above `reps` (sorted by x) to `sig`. The
-/// half-open rule (x in (min, max]) counts a crossing at a shared vertex once.
-fn add_crossings(reps: &[Point], p: Point, q: Point, sig: &mut Signature) {
+/// Calls `cross(k, dir)` for each ray above `reps` (sorted by x) that segment p → q crosses,
+/// `dir` = +1 left to right, −1 right to left. The half-open rule (x in (min, max]) counts a
+/// crossing at a shared vertex once.
+fn crossings(reps: &[Point], p: Point, q: Point, mut cross: impl FnMut(usize, i32)) {
     let (lo, hi, dir) = if p.x < q.x {
         (p.x, q.x, 1)
     } else {
@@ -74,17 +75,24 @@ fn add_crossings(reps: &[Point], p: Point, q: Point, sig: &mut Signature) {
         }
         let y = p.y + (q.y - p.y) * (r.x - p.x) / (q.x - p.x);
         if y >= r.y {
-            match sig.binary_search_by_key(&(k as u32), |e| e.0) {
-                Ok(i) => {
-                    sig[i].1 += dir;
-                    if sig[i].1 == 0 {
-                        sig.remove(i);
-                    }
-                }
-                Err(i) => sig.insert(i, (k as u32, dir)),
-            }
+            cross(k, dir);
         }
     }
+}
+
+/// Adds segment p → q's crossings of the rays above `reps` to `sig`.
+fn add_crossings(reps: &[Point], p: Point, q: Point, sig: &mut Signature) {
+    crossings(reps, p, q, |k, dir| {
+        match sig.binary_search_by_key(&(k as u32), |e| e.0) {
+            Ok(i) => {
+                sig[i].1 += dir;
+                if sig[i].1 == 0 {
+                    sig.remove(i);
+                }
+            }
+            Err(i) => sig.insert(i, (k as u32, dir)),
+        }
+    });
 }
 
 /// The random key of ray `k` (splitmix64 of its index: fixed, so runs are deterministic).
@@ -100,28 +108,13 @@ fn ray_key(k: usize) -> u64 {
 /// Adds segment p → q's crossings of the rays above `reps` to the hashed signature `sig`:
 /// Σ (net crossings of ray k) · key(k), wrapping.
 fn add_hashed_crossings(reps: &[Point], keys: &[u64], p: Point, q: Point, sig: &mut u64) {
-    let (lo, hi, up) = if p.x < q.x {
-        (p.x, q.x, true)
-    } else {
-        (q.x, p.x, false)
-    };
-    if lo == hi {
-        return;
-    }
-    let first = reps.partition_point(|r| r.x <= lo);
-    for (k, r) in reps.iter().enumerate().skip(first) {
-        if r.x > hi {
-            break;
-        }
-        let y = p.y + (q.y - p.y) * (r.x - p.x) / (q.x - p.x);
-        if y >= r.y {
-            *sig = if up {
-                sig.wrapping_add(keys[k])
-            } else {
-                sig.wrapping_sub(keys[k])
-            };
-        }
-    }
+    crossings(reps, p, q, |k, dir| {
+        *sig = if dir > 0 {
+            sig.wrapping_add(keys[k])
+        } else {
+            sig.wrapping_sub(keys[k])
+        };
+    });
 }
 
 /// The crossing signature of a polyline.
