@@ -103,8 +103,9 @@ pub(super) fn run(args: &RenderArgs) -> Result<(), Failure> {
         .map_err(|e| plan_failure(e, eps))?;
     let evaluation = pipeline::evaluate(&prepared, query, &run.routes);
     let isoa_name = run.optimized.optimizer.name();
-    // SOA on the Dijkstra corridor; iSOA's run there is `run.optimized.runs[0]` (corridor k
-    // draws from stream k, so it is the run a single-corridor call would make).
+    // SOA and iSOA on the Dijkstra corridor (corridor k draws from stream k, so iSOA's is the
+    // run the plan made there, when it did not leave that corridor out).
+    let isoa = pipeline::optimizer_on(&prepared, &run.routes[..1], &config.optimizer, seed);
     let soa = pipeline::optimizer_on(
         &prepared,
         &run.routes[..1],
@@ -127,7 +128,7 @@ pub(super) fn run(args: &RenderArgs) -> Result<(), Failure> {
         optimized: Some(&run.optimized),
     };
     let mut curves = vec![];
-    if let Some(first) = run.optimized.runs.first() {
+    if let Some(first) = isoa.runs.first() {
         curves.push(Convergence {
             optimizer: isoa_name,
             run: first,

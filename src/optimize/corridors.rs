@@ -58,14 +58,30 @@ pub struct CorridorRun {
     pub best_path: Vec<Vec<Point>>,
 }
 
-/// Stage 5's result: one run per corridor, and the shortest.
+/// Stage 5's result: one run per corridor optimised, and the shortest.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Optimized {
     pub optimizer: Optimizer,
     pub seed: u64,
+    /// The runs, in corridor order (`CorridorRun::corridor`).
     pub runs: Vec<CorridorRun>,
     /// Index into `runs` of the shortest result.
     pub best: usize,
+    /// Corridors not optimised because their exact optimum was already no shorter than a
+    /// result in hand ([`optimize_shortest`]); empty from [`optimize_corridors`].
+    pub pruned: Vec<PrunedCorridor>,
+}
+
+/// A corridor [`optimize_shortest`] left out, and why: no optimiser can return a path shorter
+/// than a corridor's exact optimum, and that was already ≥ the best length found.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PrunedCorridor {
+    /// Index into the route stage's corridors.
+    pub corridor: usize,
+    /// Its exact optimum, m.
+    pub corridor_optimum: f64,
+    /// The best length in hand when it was left out, m.
+    pub bound: f64,
 }
 
 impl Optimized {
@@ -88,28 +104,81 @@ pub fn optimize_corridors(
     let runs: Vec<CorridorRun> = corridors
         .iter()
         .enumerate()
-        .map(|(k, c)| run_one(maklink, c, k, optimizer, seed, history))
+        .map(|(k, c)| {
+            let exact = super::corridor_optimum(maklink, c);
+            run_one(maklink, c, exact, k, optimizer, seed, history)
+        })
         .collect();
+    finish(*optimizer, seed, runs, Vec::new())
+}
+
+/// Stage 5 as the pipeline runs it: the shortest run of [`optimize_corridors`] (bit for bit,
+/// unless a corridor left out would have tied it exactly), with less work. The corridors are taken in order of their exact
+/// optimum (the funnel, microseconds), and one is optimised only while its exact optimum is
+/// below the best length found so far: an optimiser never returns a path shorter than its
+/// corridor's optimum, so a corridor left out could not have won (corridor k still draws from
+/// stream k, so a corridor that runs gives the run [`optimize_corridors`] would give).
+pub fn optimize_shortest(
+    maklink: &Maklink,
+    corridors: &[Corridor],
+    optimizer: &Optimizer,
+    seed: u64,
+    history: bool,
+) -> Optimized {
+    let mut exact: Vec<(usize, super::CorridorOptimum)> = corridors
+        .iter()
+        .enumerate()
+        .map(|(k, c)| (k, super::corridor_optimum(maklink, c)))
+        .collect();
+    exact.sort_by(|a, b| a.1.length.total_cmp(&b.1.length).then(a.0.cmp(&b.0)));
+    let (mut runs, mut pruned) = (Vec::new(), Vec::new());
+    let mut bound = f64::INFINITY;
+    for (k, optimum) in exact {
+        if optimum.length >= bound {
+            pruned.push(PrunedCorridor {
+                corridor: k,
+                corridor_optimum: optimum.length,
+                bound,
+            });
+            continue;
+        }
+        let run = run_one(maklink, &corridors[k], optimum, k, optimizer, seed, history);
+        bound = bound.min(run.length);
+        runs.push(run);
+    }
+    runs.sort_by_key(|r| r.corridor);
+    pruned.sort_by_key(|p| p.corridor);
+    finish(*optimizer, seed, runs, pruned)
+}
+
+/// The shortest run (the first of equals, in corridor order).
+fn finish(
+    optimizer: Optimizer,
+    seed: u64,
+    runs: Vec<CorridorRun>,
+    pruned: Vec<PrunedCorridor>,
+) -> Optimized {
     let best = (0..runs.len())
         .min_by(|&a, &b| runs[a].length.total_cmp(&runs[b].length))
         .unwrap_or(0);
     Optimized {
-        optimizer: *optimizer,
+        optimizer,
         seed,
         runs,
         best,
+        pruned,
     }
 }
 
 fn run_one(
     maklink: &Maklink,
     corridor: &Corridor,
+    exact: super::CorridorOptimum,
     k: usize,
     optimizer: &Optimizer,
     seed: u64,
     history: bool,
 ) -> CorridorRun {
-    let exact = super::corridor_optimum(maklink, corridor);
     let params = match optimizer {
         Optimizer::Exact => {
             return CorridorRun {
@@ -213,5 +282,32 @@ mod tests {
             // Same seed, same result.
             assert_eq!(o, optimize_corridors(&m, &corridors, &opt, 1, true));
         }
+    }
+
+    #[test]
+    fn leaving_out_corridors_keeps_the_shortest_run() {
+        let (m, corridors) = room();
+        for opt in [
+            Optimizer::Exact,
+            Optimizer::Isoa(SeagullParams::isoa()),
+            Optimizer::Soa(SeagullParams::soa()),
+        ] {
+            let all = optimize_corridors(&m, &corridors, &opt, 3, false);
+            let some = optimize_shortest(&m, &corridors, &opt, 3, false);
+            assert_eq!(some.best_run(), all.best_run(), "{opt:?}");
+            // Every corridor either ran (as it runs alone) or was left out for a reason.
+            assert_eq!(some.runs.len() + some.pruned.len(), corridors.len());
+            for r in &some.runs {
+                assert_eq!(Some(r), all.runs.iter().find(|a| a.corridor == r.corridor));
+            }
+            for p in &some.pruned {
+                assert!(p.corridor_optimum >= p.bound);
+                assert!(p.bound >= some.best_run().unwrap().length);
+                assert!(some.runs.iter().all(|r| r.corridor != p.corridor));
+            }
+        }
+        // The exact optimiser needs only the corridor with the shortest optimum.
+        let exact = optimize_shortest(&m, &corridors, &Optimizer::Exact, 3, false);
+        assert_eq!(exact.runs.len(), 1);
     }
 }

@@ -8,6 +8,8 @@ pub mod mutation;
 pub mod path_objective;
 pub mod seagull;
 
-pub use corridors::{CorridorRun, Optimized, Optimizer, optimize_corridors};
+pub use corridors::{
+    CorridorRun, Optimized, Optimizer, PrunedCorridor, optimize_corridors, optimize_shortest,
+};
 pub use funnel::{CorridorOptimum, corridor_optimum, path_length, waypoints};
 pub use path_objective::PathObjective;

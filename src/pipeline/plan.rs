@@ -119,7 +119,7 @@ pub fn plan(
     });
 
     let t = Instant::now();
-    let optimized = crate::optimize::optimize_corridors(
+    let optimized = crate::optimize::optimize_shortest(
         &prepared.maklink,
         &routes,
         &config.optimizer,

@@ -159,7 +159,7 @@ pub fn replan(
     let (mut optimized, mut smoothed) = (None, None);
     if let (Some(updated), false) = (request.updated, routes.is_empty()) {
         let t = Instant::now();
-        let o = crate::optimize::optimize_corridors(
+        let o = crate::optimize::optimize_shortest(
             &maklink,
             &routes,
             &config.optimizer,

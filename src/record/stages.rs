@@ -502,7 +502,7 @@ pub fn log_replanned(rec: &RecordingStream, r: &Replanned) -> rerun::RecordingSt
 /// Stage 5: on the `iteration` timeline, the winning corridor's population (each agent's path
 /// as a faint line strip), its best path and the best length (the convergence curve of the
 /// paper's Figs. 12(c)/13(d)) against the exact corridor optimum; then the final
-/// `world/optimized` path. `o` must carry its history ([`crate::optimize::optimize_corridors`]
+/// `world/optimized` path. `o` must carry its history ([`crate::optimize::optimize_shortest`]
 /// with `history`); `ms` is the timed run's duration.
 pub fn log_optimized(
     rec: &RecordingStream,
@@ -552,6 +552,12 @@ pub fn log_optimized(
                 r.corridor, r.length, r.corridor_optimum
             )
         })
+        .chain(o.pruned.iter().map(|p| {
+            format!(
+                "{}: not optimised (exact {:.3} m ≥ {:.3} m in hand)",
+                p.corridor, p.corridor_optimum, p.bound
+            )
+        }))
         .collect();
     log_text(
         rec,
