@@ -36,6 +36,9 @@ pub const DEFAULT_THRESHOLD: u8 = 128;
 pub const DEFAULT_IMAGE_RESOLUTION: f64 = 0.1;
 /// Resolution of a Moving AI `.map` cell unless given, m.
 pub const DEFAULT_MOVINGAI_RESOLUTION: f64 = 1.0;
+/// [`OccupancyMap::segment_is_clear`]'s stretch for the exact test, in pixels: where the
+/// distance field's bound cannot step this far, this much is tested pixel by pixel.
+const CLEAR_STEP_PX: f64 = 2.0;
 
 /// Why a map could not be loaded. Every message names the file and the problem.
 #[derive(Debug, thiserror::Error)]
@@ -372,6 +375,40 @@ impl OccupancyMap {
         })
     }
 
+    /// Whether the segment a → b keeps clearance ≥ `need` from every occupied pixel square and
+    /// the border wall: the verdict of `segment_clearance(a, b, need) >= need`, at a cost that
+    /// grows with the segment's length, not its bounding box's area.
+    ///
+    /// It walks the segment with `field` (the distance to occupied squares is 1-Lipschitz, so a
+    /// point whose lower bound is ℓ > need clears every point within ℓ − need of it) and asks
+    /// the exact pixel test only on the short stretches where that bound is too weak to take a
+    /// step of [`CLEAR_STEP_PX`] pixels. `field` must be this map's.
+    pub fn segment_is_clear(&self, field: &DistanceField, a: Point, b: Point, need: f64) -> bool {
+        let bounds = self.bounds();
+        if bounds.inner_distance(a) < need || bounds.inner_distance(b) < need {
+            // The wall's distance along a segment is smallest at an end (the box is convex).
+            return false;
+        }
+        let length = a.distance(b);
+        let chunk = CLEAR_STEP_PX * self.resolution;
+        let mut t = 0.0;
+        while t < length {
+            let p = a.lerp(b, t / length);
+            let step = field.lower_bound(p) - need;
+            if step >= chunk {
+                t += step;
+                continue;
+            }
+            let end = (t + chunk).min(length);
+            if self.segment_clearance(p, a.lerp(b, end / length), need) < need {
+                return false;
+            }
+            t = end;
+        }
+        // A segment of length 0 (or one whose walk did not start): its one point.
+        length > 0.0 || self.segment_clearance(a, b, need) >= need
+    }
+
     /// The smallest `distance(lower-left corner)` (in pixels, × resolution for metres) over the
     /// occupied pixels within `max` of the pixel-space box [lo, hi], capped at `max`.
     fn nearest_square(
@@ -564,6 +601,45 @@ mod tests {
         // Row 0 (top): X . .   Row 1: . . .
         let occ = vec![true, false, false, false, false, false];
         OccupancyMap::new(Path::new("t"), 3, 2, 0.5, Point::new(1.0, 2.0), occ).unwrap()
+    }
+
+    #[test]
+    fn the_field_walk_gives_the_exact_segment_verdict() {
+        // 1 % speckle on 200 × 200 px at 0.05 m/px; short and long segments (up to 8 m), needed
+        // clearances from 0 to 0.27 m.
+        let map = speckle::speckle(200, 0.05, 0.01, 3);
+        let field = DistanceField::new(&map);
+        let mut x = 12345u64;
+        let mut next = || {
+            x = x
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (x >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (mut clear, mut blocked) = (0, 0);
+        for i in 0..3000 {
+            let a = Point::new(next() * 10.0, next() * 10.0);
+            let len = if i % 2 == 0 {
+                next() * 0.3
+            } else {
+                next() * 8.0
+            };
+            let angle = next() * std::f64::consts::TAU;
+            let b = a + Point::new(angle.cos(), angle.sin()) * len;
+            let need = [0.0, 0.05, 0.1, 0.25][i % 4] + next() * 0.02;
+            let exact = map.segment_clearance(a, b, need) >= need;
+            assert_eq!(
+                map.segment_is_clear(&field, a, b, need),
+                exact,
+                "{a:?} → {b:?}, {need}"
+            );
+            if exact { clear += 1 } else { blocked += 1 }
+        }
+        // Both verdicts occur often enough for the comparison to mean something.
+        assert!(
+            clear > 300 && blocked > 300,
+            "{clear} clear, {blocked} blocked"
+        );
     }
 
     #[test]

@@ -151,11 +151,10 @@ pub fn plan(
     }
     // The tightened path leaves the method's configuration space (it uses the redundant
     // area), so its smoothing is checked against the pixels themselves.
-    let res = map.resolution();
     let field = Some(&prepared.field);
     let (smoothed, smooth, certify) = match &tightened {
         Some(tt) => smooth_certified(map, field, r, &tt.points, &config.smooth, |a, b| {
-            map.segment_clearance(a, b, r + res) >= r + crate::geometry::tol::SAME_POINT
+            map.segment_is_clear(&prepared.field, a, b, r + crate::geometry::tol::SAME_POINT)
         }),
         None => smooth_certified(map, field, r, &best.points, &config.smooth, |a, b| {
             prepared.free.segment_is_free(a, b)

@@ -179,7 +179,6 @@ pub fn replan(
         };
         // The smoother keeps out of the configuration space and out of the added obstacles
         // grown by R; a tightened path is checked against the updated pixels themselves.
-        let res = updated.map.resolution();
         let (s, smooth, certify) = match &tightened {
             Some(t) => smooth_certified(
                 updated.map,
@@ -188,8 +187,8 @@ pub fn replan(
                 &t.points,
                 &config.smooth,
                 |a, b| {
-                    updated.map.segment_clearance(a, b, r + res)
-                        >= r + crate::geometry::tol::SAME_POINT
+                    let need = r + crate::geometry::tol::SAME_POINT;
+                    updated.map.segment_is_clear(updated.field, a, b, need)
                 },
             ),
             None => smooth_certified(
