@@ -13,13 +13,15 @@
 //! "Adjacent" lines (§2, step 3) are the lines on the boundary of the same cell; the graph joins
 //! their midpoints, weighted by Euclidean length.
 
+pub mod cell_index;
 pub mod convex_cells;
 pub mod triangulation;
 pub mod update;
 
 use crate::approx::Cspace;
-use crate::geometry::{Containment, Point, Polygon, cross, point_in_ring, signed_area};
+use crate::geometry::{Point, Polygon, cross, signed_area};
 
+pub use cell_index::CellIndex;
 pub use triangulation::TriangulationError;
 pub use update::UpdateStats;
 
@@ -99,6 +101,8 @@ pub struct Maklink {
     pub cells: Vec<Cell>,
     /// Graph edges between midpoints of adjacent lines: (line i, line j, length).
     pub edges: Vec<(usize, usize, f64)>,
+    /// The cells on a grid, for [`Maklink::cells_at`] (`CellIndex::new(&cells)`).
+    pub cell_index: CellIndex,
 }
 
 /// Why the decomposition failed.
@@ -166,6 +170,7 @@ pub fn decompose_with(cspace: &Cspace, params: &MaklinkParams) -> Result<Maklink
         free,
         added: Vec::new(),
         lines,
+        cell_index: CellIndex::new(&cells),
         cells,
         edges,
     })
@@ -189,12 +194,7 @@ impl Maklink {
     /// The cells containing `p` (several when `p` is on a line or at a vertex); empty when `p`
     /// is not in the free space.
     pub fn cells_at(&self, p: Point, tol: f64) -> Vec<usize> {
-        self.cells
-            .iter()
-            .enumerate()
-            .filter(|(_, c)| point_in_ring(p, &c.ring, tol) != Containment::Outside)
-            .map(|(k, _)| k)
-            .collect()
+        self.cell_index.cells_at(&self.cells, p, tol)
     }
 
     /// Area of the free space, m², less what the added obstacles cover.

@@ -163,6 +163,7 @@ impl Maklink {
                 free: self.free.clone(),
                 added,
                 lines,
+                cell_index: super::CellIndex::new(&cells),
                 cells,
                 edges,
             },

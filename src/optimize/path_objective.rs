@@ -120,6 +120,7 @@ mod tests {
             lines: vec![line((1.0, -1.0), (1.0, 1.0)), line((2.0, 0.0), (2.0, 4.0))],
             cells: vec![],
             edges: vec![],
+            cell_index: crate::maklink::CellIndex::new(&[]),
         };
         let c = Corridor {
             lines: vec![0, 1],
