@@ -361,7 +361,11 @@ fn record(
 
 /// The exact bracket of `query` on `prepared`'s map, if it has an exact model.
 fn exact(prepared: &Prepared, query: Query) -> Option<crate::reference::ExactBracket> {
-    prepared.exact.as_ref()?.query(query.start, query.goal).ok()
+    prepared
+        .exact
+        .as_ref()?
+        .query_within(query.start, query.goal, crate::pipeline::EXACT_BUDGET)
+        .ok()
 }
 
 /// The method's configuration for scenario `s` (the spec sets the optimiser and ε).

@@ -17,3 +17,41 @@ pub fn speckle(size: usize, resolution: f64, density: f64, seed: u64) -> Occupan
     let occupied: Vec<bool> = (0..size * size).map(|_| rng.random_bool(density)).collect();
     OccupancyMap::from_fn(size, size, resolution, |c, r| occupied[r * size + c])
 }
+
+/// A `width` × `height` px map at `resolution` m/px with `count` random solid obstacles —
+/// axis-aligned rectangles and discs, 0.5–4 m across, placed uniformly (they may overlap and
+/// merge) — drawn from `seed`. Issue 14's large-map query measurements use it.
+///
+/// # Panics
+/// As [`OccupancyMap::from_fn`].
+pub fn blobs(
+    width: usize,
+    height: usize,
+    resolution: f64,
+    count: usize,
+    seed: u64,
+) -> OccupancyMap {
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let mut occupied = vec![false; width * height];
+    let px = |m: f64| (m / resolution).round() as i64;
+    for _ in 0..count {
+        let (cx, cy) = (
+            rng.random_range(0..width) as i64,
+            rng.random_range(0..height) as i64,
+        );
+        let disc = rng.random_bool(0.5);
+        let (hw, hh) = (
+            px(rng.random_range(0.25..2.0)).max(1),
+            px(rng.random_range(0.25..2.0)).max(1),
+        );
+        for r in (cy - hh).max(0)..(cy + hh).min(height as i64) {
+            for c in (cx - hw).max(0)..(cx + hw).min(width as i64) {
+                let (dx, dy) = ((c - cx) as f64 / hw as f64, (r - cy) as f64 / hh as f64);
+                if !disc || dx * dx + dy * dy <= 1.0 {
+                    occupied[r as usize * width + c as usize] = true;
+                }
+            }
+        }
+    }
+    OccupancyMap::from_fn(width, height, resolution, |c, r| occupied[r * width + c])
+}

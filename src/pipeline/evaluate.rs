@@ -37,7 +37,7 @@ impl Evaluation {
     /// Adds the exact bracket of `query` from `reference`.
     pub fn with_exact(mut self, reference: &ExactReference, query: Query) -> Self {
         let t = Instant::now();
-        self.exact = Some(reference.query(query.start, query.goal));
+        self.exact = Some(reference.query_within(query.start, query.goal, EXACT_BUDGET));
         self.exact_ms = super::plan::ms(t);
         self
     }
@@ -89,6 +89,13 @@ pub fn evaluate_corridors(prepared: &Prepared, routes: &[Corridor]) -> Evaluatio
 /// 6.4 M edges; scenarios 1–3 a few hundred of each). Beyond it the reference says so
 /// instead of running for minutes.
 pub const CSPACE_BUDGET: Budget = Budget {
+    checks: 2_000_000,
+    queued: 8_000_000,
+};
+
+/// The most work the exact bracket's searches may take, over all the levels it tries (as
+/// [`CSPACE_BUDGET`]: a few seconds here; scenarios 1–3 need at most a few thousand checks).
+pub const EXACT_BUDGET: Budget = Budget {
     checks: 2_000_000,
     queued: 8_000_000,
 };

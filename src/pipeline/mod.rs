@@ -20,8 +20,8 @@ mod replan;
 
 pub use config::{ConfigError, MethodConfig};
 pub use evaluate::{
-    Evaluation, cspace_optimum, evaluate, evaluate_corridors, gap_percent, optimizer_comparison,
-    optimizer_on,
+    CSPACE_BUDGET, EXACT_BUDGET, Evaluation, cspace_optimum, evaluate, evaluate_corridors,
+    gap_percent, optimizer_comparison, optimizer_on,
 };
 pub use observer::{NoObserver, Observer, Stage, StageEvent};
 pub use plan::{

@@ -16,7 +16,43 @@ use std::collections::BinaryHeap;
 
 use super::arcs::{ArcNodes, Side};
 use super::pixel_cspace::PixelObstacles;
+use crate::baselines::Budget;
 use crate::geometry::Point;
+
+/// The work a search may still do (checked segments, queued edges), shared by the searches
+/// of one query; [`Exhausted`] once either runs out.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Allowance {
+    pub checks: usize,
+    pub queued: usize,
+}
+
+impl From<Budget> for Allowance {
+    fn from(b: Budget) -> Self {
+        Allowance {
+            checks: b.checks,
+            queued: b.queued,
+        }
+    }
+}
+
+impl Allowance {
+    fn take_check(&mut self) -> Result<(), Exhausted> {
+        self.checks = self.checks.checked_sub(1).ok_or(Exhausted)?;
+        Ok(())
+    }
+
+    /// Takes `n` queued edges (all that is left when that is fewer, then `Err`).
+    fn take_queued(&mut self, n: usize) -> Result<(), Exhausted> {
+        let left = self.queued.checked_sub(n);
+        self.queued = left.unwrap_or(0);
+        left.map(|_| ()).ok_or(Exhausted)
+    }
+}
+
+/// A search stopped because its [`Allowance`] ran out.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Exhausted;
 
 /// A path of the graph and its length.
 #[derive(Debug, Clone, PartialEq)]
@@ -71,7 +107,20 @@ pub fn shortest_path(
     start: Point,
     goal: Point,
 ) -> Option<GraphPath> {
-    search(obstacles, nodes, start, goal, None)
+    let mut unlimited = Allowance::from(Budget::UNLIMITED);
+    search(obstacles, nodes, start, goal, None, &mut unlimited).unwrap_or(None)
+}
+
+/// [`shortest_path`] within `allowance` (what it uses is taken off): `Err` when it runs out
+/// first.
+pub fn shortest_path_within(
+    obstacles: &PixelObstacles,
+    nodes: &ArcNodes,
+    start: Point,
+    goal: Point,
+    allowance: &mut Allowance,
+) -> Result<Option<GraphPath>, Exhausted> {
+    search(obstacles, nodes, start, goal, None, allowance)
 }
 
 /// [`shortest_path`] with bends only at the points `subset` (`mask[k]` true exactly for the
@@ -85,7 +134,16 @@ pub fn shortest_path_among(
     mask: &[bool],
 ) -> Option<GraphPath> {
     debug_assert_eq!(mask.len(), nodes.len());
-    search(obstacles, nodes, start, goal, Some((subset, mask)))
+    let mut unlimited = Allowance::from(Budget::UNLIMITED);
+    search(
+        obstacles,
+        nodes,
+        start,
+        goal,
+        Some((subset, mask)),
+        &mut unlimited,
+    )
+    .unwrap_or(None)
 }
 
 fn search(
@@ -94,7 +152,8 @@ fn search(
     start: Point,
     goal: Point,
     subset: Option<(&[usize], &[bool])>,
-) -> Option<GraphPath> {
+    allowance: &mut Allowance,
+) -> Result<Option<GraphPath>, Exhausted> {
     let n = nodes.len();
     let (s, t) = (n, n + 1);
     let pos = |k: usize| -> Point {
@@ -129,6 +188,7 @@ fn search(
         }
         if e.parent != NONE {
             checked += 1;
+            allowance.take_check()?;
             if !obstacles.segment_clear(pos(e.parent), pos(e.node), nodes.accept, nodes.wall) {
                 continue;
             }
@@ -144,11 +204,11 @@ fn search(
             }
             points.reverse();
             let length = points.windows(2).map(|w| w[0].distance(w[1])).sum();
-            return Some(GraphPath {
+            return Ok(Some(GraphPath {
                 points,
                 length,
                 checked_edges: checked,
-            });
+            }));
         }
         let u = e.node;
         let p = pos(u);
@@ -159,6 +219,7 @@ fn search(
             let (c0, c1) = nodes.cones[u];
             (p - pos(e.parent), c0 + c1)
         });
+        let mut queued = 0usize;
         let mut push = |v: usize, q: Point| {
             if let Some((d_in, out)) = taut {
                 let d_out = q - p;
@@ -170,6 +231,7 @@ fn search(
                 }
             }
             let g = e.g + p.distance(q);
+            queued += 1;
             heap.push(Entry {
                 key: g + q.distance(goal),
                 g,
@@ -204,6 +266,7 @@ fn search(
             }
             (false, None) => nodes.for_each_tangent_candidate(u, &mut visit),
         }
+        allowance.take_queued(queued)?;
     }
-    None
+    Ok(None)
 }

@@ -127,6 +127,11 @@ pub enum QueryError {
     /// obstacle); no upper bound is claimed.
     #[error("no certified path found (lower bound {lower_m} m): {reason}")]
     UpperUnavailable { lower_m: f64, reason: &'static str },
+    /// The searches gave up at their work budget ([`ExactReference::query_within`]).
+    #[error(
+        "not computed: the exact search gave up after {checks} segment checks and {queued} queued edges (far more work than the plan; --reference off skips it)"
+    )]
+    BudgetSpent { checks: usize, queued: usize },
 }
 
 /// The certified bracket of one query.
@@ -301,6 +306,22 @@ impl ExactReference {
     /// the thin shell between the true and the enclosing obstacle is joined by segments checked
     /// against the true model, like every other segment of the upper path.
     pub fn query(&self, start: Point, goal: Point) -> Result<ExactBracket, QueryError> {
+        self.query_within(start, goal, crate::baselines::Budget::UNLIMITED)
+    }
+
+    /// [`Self::query`] with at most `budget` of work over all its searches (segment checks,
+    /// queued edges); [`QueryError::BudgetSpent`] past it.
+    pub fn query_within(
+        &self,
+        start: Point,
+        goal: Point,
+        budget: crate::baselines::Budget,
+    ) -> Result<ExactBracket, QueryError> {
+        let mut allowance = bitangent::Allowance::from(budget);
+        let spent = |a: &bitangent::Allowance| QueryError::BudgetSpent {
+            checks: budget.checks - a.checks,
+            queued: budget.queued - a.queued,
+        };
         let r = self.robot_radius;
         let map = self.obstacles.map();
         for (which, p) in [("start", start), ("goal", goal)] {
@@ -322,11 +343,25 @@ impl ExactReference {
         let last = self.levels.len() - 1;
         for i in 0..=last {
             let level = self.level(i);
-            let low = bitangent::shortest_path(&self.obstacles, &level.lower, start, goal)
-                .ok_or(QueryError::Disconnected)?;
+            let low = bitangent::shortest_path_within(
+                &self.obstacles,
+                &level.lower,
+                start,
+                goal,
+                &mut allowance,
+            )
+            .map_err(|_| spent(&allowance))?
+            .ok_or(QueryError::Disconnected)?;
             checked += low.checked_edges;
             let lower_m = (low.length - LENGTH_SLACK).max(0.0);
-            let Some(up) = bitangent::shortest_path(&self.obstacles, &level.upper, start, goal)
+            let Some(up) = bitangent::shortest_path_within(
+                &self.obstacles,
+                &level.upper,
+                start,
+                goal,
+                &mut allowance,
+            )
+            .map_err(|_| spent(&allowance))?
             else {
                 if i < last {
                     continue;
@@ -383,6 +418,36 @@ mod tests {
 
     fn certified(map: &OccupancyMap, b: &ExactBracket, r: f64) -> bool {
         certify(&Trajectory::polyline(&b.points), map, r).certified
+    }
+
+    #[test]
+    fn a_query_past_its_budget_says_so_and_one_within_it_is_unchanged() {
+        use crate::baselines::Budget;
+        let map = blocks(40, &[(8, 12, 8, 12), (20, 24, 14, 30), (28, 32, 4, 20)]);
+        let reference = ExactReference::new(&map, 1.0).unwrap();
+        let (s, g) = (Point::new(3.0, 12.0), Point::new(37.0, 15.0));
+        let full = reference.query(s, g).unwrap();
+        assert!(full.checked_edges > 2, "{full:?}");
+        let within = reference.query_within(s, g, crate::pipeline::EXACT_BUDGET);
+        assert_eq!(within.as_ref(), Ok(&full));
+        for budget in [
+            Budget {
+                checks: 1,
+                queued: usize::MAX,
+            },
+            Budget {
+                checks: usize::MAX,
+                queued: 3,
+            },
+        ] {
+            match reference.query_within(s, g, budget) {
+                Err(QueryError::BudgetSpent { checks, queued }) => {
+                    assert!(checks <= budget.checks && queued <= budget.queued);
+                    assert!(checks == budget.checks || queued == budget.queued);
+                }
+                other => panic!("{budget:?}: {other:?}"),
+            }
+        }
     }
 
     /// Around the square [8, 12]² grown by R = 1 from (4, 10) to (16, 10): two tangents of
