@@ -103,6 +103,43 @@ pub struct Maklink {
     pub edges: Vec<(usize, usize, f64)>,
     /// The cells on a grid, for [`Maklink::cells_at`] (`CellIndex::new(&cells)`).
     pub cell_index: CellIndex,
+    /// Each line's neighbours in the midpoint graph (`Adjacency::new(lines.len(), &edges)`).
+    pub adjacency: Adjacency,
+}
+
+/// The midpoint graph's adjacency lists, packed: line i's neighbours in the order of `edges`.
+/// Built once per decomposition, so a query does not rebuild them.
+#[derive(Debug, Clone, Default)]
+pub struct Adjacency {
+    offsets: Vec<usize>,
+    targets: Vec<usize>,
+}
+
+impl Adjacency {
+    pub fn new(lines: usize, edges: &[(usize, usize, f64)]) -> Self {
+        let mut offsets = vec![0usize; lines + 1];
+        for &(i, j, _) in edges {
+            offsets[i + 1] += 1;
+            offsets[j + 1] += 1;
+        }
+        for k in 0..lines {
+            offsets[k + 1] += offsets[k];
+        }
+        let mut fill = offsets.clone();
+        let mut targets = vec![0usize; offsets[lines]];
+        for &(i, j, _) in edges {
+            targets[fill[i]] = j;
+            fill[i] += 1;
+            targets[fill[j]] = i;
+            fill[j] += 1;
+        }
+        Self { offsets, targets }
+    }
+
+    /// The lines adjacent to line `i`.
+    pub fn of(&self, i: usize) -> &[usize] {
+        &self.targets[self.offsets[i]..self.offsets[i + 1]]
+    }
 }
 
 /// Why the decomposition failed.
@@ -166,11 +203,13 @@ pub fn decompose_with(cspace: &Cspace, params: &MaklinkParams) -> Result<Maklink
         })
         .collect();
     let edges = graph_edges(&cells, &lines);
+    let adjacency = Adjacency::new(lines.len(), &edges);
     Ok(Maklink {
         free,
         added: Vec::new(),
         lines,
         cell_index: CellIndex::new(&cells),
+        adjacency,
         cells,
         edges,
     })

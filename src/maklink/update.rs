@@ -158,12 +158,14 @@ impl Maklink {
             }
         }
         let edges = graph_edges(&cells, &lines);
+        let adjacency = super::Adjacency::new(lines.len(), &edges);
         Ok((
             Maklink {
                 free: self.free.clone(),
                 added,
                 lines,
                 cell_index: super::CellIndex::new(&cells),
+                adjacency,
                 cells,
                 edges,
             },

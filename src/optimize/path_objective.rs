@@ -121,6 +121,7 @@ mod tests {
             cells: vec![],
             edges: vec![],
             cell_index: crate::maklink::CellIndex::new(&[]),
+            adjacency: Default::default(),
         };
         let c = Corridor {
             lines: vec![0, 1],

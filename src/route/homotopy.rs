@@ -267,43 +267,45 @@ struct DistancesToGoal {
 
 impl DistancesToGoal {
     fn new(g: &QueryGraph) -> Self {
-        let n = g.adjacent.len() + 2;
+        let n = g.maklink.lines.len() + 2;
         let mut dist = vec![u64::MAX; n];
         let mut next: Vec<Option<Node>> = vec![None; n];
-        let starts: std::collections::HashSet<usize> = g.start_lines.iter().copied().collect();
+        let mut starts = vec![false; n];
+        for &i in &g.start_lines {
+            starts[slot(Node::Line(i))] = true;
+        }
+        let mut goal_lines: Vec<Node> = g.goal_lines.iter().map(|&i| Node::Line(i)).collect();
+        goal_lines.sort_unstable_by_key(|&n| slot(n));
         dist[slot(Node::Goal)] = 0;
         let mut heap = BinaryHeap::from([Reverse((0u64, Node::Goal))]);
         while let Some(Reverse((d, node))) = heap.pop() {
             if d > dist[slot(node)] {
                 continue;
             }
-            // The nodes with an edge into `node`.
-            let from: Vec<Node> = match node {
-                Node::Goal => {
-                    let mut v: Vec<Node> = g.goal_lines.iter().map(|&i| Node::Line(i)).collect();
-                    v.sort_unstable_by_key(|&n| slot(n));
-                    if g.direct {
-                        v.push(Node::Start);
-                    }
-                    v
-                }
-                Node::Line(i) => {
-                    let mut v: Vec<Node> = g.adjacent[i].iter().map(|&j| Node::Line(j)).collect();
-                    if starts.contains(&i) {
-                        v.push(Node::Start);
-                    }
-                    v
-                }
-                Node::Start => Vec::new(),
-            };
             let at = g.position(node);
-            for m in from {
+            let mut relax = |m: Node| {
                 let nd = d + super::cost(g.position(m).distance(at));
                 if nd < dist[slot(m)] {
                     dist[slot(m)] = nd;
                     next[slot(m)] = Some(node);
                     heap.push(Reverse((nd, m)));
                 }
+            };
+            // The nodes with an edge into `node`.
+            match node {
+                Node::Goal => {
+                    goal_lines.iter().for_each(|&m| relax(m));
+                    if g.direct {
+                        relax(Node::Start);
+                    }
+                }
+                Node::Line(i) => {
+                    g.adjacent(i).iter().for_each(|&j| relax(Node::Line(j)));
+                    if starts[slot(node)] {
+                        relax(Node::Start);
+                    }
+                }
+                Node::Start => {}
             }
         }
         Self { dist, next }

@@ -57,7 +57,6 @@ fn cost(d: f64) -> u64 {
 /// The graph of one query: line adjacency plus the lines S and T see.
 struct QueryGraph<'a> {
     maklink: &'a Maklink,
-    adjacent: Vec<Vec<usize>>,
     start: Point,
     goal: Point,
     start_lines: Vec<usize>,
@@ -78,11 +77,6 @@ impl<'a> QueryGraph<'a> {
                 });
             }
         }
-        let mut adjacent = vec![Vec::new(); maklink.lines.len()];
-        for &(i, j, _) in &maklink.edges {
-            adjacent[i].push(j);
-            adjacent[j].push(i);
-        }
         let lines_of = |cells: &[usize]| -> Vec<usize> {
             let mut v: Vec<usize> = cells
                 .iter()
@@ -95,13 +89,17 @@ impl<'a> QueryGraph<'a> {
         let direct = s_cells.iter().any(|c| t_cells.contains(c));
         Ok(Self {
             maklink,
-            adjacent,
             start,
             goal,
             start_lines: lines_of(&s_cells),
             goal_lines: lines_of(&t_cells).into_iter().collect(),
             direct,
         })
+    }
+
+    /// The lines adjacent to line `i`.
+    fn adjacent(&self, i: usize) -> &'a [usize] {
+        self.maklink.adjacency.of(i)
     }
 
     fn position(&self, n: Node) -> Point {
@@ -123,7 +121,7 @@ impl<'a> QueryGraph<'a> {
                 v
             }
             Node::Line(i) => {
-                let mut v: Vec<Node> = self.adjacent[i].iter().map(|&j| Node::Line(j)).collect();
+                let mut v: Vec<Node> = self.adjacent(i).iter().map(|&j| Node::Line(j)).collect();
                 if self.goal_lines.contains(&i) {
                     v.push(Node::Goal);
                 }
