@@ -150,8 +150,16 @@ def check_optimized(doc: dict) -> list[str]:
     corridors = o.get("corridors")
     if not isinstance(corridors, list) or not corridors:
         errs.append("optimized.corridors is not a non-empty list")
-    elif any(c.get("length_m", 0) < length - 1e-9 for c in corridors if isinstance(c, dict)):
+    elif any(c.get("length_m", 0) < length - 1e-9 for c in corridors
+             if isinstance(c, dict) and "left_out_at_m" not in c):
         errs.append("optimized is not the shortest of its corridors")
+    # A corridor left out unoptimised must have had an exact optimum no shorter than the
+    # length in hand then, and that no shorter than the result.
+    for c in corridors if isinstance(corridors, list) else []:
+        if isinstance(c, dict) and "left_out_at_m" in c:
+            at, opt = c.get("left_out_at_m"), c.get("corridor_optimum_m")
+            if not (is_num(at) and is_num(opt) and opt >= at and at >= length - 1e-9):
+                errs.append(f"corridor {c.get('corridor')} was left out without cause ({opt} vs {at})")
     return errs
 
 

@@ -250,8 +250,14 @@ pub struct FallbackReport {
 #[derive(Debug, Serialize)]
 pub struct CorridorRunReport {
     pub corridor: usize,
-    pub length_m: f64,
+    /// The optimiser's length on it (absent when it was left out, see `left_out_at_m`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub length_m: Option<f64>,
     pub corridor_optimum_m: f64,
+    /// Not optimised: its exact optimum was already ≥ this length in hand, m (no optimiser
+    /// beats its corridor's optimum, so it could not have won).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub left_out_at_m: Option<f64>,
     pub evaluations: usize,
     /// How often seagull moves and mutants improved the best.
     pub swarm_improvements: usize,
@@ -575,18 +581,32 @@ impl PlanReport {
             corridor: best.corridor,
             gammas: best.gammas.clone(),
             evaluations: o.runs.iter().map(|r| r.evaluations).sum(),
-            corridors: o
-                .runs
-                .iter()
-                .map(|r| CorridorRunReport {
-                    corridor: r.corridor,
-                    length_m: r.length,
-                    corridor_optimum_m: r.corridor_optimum,
-                    evaluations: r.evaluations,
-                    swarm_improvements: r.swarm_improvements,
-                    mutation_improvements: r.mutation_improvements,
-                })
-                .collect(),
+            corridors: {
+                let mut all: Vec<CorridorRunReport> = o
+                    .runs
+                    .iter()
+                    .map(|r| CorridorRunReport {
+                        corridor: r.corridor,
+                        length_m: Some(r.length),
+                        corridor_optimum_m: r.corridor_optimum,
+                        left_out_at_m: None,
+                        evaluations: r.evaluations,
+                        swarm_improvements: r.swarm_improvements,
+                        mutation_improvements: r.mutation_improvements,
+                    })
+                    .chain(o.pruned.iter().map(|p| CorridorRunReport {
+                        corridor: p.corridor,
+                        length_m: None,
+                        corridor_optimum_m: p.corridor_optimum,
+                        left_out_at_m: Some(p.bound),
+                        evaluations: 0,
+                        swarm_improvements: 0,
+                        mutation_improvements: 0,
+                    }))
+                    .collect();
+                all.sort_by_key(|c| c.corridor);
+                all
+            },
         });
     }
 

@@ -389,7 +389,30 @@ fn every_optimizer_writes_the_optimized_path() {
         let optimum = o["corridor_optimum_m"].as_f64().unwrap();
         let vis = v["reference"]["visibility_optimum_m"].as_f64().unwrap();
         assert!(length >= optimum - 1e-9 && length >= vis * (1.0 - 1e-9));
-        assert_eq!(o["corridors"].as_array().unwrap().len(), 4);
+        let corridors = o["corridors"].as_array().unwrap();
+        assert_eq!(corridors.len(), 4);
+        // Each corridor ran, or was left out because its exact optimum could not win.
+        let mut ran = 0;
+        for c in corridors {
+            match (c["length_m"].as_f64(), c["left_out_at_m"].as_f64()) {
+                (Some(l), None) => {
+                    assert!(l >= length);
+                    ran += 1;
+                }
+                (None, Some(at)) => {
+                    assert!(c["corridor_optimum_m"].as_f64().unwrap() >= at && at >= length);
+                    assert_eq!(c["evaluations"], 0);
+                }
+                other => panic!("{other:?}"),
+            }
+        }
+        assert!(ran >= 1);
+        if optimizer == "exact" {
+            assert_eq!(
+                ran, 1,
+                "the exact optimiser needs only the shortest optimum"
+            );
+        }
         let curve = o["best_per_iteration"].as_array().unwrap();
         if optimizer == "exact" {
             assert!(curve.is_empty());
