@@ -113,11 +113,12 @@ pub fn optimize_corridors(
 }
 
 /// Stage 5 as the pipeline runs it: the shortest run of [`optimize_corridors`] (bit for bit,
-/// unless a corridor left out would have tied it exactly), with less work. The corridors are taken in order of their exact
-/// optimum (the funnel, microseconds), and one is optimised only while its exact optimum is
-/// below the best length found so far: an optimiser never returns a path shorter than its
-/// corridor's optimum, so a corridor left out could not have won (corridor k still draws from
-/// stream k, so a corridor that runs gives the run [`optimize_corridors`] would give).
+/// unless a corridor left out would have tied it exactly), with less work. The corridors are
+/// taken in order of their exact optimum (the funnel, microseconds), and one is optimised
+/// only while its exact optimum is below the best length found so far: an optimiser never
+/// returns a path shorter than its corridor's optimum, so a corridor left out could not have
+/// won (corridor k still draws from stream k, so a corridor that runs gives the run
+/// [`optimize_corridors`] would give).
 pub fn optimize_shortest(
     maklink: &Maklink,
     corridors: &[Corridor],
