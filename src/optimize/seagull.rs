@@ -104,9 +104,11 @@ impl SeagullParams {
 
     /// The paper's iSOA with every ingredient on, with the defaults chosen by measurement
     /// (`examples/optimizer_ablation.rs` on the generated maps' 15 queries, 50 seeds each:
-    /// 5 agents × 100 iterations with 30 mutants per iteration put all 750 runs within 0.5 %
-    /// of the exact optimum of the Dijkstra corridor; 3 agents or 20 mutants fall below 100 %,
-    /// 8 agents cost a third more time for no gain).
+    /// 5 agents × 100 iterations with 30 mutants per iteration put 97.6 % of the 750 runs
+    /// within 0.5 % of the exact optimum of the Dijkstra corridor (all of them when this was
+    /// first measured, before stage 2b changed the corridors); 70 iterations give 93.1 %, 20
+    /// mutants 92.0 %, 50 iterations 81.2 %, all below issue 14's 95 %; 8 agents cost a third
+    /// more time for no gain).
     pub fn isoa() -> Self {
         Self {
             population: 5,
