@@ -106,7 +106,7 @@ impl SeagullParams {
     /// (`examples/optimizer_ablation.rs` on the generated maps' 15 queries, 50 seeds each:
     /// 5 agents × 100 iterations with 30 mutants per iteration put 97.6 % of the 750 runs
     /// within 0.5 % of the exact optimum of the Dijkstra corridor (all of them when this was
-    /// first measured, before stage 2b changed the corridors); 70 iterations give 93.1 %, 20
+    /// first measured, on the corridors of that time); 70 iterations give 93.1 %, 20
     /// mutants 92.0 %, 50 iterations 81.2 %, all below issue 14's 95 %; 8 agents cost a third
     /// more time for no gain).
     pub fn isoa() -> Self {
