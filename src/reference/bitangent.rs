@@ -19,38 +19,21 @@ use super::pixel_cspace::PixelObstacles;
 use crate::baselines::Budget;
 use crate::geometry::Point;
 
-/// The work a search may still do (checked segments, queued edges), shared by the searches
-/// of one query; [`Exhausted`] once either runs out.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Allowance {
-    pub checks: usize,
-    pub queued: usize,
+/// Takes one segment check off `left` (the work a search may still do); `Err` when none is
+/// left.
+fn take_check(left: &mut Budget) -> Result<(), Exhausted> {
+    left.checks = left.checks.checked_sub(1).ok_or(Exhausted)?;
+    Ok(())
 }
 
-impl From<Budget> for Allowance {
-    fn from(b: Budget) -> Self {
-        Allowance {
-            checks: b.checks,
-            queued: b.queued,
-        }
-    }
+/// Takes `n` queued edges off `left` (all that is left when that is fewer, then `Err`).
+fn take_queued(left: &mut Budget, n: usize) -> Result<(), Exhausted> {
+    let rest = left.queued.checked_sub(n);
+    left.queued = rest.unwrap_or(0);
+    rest.map(|_| ()).ok_or(Exhausted)
 }
 
-impl Allowance {
-    fn take_check(&mut self) -> Result<(), Exhausted> {
-        self.checks = self.checks.checked_sub(1).ok_or(Exhausted)?;
-        Ok(())
-    }
-
-    /// Takes `n` queued edges (all that is left when that is fewer, then `Err`).
-    fn take_queued(&mut self, n: usize) -> Result<(), Exhausted> {
-        let left = self.queued.checked_sub(n);
-        self.queued = left.unwrap_or(0);
-        left.map(|_| ()).ok_or(Exhausted)
-    }
-}
-
-/// A search stopped because its [`Allowance`] ran out.
+/// A search stopped because the work it was left ran out.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Exhausted;
 
@@ -107,20 +90,20 @@ pub fn shortest_path(
     start: Point,
     goal: Point,
 ) -> Option<GraphPath> {
-    let mut unlimited = Allowance::from(Budget::UNLIMITED);
+    let mut unlimited = Budget::UNLIMITED;
     search(obstacles, nodes, start, goal, None, &mut unlimited).unwrap_or(None)
 }
 
-/// [`shortest_path`] within `allowance` (what it uses is taken off): `Err` when it runs out
-/// first.
+/// [`shortest_path`] with at most the work `left` (what it does is taken off): `Err` when
+/// that runs out first.
 pub fn shortest_path_within(
     obstacles: &PixelObstacles,
     nodes: &ArcNodes,
     start: Point,
     goal: Point,
-    allowance: &mut Allowance,
+    left: &mut Budget,
 ) -> Result<Option<GraphPath>, Exhausted> {
-    search(obstacles, nodes, start, goal, None, allowance)
+    search(obstacles, nodes, start, goal, None, left)
 }
 
 /// [`shortest_path`] with bends only at the points `subset` (`mask[k]` true exactly for the
@@ -134,7 +117,7 @@ pub fn shortest_path_among(
     mask: &[bool],
 ) -> Option<GraphPath> {
     debug_assert_eq!(mask.len(), nodes.len());
-    let mut unlimited = Allowance::from(Budget::UNLIMITED);
+    let mut unlimited = Budget::UNLIMITED;
     search(
         obstacles,
         nodes,
@@ -152,7 +135,7 @@ fn search(
     start: Point,
     goal: Point,
     subset: Option<(&[usize], &[bool])>,
-    allowance: &mut Allowance,
+    left: &mut Budget,
 ) -> Result<Option<GraphPath>, Exhausted> {
     let n = nodes.len();
     let (s, t) = (n, n + 1);
@@ -188,7 +171,7 @@ fn search(
         }
         if e.parent != NONE {
             checked += 1;
-            allowance.take_check()?;
+            take_check(left)?;
             if !obstacles.segment_clear(pos(e.parent), pos(e.node), nodes.accept, nodes.wall) {
                 continue;
             }
@@ -266,7 +249,7 @@ fn search(
             }
             (false, None) => nodes.for_each_tangent_candidate(u, &mut visit),
         }
-        allowance.take_queued(queued)?;
+        take_queued(left, queued)?;
     }
     Ok(None)
 }

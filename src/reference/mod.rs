@@ -317,8 +317,8 @@ impl ExactReference {
         goal: Point,
         budget: crate::baselines::Budget,
     ) -> Result<ExactBracket, QueryError> {
-        let mut allowance = bitangent::Allowance::from(budget);
-        let spent = |a: &bitangent::Allowance| QueryError::BudgetSpent {
+        let mut left = budget;
+        let spent = |a: &crate::baselines::Budget| QueryError::BudgetSpent {
             checks: budget.checks - a.checks,
             queued: budget.queued - a.queued,
         };
@@ -348,9 +348,9 @@ impl ExactReference {
                 &level.lower,
                 start,
                 goal,
-                &mut allowance,
+                &mut left,
             )
-            .map_err(|_| spent(&allowance))?
+            .map_err(|_| spent(&left))?
             .ok_or(QueryError::Disconnected)?;
             checked += low.checked_edges;
             let lower_m = (low.length - LENGTH_SLACK).max(0.0);
@@ -359,9 +359,9 @@ impl ExactReference {
                 &level.upper,
                 start,
                 goal,
-                &mut allowance,
+                &mut left,
             )
-            .map_err(|_| spent(&allowance))?
+            .map_err(|_| spent(&left))?
             else {
                 if i < last {
                     continue;
