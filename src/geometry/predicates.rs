@@ -123,6 +123,16 @@ pub fn segment_intersection(
     d: Point,
     tol: f64,
 ) -> Option<SegmentIntersection> {
+    // Every point reported below is within `tol` of both segments, so boxes more than 2·tol
+    // apart cannot meet: a cheap early out that changes no answer.
+    let reach = 2.0 * tol;
+    if a.x.min(b.x) > c.x.max(d.x) + reach
+        || c.x.min(d.x) > a.x.max(b.x) + reach
+        || a.y.min(b.y) > c.y.max(d.y) + reach
+        || c.y.min(d.y) > a.y.max(b.y) + reach
+    {
+        return None;
+    }
     let r = b - a;
     let s = d - c;
     let denom = cross(r, s);

@@ -44,11 +44,16 @@ pub fn convex_cells_with(mesh: &FreeMesh, params: &MaklinkParams) -> ConvexCells
             }
         }
     }
-    let len =
-        |e: &(usize, usize, usize, usize)| mesh.points[e.0].distance_squared(mesh.points[e.1]);
-    inner.sort_by(|x, y| len(y).total_cmp(&len(x)));
+    // Longest first, ties in the order found: each length computed once, and the sort needs
+    // no stability (the index breaks ties).
+    let mut order: Vec<(f64, usize)> = inner
+        .iter()
+        .enumerate()
+        .map(|(k, e)| (mesh.points[e.0].distance_squared(mesh.points[e.1]), k))
+        .collect();
+    order.sort_unstable_by(|x, y| y.0.total_cmp(&x.0).then(x.1.cmp(&y.1)));
     let mut kept = Vec::new();
-    for e in inner {
+    for e in order.into_iter().map(|(_, k)| inner[k]) {
         let (c1, c2) = (find(&mut parent, e.2), find(&mut parent, e.3));
         if c1 == c2 {
             continue;

@@ -7,8 +7,6 @@
 //! is inserted into the wall edges it falls on, so perpendicular drops to the walls (the
 //! paper's second kind of Maklink line, §2) are available as candidates.
 
-use std::collections::HashMap;
-
 use spade::{ConstrainedDelaunayTriangulation, Point2, Triangulation};
 
 use super::MaklinkParams;
@@ -83,10 +81,11 @@ pub fn triangulate_with(
         })
         .collect();
     // Inner faces, and for each directed edge whether it is a constraint and who is across.
-    let mut index_of_face: HashMap<usize, usize> = HashMap::new();
+    // Spade's face handles are dense indices (the outer face is 0).
+    let mut index_of_face: Vec<Option<usize>> = vec![None; cdt.num_all_faces()];
     let mut all_tris = Vec::new();
     for (i, f) in cdt.inner_faces().enumerate() {
-        index_of_face.insert(f.fix().index(), i);
+        index_of_face[f.fix().index()] = Some(i);
         all_tris.push(f);
     }
     let mut tris = Vec::with_capacity(all_tris.len());
@@ -99,7 +98,7 @@ pub fn triangulate_with(
             e.rev()
                 .face()
                 .as_inner()
-                .and_then(|g| index_of_face.get(&g.fix().index()).copied())
+                .and_then(|g| index_of_face[g.fix().index()])
         }));
         constraint.push(edges.map(|e| e.as_undirected().data().is_constraint_edge()));
     }
