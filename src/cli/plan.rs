@@ -238,8 +238,10 @@ fn execute(
         paper: config.paper,
         keep_free: query.iter().flat_map(|q| [q.start, q.goal]).collect(),
     };
-    let spinner = super::progress::spinner("preparing the map (stages 1–3)");
-    let prepared = pipeline::prepare_with(&map, eps, r, &options);
+    let spinner = super::progress::spinner("preparing the map");
+    let prepared = pipeline::prepare_observed(&map, eps, r, &options, &mut |step| {
+        spinner.set_message(format!("preparing the map: {}", step.describe()));
+    });
     spinner.finish_and_clear();
     let prepared = prepared?;
     let spinner = super::progress::spinner("exact reference (pixel model)");
@@ -274,11 +276,18 @@ fn execute(
         None => Answer::None,
         Some(q) => {
             let mut none = NoObserver;
-            let observer: &mut dyn Observer = match recorder.as_mut() {
+            let inner: &mut dyn Observer = match recorder.as_mut() {
                 Some(r) => r,
                 None => &mut none,
             };
-            match pipeline::plan(&prepared, &map, q, config, observer) {
+            let spinner = super::progress::spinner("planning");
+            let mut observer = super::progress::StageProgress {
+                spinner: &spinner,
+                inner,
+            };
+            let planned = pipeline::plan(&prepared, &map, q, config, &mut observer);
+            spinner.finish_and_clear();
+            match planned {
                 Ok(run) => {
                     let mut evaluation = evaluate(
                         settings.reference,

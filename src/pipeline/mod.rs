@@ -28,7 +28,10 @@ pub use plan::{
     MethodRun, PlanError, QueryTiming, Smoothed, certify_polyline, corridors, plan,
     smooth_certified,
 };
-pub use prepare::{PrepareError, PrepareOptions, PrepareTiming, Prepared, prepare, prepare_with};
+pub use prepare::{
+    PrepareError, PrepareOptions, PrepareStep, PrepareTiming, Prepared, prepare, prepare_observed,
+    prepare_with,
+};
 pub use replan::{ReplanError, ReplanRequest, ReplanTiming, Replanned, UpdatedMap, replan};
 
 /// Wall-clock time per stage of one run, ms, as `timing_ms` of the JSON (design.md §5).

@@ -32,6 +32,22 @@ impl Stage {
     pub fn index(self) -> i64 {
         self as i64
     }
+
+    /// What the stage does, for a progress line ("stage 4: …").
+    pub fn describe(self) -> &'static str {
+        match self {
+            Stage::Map => "stage 0: the map",
+            Stage::Contours => "stage 1: tracing the obstacle contours",
+            Stage::Polygons => "stage 2: mDP polygons grown by R",
+            Stage::Maklink => "stage 3: Maklink lines and convex cells",
+            Stage::Route => "stage 4: routes of distinct homotopy classes",
+            Stage::Optimize => "stage 5: optimising the corridors",
+            Stage::Trajectory => "stage 6: smoothing and certifying the trajectory",
+            Stage::Replan => "replan: inserting the added obstacles",
+            Stage::Rerouted => "replan: new routes",
+            Stage::Tighten => "stage 5b: tightening against the pixels",
+        }
+    }
 }
 
 /// One finished stage of a query.
@@ -63,6 +79,10 @@ pub trait Observer {
     fn wants_history(&self) -> bool {
         false
     }
+
+    /// Called just before a stage of the query starts (its time does not count either): a
+    /// progress display names what is running.
+    fn starting(&mut self, _stage: Stage) {}
 
     fn observe(&mut self, event: StageEvent<'_>);
 }

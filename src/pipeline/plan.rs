@@ -11,7 +11,7 @@ use crate::optimize::Optimized;
 use crate::route::{Corridor, RouteError};
 use crate::smooth::{SmoothParams, Trajectory};
 
-use super::{ConfigError, MethodConfig, Observer, Prepared, StageEvent};
+use super::{ConfigError, MethodConfig, Observer, Prepared, Stage, StageEvent};
 
 /// A trajectory and its certificate.
 #[derive(Debug, Clone)]
@@ -107,6 +107,7 @@ pub fn plan(
         }
         .into());
     }
+    observer.starting(Stage::Route);
     let t = Instant::now();
     let routes = corridors(&prepared.maklink, query, config)?;
     let route = ms(t);
@@ -118,6 +119,7 @@ pub fn plan(
         ms: route,
     });
 
+    observer.starting(Stage::Optimize);
     let t = Instant::now();
     let optimized = crate::optimize::optimize_shortest(
         &prepared.maklink,
@@ -137,6 +139,7 @@ pub fn plan(
     // JSON), as with the paper's pipeline.
     let (tightened, tighten) = match (&prepared.exact, config.paper) {
         (Some(exact), false) => {
+            observer.starting(Stage::Tighten);
             let t = Instant::now();
             let tightened = crate::reference::tighten(exact, &best.points);
             (tightened, ms(t))
@@ -152,6 +155,7 @@ pub fn plan(
     // The tightened path leaves the method's configuration space (it uses the redundant
     // area), so its smoothing is checked against the pixels themselves.
     let field = Some(&prepared.field);
+    observer.starting(Stage::Trajectory);
     let (smoothed, smooth, certify) = match &tightened {
         Some(tt) => smooth_certified(map, field, r, &tt.points, &config.smooth, |a, b| {
             map.segment_is_clear(&prepared.field, a, b, r + crate::geometry::tol::SAME_POINT)

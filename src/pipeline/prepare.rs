@@ -103,6 +103,36 @@ pub fn prepare(
     prepare_with(map, epsilon, robot_radius, &PrepareOptions::default())
 }
 
+/// A step of the per-map preparation, in the order they run (for a progress display: on a
+/// noisy 8000 × 8000 px map each takes seconds).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PrepareStep {
+    Contours,
+    Approximate,
+    DistanceField,
+    Refine,
+    Inflate,
+    Maklink,
+    FreeSpaceIndex,
+    ExactModel,
+}
+
+impl PrepareStep {
+    /// What the step does, for a progress line.
+    pub fn describe(self) -> &'static str {
+        match self {
+            PrepareStep::Contours => "stage 1: tracing the obstacle contours",
+            PrepareStep::Approximate => "stage 2: DP and mDP polygons",
+            PrepareStep::DistanceField => "the map's distance field",
+            PrepareStep::Refine => "stage 2b: refining the polygons at narrow passages",
+            PrepareStep::Inflate => "stage 2: growing the polygons by R and merging them",
+            PrepareStep::Maklink => "stage 3: Maklink lines and convex cells",
+            PrepareStep::FreeSpaceIndex => "the free space's segment index",
+            PrepareStep::ExactModel => "the exact model of the pixels (stage 5b)",
+        }
+    }
+}
+
 /// [`prepare`] with options: the paper's pipeline (no refinement), points to keep free.
 pub fn prepare_with(
     map: &OccupancyMap,
@@ -110,15 +140,35 @@ pub fn prepare_with(
     robot_radius: f64,
     options: &PrepareOptions,
 ) -> Result<Prepared, PrepareError> {
+    prepare_observed(map, epsilon, robot_radius, options, &mut |_| {})
+}
+
+/// [`prepare_with`], calling `step` as each step starts (outside the timed spans).
+pub fn prepare_observed(
+    map: &OccupancyMap,
+    epsilon: f64,
+    robot_radius: f64,
+    options: &PrepareOptions,
+    step: &mut dyn FnMut(PrepareStep),
+) -> Result<Prepared, PrepareError> {
     crate::approx::check_epsilon(epsilon)?;
     let params = InflateParams::new(robot_radius);
+    step(PrepareStep::Contours);
     let t0 = Instant::now();
     let obstacles = crate::map::trace_contours(map);
     let t1 = Instant::now();
+    step(PrepareStep::Approximate);
+    let t1b = Instant::now();
     let mut approx = crate::approx::approximate(&obstacles, epsilon, &map.bounds())?;
     let t2 = Instant::now();
+    step(PrepareStep::DistanceField);
+    let t2b = Instant::now();
     let field = DistanceField::new(map);
     let t_field = Instant::now();
+    if !options.paper {
+        step(PrepareStep::Refine);
+    }
+    let t_refine0 = Instant::now();
     // Stage 2b refines the mDP polygons before they are grown, so the union is built once.
     let refinement = if options.paper {
         None
@@ -134,6 +184,8 @@ pub fn prepare_with(
         )?)
     };
     let t_refine = Instant::now();
+    step(PrepareStep::Inflate);
+    let t_inflate = Instant::now();
     let mdp: Vec<_> = approx.iter().map(|a| a.mdp.clone()).collect();
     let fans = refinement
         .as_ref()
@@ -141,15 +193,22 @@ pub fn prepare_with(
         .unwrap_or_default();
     let cspace = crate::approx::inflate_joined(&mdp, &fans, map.bounds(), &params)?;
     let t3 = Instant::now();
+    step(PrepareStep::Maklink);
+    let t3b = Instant::now();
     let maklink = crate::maklink::decompose(&cspace)?;
     let t4 = Instant::now();
+    step(PrepareStep::FreeSpaceIndex);
+    let t4b = Instant::now();
     let free = FreeSpaceIndex::new(&cspace.free, &cspace.workspace);
-    let exact = if options.paper || robot_radius <= 0.0 {
-        None
+    let t4c = Instant::now();
+    let (exact, exact_ms) = if options.paper || robot_radius <= 0.0 {
+        (None, 0.0)
     } else {
-        crate::reference::ExactReference::new(map, robot_radius).ok()
+        step(PrepareStep::ExactModel);
+        let t = Instant::now();
+        let exact = crate::reference::ExactReference::new(map, robot_radius).ok();
+        (exact, t.elapsed().as_secs_f64() * 1e3)
     };
-    let t5 = Instant::now();
     let ms = |a: Instant, b: Instant| (b - a).as_secs_f64() * 1e3;
     Ok(Prepared {
         obstacles,
@@ -163,15 +222,107 @@ pub fn prepare_with(
         refinement,
         timing: PrepareTiming {
             contours: ms(t0, t1),
-            approx: ms(t1, t2),
-            inflate: ms(t_refine, t3),
+            approx: ms(t1b, t2),
+            inflate: ms(t_inflate, t3),
             refine: if options.paper {
                 0.0
             } else {
-                ms(t_field, t_refine)
+                ms(t_refine0, t_refine)
             },
-            maklink: ms(t3, t4),
-            index: ms(t2, t_field) + ms(t4, t5),
+            maklink: ms(t3b, t4),
+            index: ms(t2b, t_field) + ms(t4b, t4c) + exact_ms,
         },
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::map::Query;
+    use crate::pipeline::{MethodConfig, Observer, Stage, StageEvent};
+
+    fn room() -> OccupancyMap {
+        OccupancyMap::from_fn(100, 60, 0.1, |c, r| {
+            (40..60).contains(&c) && (20..40).contains(&r)
+        })
+    }
+
+    #[test]
+    fn every_step_is_announced_in_order_and_the_model_is_the_same() {
+        let map = room();
+        let mut steps = Vec::new();
+        let observed = prepare_observed(&map, 0.2, 0.3, &PrepareOptions::default(), &mut |s| {
+            steps.push(s)
+        })
+        .unwrap();
+        use PrepareStep::*;
+        assert_eq!(
+            steps,
+            [
+                Contours,
+                Approximate,
+                DistanceField,
+                Refine,
+                Inflate,
+                Maklink,
+                FreeSpaceIndex,
+                ExactModel
+            ]
+        );
+        let plain = prepare(&map, 0.2, 0.3).unwrap();
+        assert_eq!(observed.maklink.lines, plain.maklink.lines);
+        assert_eq!(observed.cspace, plain.cspace);
+
+        // The paper's pipeline has neither the refinement nor the exact model.
+        let mut steps = Vec::new();
+        let paper = PrepareOptions {
+            paper: true,
+            ..Default::default()
+        };
+        prepare_observed(&map, 0.2, 0.3, &paper, &mut |s| steps.push(s)).unwrap();
+        assert!(!steps.contains(&Refine) && !steps.contains(&ExactModel));
+        assert_eq!(steps.len(), 6);
+    }
+
+    /// Records which stages were announced and which finished.
+    #[derive(Default)]
+    struct Log(Vec<(bool, Stage)>);
+
+    impl Observer for Log {
+        fn starting(&mut self, stage: Stage) {
+            self.0.push((true, stage));
+        }
+        fn observe(&mut self, event: StageEvent<'_>) {
+            let stage = match event {
+                StageEvent::Routes { .. } => Stage::Route,
+                StageEvent::Optimized { .. } => Stage::Optimize,
+                StageEvent::Tightened { .. } => Stage::Tighten,
+                StageEvent::Smoothed { .. } => Stage::Trajectory,
+            };
+            self.0.push((false, stage));
+        }
+    }
+
+    #[test]
+    fn each_query_stage_is_announced_before_its_result() {
+        let map = room();
+        let config = MethodConfig::new(0.3);
+        let prepared = config.prepare(&map).unwrap();
+        let query = Query {
+            start: Point::new(1.0, 3.0),
+            goal: Point::new(9.0, 3.0),
+        };
+        let mut log = Log::default();
+        crate::pipeline::plan(&prepared, &map, query, &config, &mut log).unwrap();
+        let expected: Vec<(bool, Stage)> = [
+            Stage::Route,
+            Stage::Optimize,
+            Stage::Tighten,
+            Stage::Trajectory,
+        ]
+        .into_iter()
+        .flat_map(|s| [(true, s), (false, s)])
+        .collect();
+        assert_eq!(log.0, expected);
+    }
 }
