@@ -3,6 +3,8 @@
 //! cell. What stays are the shortest lines that split every vertex's free angle into angles
 //! ≤ 180° — the paper's free Maklink lines (§2) — and the cells are convex by construction.
 
+use rayon::slice::ParallelSliceMut;
+
 use super::MaklinkParams;
 use super::triangulation::FreeMesh;
 use crate::geometry::{Point, cross};
@@ -51,7 +53,7 @@ pub fn convex_cells_with(mesh: &FreeMesh, params: &MaklinkParams) -> ConvexCells
         .enumerate()
         .map(|(k, e)| (mesh.points[e.0].distance_squared(mesh.points[e.1]), k))
         .collect();
-    order.sort_unstable_by(|x, y| y.0.total_cmp(&x.0).then(x.1.cmp(&y.1)));
+    order.par_sort_unstable_by(|x, y| y.0.total_cmp(&x.0).then(x.1.cmp(&y.1)));
     let mut kept = Vec::new();
     for e in order.into_iter().map(|(_, k)| inner[k]) {
         let (c1, c2) = (find(&mut parent, e.2), find(&mut parent, e.3));

@@ -7,6 +7,7 @@
 //! is inserted into the wall edges it falls on, so perpendicular drops to the walls (the
 //! paper's second kind of Maklink line, §2) are available as candidates.
 
+use rayon::prelude::*;
 use spade::{ConstrainedDelaunayTriangulation, Point2, Triangulation};
 
 use super::MaklinkParams;
@@ -30,6 +31,12 @@ pub enum TriangulationError {
     Insertion(String),
 }
 
+fn too_many(i: usize) -> TriangulationError {
+    TriangulationError::Insertion(format!(
+        "{i} triangles or vertices: more than a 32-bit index holds"
+    ))
+}
+
 /// Triangulates the free components inside `workspace`.
 pub fn triangulate(free: &[Polygon], workspace: &Rect) -> Result<FreeMesh, TriangulationError> {
     triangulate_with(free, workspace, &MaklinkParams::default())
@@ -47,7 +54,15 @@ pub fn triangulate_with(
         .flat_map(|p| std::iter::once(&p.exterior).chain(&p.holes))
         .map(|r| with_wall_feet(r, &feet, workspace, params.wall))
         .collect();
-    let mut cdt = ConstrainedDelaunayTriangulation::<Point2<f64>>::new();
+    // Sized up front (a planar triangulation of n points has < 3n edges and < 2n faces):
+    // growing by doubling would hold the old and the new arrays at once, on a noisy
+    // 8000 × 8000 px map over a gigabyte.
+    let n_points: usize = rings.iter().map(Vec::len).sum();
+    let mut cdt = ConstrainedDelaunayTriangulation::<Point2<f64>>::with_capacity(
+        n_points,
+        3 * n_points,
+        2 * n_points,
+    );
     let mut handles = Vec::with_capacity(rings.len());
     for ring in &rings {
         let mut hs = Vec::with_capacity(ring.len());
@@ -59,6 +74,7 @@ pub fn triangulate_with(
         }
         handles.push(hs);
     }
+    drop(rings);
     for hs in &handles {
         for k in 0..hs.len() {
             let (a, b) = (hs[k], hs[(k + 1) % hs.len()]);
@@ -72,6 +88,7 @@ pub fn triangulate_with(
             }
         }
     }
+    drop(handles);
 
     let points: Vec<Point> = cdt
         .vertices()
@@ -80,36 +97,46 @@ pub fn triangulate_with(
             Point::new(p.x, p.y)
         })
         .collect();
-    // Inner faces, and for each directed edge whether it is a constraint and who is across.
+    // Inner faces, and for each directed edge whether it is a constraint and who is across,
+    // as u32 indices (`NONE`: the outer face) so the copy is small beside the triangulation,
+    // which is dropped before the free triangles are picked.
+    const NONE: u32 = u32::MAX;
+    let index = |i: usize| u32::try_from(i).map_err(|_| too_many(i));
     // Spade's face handles are dense indices (the outer face is 0).
-    let mut index_of_face: Vec<Option<usize>> = vec![None; cdt.num_all_faces()];
-    let mut all_tris = Vec::new();
+    let mut index_of_face: Vec<u32> = vec![NONE; cdt.num_all_faces()];
     for (i, f) in cdt.inner_faces().enumerate() {
-        index_of_face[f.fix().index()] = Some(i);
-        all_tris.push(f);
+        index_of_face[f.fix().index()] = index(i)?;
     }
-    let mut tris = Vec::with_capacity(all_tris.len());
-    let mut across: Vec<[Option<usize>; 3]> = Vec::with_capacity(all_tris.len());
-    let mut constraint: Vec<[bool; 3]> = Vec::with_capacity(all_tris.len());
-    for f in &all_tris {
+    let n = cdt.num_inner_faces();
+    let mut tris: Vec<[u32; 3]> = Vec::with_capacity(n);
+    let mut across: Vec<[u32; 3]> = Vec::with_capacity(n);
+    let mut constraint: Vec<[bool; 3]> = Vec::with_capacity(n);
+    for f in cdt.inner_faces() {
         let edges = f.adjacent_edges();
-        tris.push(edges.map(|e| e.from().fix().index()));
+        let mut tri = [0; 3];
+        for (k, e) in edges.iter().enumerate() {
+            tri[k] = index(e.from().fix().index())?;
+        }
+        tris.push(tri);
         across.push(edges.map(|e| {
             e.rev()
                 .face()
                 .as_inner()
-                .and_then(|g| index_of_face[g.fix().index()])
+                .map_or(NONE, |g| index_of_face[g.fix().index()])
         }));
         constraint.push(edges.map(|e| e.as_undirected().data().is_constraint_edge()));
     }
+    drop(index_of_face);
+    drop(cdt);
+    let across_of =
+        |t: usize, k: usize| Some(across[t][k] as usize).filter(|_| across[t][k] != NONE);
 
     // Even-odd parity from the outside: crossing a constraint edge flips free / blocked.
-    let n = tris.len();
     let mut parity: Vec<Option<bool>> = vec![None; n];
     let mut queue = std::collections::VecDeque::new();
     for t in 0..n {
         for k in 0..3 {
-            if across[t][k].is_none() && parity[t].is_none() {
+            if across_of(t, k).is_none() && parity[t].is_none() {
                 parity[t] = Some(constraint[t][k]);
                 queue.push_back(t);
             }
@@ -118,7 +145,7 @@ pub fn triangulate_with(
     while let Some(t) = queue.pop_front() {
         let here = parity[t].unwrap_or(false);
         for k in 0..3 {
-            if let Some(u) = across[t][k]
+            if let Some(u) = across_of(t, k)
                 && parity[u].is_none()
             {
                 parity[u] = Some(here ^ constraint[t][k]);
@@ -131,14 +158,17 @@ pub fn triangulate_with(
     for (i, &t) in free_ids.iter().enumerate() {
         new_id[t] = i;
     }
-    let triangles = free_ids.iter().map(|&t| tris[t]).collect();
+    let triangles = free_ids
+        .iter()
+        .map(|&t| tris[t].map(|v| v as usize))
+        .collect();
     let neighbours = free_ids
         .iter()
         .map(|&t| {
             let mut nb = [None; 3];
             for k in 0..3 {
                 if !constraint[t][k]
-                    && let Some(u) = across[t][k]
+                    && let Some(u) = across_of(t, k)
                     && new_id[u] != usize::MAX
                 {
                     nb[k] = Some(new_id[u]);
@@ -169,24 +199,32 @@ fn wall_feet(free: &[Polygon], ws: &Rect, params: &MaklinkParams) -> [Vec<f64>; 
         .flat_map(|r| crate::geometry::ring_edges(r))
         .collect();
     let grid = SegmentGrid::new(edges, ws);
-    let mut feet: [Vec<f64>; 4] = Default::default();
-    for v in rings
+    let vertices: Vec<Point> = rings
         .iter()
         .flat_map(|r| r.iter())
         .copied()
         .filter(|&p| !on_wall(p, ws, params.wall))
-    {
-        let drops = [
-            (Point::new(v.x, ws.min.y), 0, v.x),
-            (Point::new(v.x, ws.max.y), 1, v.x),
-            (Point::new(ws.min.x, v.y), 2, v.y),
-            (Point::new(ws.max.x, v.y), 3, v.y),
-        ];
-        for (foot, wall, t) in drops {
-            if !drop_blocked(&grid, v, foot, params) {
-                feet[wall].push(t);
-            }
-        }
+        .collect();
+    // Each vertex's four drops are independent: tested in parallel, then sorted (so the
+    // result does not depend on the order they finish in).
+    let grid = &grid;
+    let free_drops: Vec<(usize, f64)> = vertices
+        .par_iter()
+        .flat_map_iter(|&v| {
+            [
+                (Point::new(v.x, ws.min.y), 0, v.x),
+                (Point::new(v.x, ws.max.y), 1, v.x),
+                (Point::new(ws.min.x, v.y), 2, v.y),
+                (Point::new(ws.max.x, v.y), 3, v.y),
+            ]
+            .into_iter()
+            .filter(move |&(foot, _, _)| !drop_blocked(grid, v, foot, params))
+            .map(|(_, wall, t)| (wall, t))
+        })
+        .collect();
+    let mut feet: [Vec<f64>; 4] = Default::default();
+    for (wall, t) in free_drops {
+        feet[wall].push(t);
     }
     for v in &mut feet {
         v.sort_by(f64::total_cmp);

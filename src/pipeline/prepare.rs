@@ -61,11 +61,15 @@ pub struct PrepareTiming {
     pub maklink: f64,
     /// The free-space index, the distance field and the exact model.
     pub index: f64,
+    /// The whole preparation's elapsed time: less than the steps' sum, since the exact model
+    /// is built on a second thread beside the others.
+    pub wall: f64,
 }
 
 impl PrepareTiming {
+    /// The preparation's elapsed time, ms ([`Self::wall`]).
     pub fn total(&self) -> f64 {
-        self.contours + self.approx + self.inflate + self.refine + self.maklink + self.index
+        self.wall
     }
 }
 
@@ -114,7 +118,6 @@ pub enum PrepareStep {
     Inflate,
     Maklink,
     FreeSpaceIndex,
-    ExactModel,
 }
 
 impl PrepareStep {
@@ -128,7 +131,6 @@ impl PrepareStep {
             PrepareStep::Inflate => "stage 2: growing the polygons by R and merging them",
             PrepareStep::Maklink => "stage 3: Maklink lines and convex cells",
             PrepareStep::FreeSpaceIndex => "the free space's segment index",
-            PrepareStep::ExactModel => "the exact model of the pixels (stage 5b)",
         }
     }
 }
@@ -143,15 +145,47 @@ pub fn prepare_with(
     prepare_observed(map, epsilon, robot_radius, options, &mut |_| {})
 }
 
-/// [`prepare_with`], calling `step` as each step starts (outside the timed spans).
+/// [`prepare_with`], calling `step` as each step starts (outside the timed spans). The exact
+/// model of the pixels is not announced: it is built beside the other steps.
 pub fn prepare_observed(
     map: &OccupancyMap,
     epsilon: f64,
     robot_radius: f64,
     options: &PrepareOptions,
-    step: &mut dyn FnMut(PrepareStep),
+    step: &mut (dyn FnMut(PrepareStep) + Send),
 ) -> Result<Prepared, PrepareError> {
     crate::approx::check_epsilon(epsilon)?;
+    let start = Instant::now();
+    // The exact model needs only the map: it is built on a second thread beside the other
+    // steps (each step's time is its own elapsed time; `wall` is the whole).
+    let want_exact = !(options.paper || robot_radius <= 0.0);
+    let (model, exact) = rayon::join(
+        || method_model(map, epsilon, robot_radius, options, step),
+        || {
+            want_exact.then(|| {
+                let t = Instant::now();
+                let exact = crate::reference::ExactReference::new(map, robot_radius).ok();
+                (exact, t.elapsed().as_secs_f64() * 1e3)
+            })
+        },
+    );
+    let mut prepared = model?;
+    if let Some((exact, ms)) = exact {
+        prepared.exact = exact;
+        prepared.timing.index += ms;
+    }
+    prepared.timing.wall = start.elapsed().as_secs_f64() * 1e3;
+    Ok(prepared)
+}
+
+/// Everything but the exact model.
+fn method_model(
+    map: &OccupancyMap,
+    epsilon: f64,
+    robot_radius: f64,
+    options: &PrepareOptions,
+    step: &mut (dyn FnMut(PrepareStep) + Send),
+) -> Result<Prepared, PrepareError> {
     let params = InflateParams::new(robot_radius);
     step(PrepareStep::Contours);
     let t0 = Instant::now();
@@ -201,14 +235,6 @@ pub fn prepare_observed(
     let t4b = Instant::now();
     let free = FreeSpaceIndex::new(&cspace.free, &cspace.workspace);
     let t4c = Instant::now();
-    let (exact, exact_ms) = if options.paper || robot_radius <= 0.0 {
-        (None, 0.0)
-    } else {
-        step(PrepareStep::ExactModel);
-        let t = Instant::now();
-        let exact = crate::reference::ExactReference::new(map, robot_radius).ok();
-        (exact, t.elapsed().as_secs_f64() * 1e3)
-    };
     let ms = |a: Instant, b: Instant| (b - a).as_secs_f64() * 1e3;
     Ok(Prepared {
         obstacles,
@@ -217,7 +243,7 @@ pub fn prepare_observed(
         maklink,
         free,
         field,
-        exact,
+        exact: None,
         epsilon,
         refinement,
         timing: PrepareTiming {
@@ -230,7 +256,8 @@ pub fn prepare_observed(
                 ms(t_refine0, t_refine)
             },
             maklink: ms(t3b, t4),
-            index: ms(t2b, t_field) + ms(t4b, t4c) + exact_ms,
+            index: ms(t2b, t_field) + ms(t4b, t4c),
+            wall: 0.0,
         },
     })
 }
@@ -266,7 +293,6 @@ mod tests {
                 Inflate,
                 Maklink,
                 FreeSpaceIndex,
-                ExactModel
             ]
         );
         let plain = prepare(&map, 0.2, 0.3).unwrap();
@@ -280,8 +306,9 @@ mod tests {
             ..Default::default()
         };
         prepare_observed(&map, 0.2, 0.3, &paper, &mut |s| steps.push(s)).unwrap();
-        assert!(!steps.contains(&Refine) && !steps.contains(&ExactModel));
+        assert!(!steps.contains(&Refine));
         assert_eq!(steps.len(), 6);
+        assert!(observed.exact.is_some() && plain.exact.is_some());
     }
 
     /// Records which stages were announced and which finished.
