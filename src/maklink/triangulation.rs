@@ -134,21 +134,21 @@ pub fn triangulate_with(
     // Even-odd parity from the outside: crossing a constraint edge flips free / blocked.
     let mut parity: Vec<Option<bool>> = vec![None; n];
     let mut queue = std::collections::VecDeque::new();
-    for t in 0..n {
-        for k in 0..3 {
+    for (t, walls) in constraint.iter().enumerate() {
+        for (k, &wall) in walls.iter().enumerate() {
             if across_of(t, k).is_none() && parity[t].is_none() {
-                parity[t] = Some(constraint[t][k]);
+                parity[t] = Some(wall);
                 queue.push_back(t);
             }
         }
     }
     while let Some(t) = queue.pop_front() {
         let here = parity[t].unwrap_or(false);
-        for k in 0..3 {
+        for (k, &wall) in constraint[t].iter().enumerate() {
             if let Some(u) = across_of(t, k)
                 && parity[u].is_none()
             {
-                parity[u] = Some(here ^ constraint[t][k]);
+                parity[u] = Some(here ^ wall);
                 queue.push_back(u);
             }
         }
