@@ -243,7 +243,9 @@ fn execute(
         spinner.set_message(format!("preparing the map: {}", step.describe()));
     });
     spinner.finish_and_clear();
-    let prepared = prepared?;
+    // Never freed: the process ends right after, and freeing a noisy 8000 × 8000 px map's
+    // millions of small allocations one by one took seconds (so did the report's).
+    let prepared = std::mem::ManuallyDrop::new(prepared?);
     let spinner = super::progress::spinner("exact reference (pixel model)");
     let (exact, exact_build_ms) = match query {
         Some(_) => exact_reference(settings.reference, &prepared, &map, r),
@@ -327,7 +329,7 @@ fn execute(
         None => None,
     };
 
-    let report = report(
+    let report = std::mem::ManuallyDrop::new(report(
         resolved,
         &map,
         &prepared,
@@ -336,7 +338,7 @@ fn execute(
         &answer,
         config,
         replanned.as_ref(),
-    );
+    ));
     // Files first, stdout last.
     if let Some(rec) = recorder {
         let stream = rec.finish().map_err(rec_err)?;
