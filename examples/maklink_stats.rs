@@ -23,7 +23,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         prepared.cspace.obstacles.len(),
         m.lines.len(),
         m.cells.len(),
-        m.edges.len(),
+        m.edge_count(),
         m.check(1e-9, 1e-6)
     );
     Ok(())

@@ -89,7 +89,7 @@ impl MaklinkReport {
             lines: m.lines.iter().map(|l| [xy(&l.a), xy(&l.b)]).collect(),
             cells: m.cells.len(),
             nodes: m.lines.len() + if with_query { 2 } else { 0 },
-            edges: m.edges.len(),
+            edges: m.edge_count(),
             // Line ends on a cell's side are straight-angle vertices: left out here.
             cell_polygons: m
                 .cells

@@ -99,26 +99,30 @@ pub struct Maklink {
     pub added: Vec<Polygon>,
     pub lines: Vec<MaklinkLine>,
     pub cells: Vec<Cell>,
-    /// Graph edges between midpoints of adjacent lines: (line i, line j, length).
-    pub edges: Vec<(usize, usize, f64)>,
     /// The cells on a grid, for [`Maklink::cells_at`] (`CellIndex::new(&cells)`).
     pub cell_index: CellIndex,
-    /// Each line's neighbours in the midpoint graph (`Adjacency::new(lines.len(), &edges)`).
+    /// The midpoint graph: each line's neighbours (`Adjacency::new(lines.len(), &edges)`);
+    /// [`Maklink::edges`] lists its edges.
     pub adjacency: Adjacency,
 }
 
-/// The midpoint graph's adjacency lists, packed: line i's neighbours in the order of `edges`.
-/// Built once per decomposition, so a query does not rebuild them.
+/// The midpoint graph's adjacency lists, packed (u32 line numbers: a noisy 8000 × 8000 px
+/// map has 1.7 M lines and 17 M neighbour entries): line i's neighbours in the order of the
+/// edges given. Built once per decomposition, so a query does not rebuild them.
 #[derive(Debug, Clone, Default)]
 pub struct Adjacency {
     offsets: Vec<usize>,
-    targets: Vec<usize>,
+    targets: Vec<u32>,
 }
 
 impl Adjacency {
-    pub fn new(lines: usize, edges: &[(usize, usize, f64)]) -> Self {
+    /// From the edges (i, j) between lines; each edge is listed at both ends.
+    ///
+    /// # Panics
+    /// If a line number does not fit in 32 bits (over 4 billion lines).
+    pub fn new(lines: usize, edges: &[(usize, usize)]) -> Self {
         let mut offsets = vec![0usize; lines + 1];
-        for &(i, j, _) in edges {
+        for &(i, j) in edges {
             offsets[i + 1] += 1;
             offsets[j + 1] += 1;
         }
@@ -126,19 +130,27 @@ impl Adjacency {
             offsets[k + 1] += offsets[k];
         }
         let mut fill = offsets.clone();
-        let mut targets = vec![0usize; offsets[lines]];
-        for &(i, j, _) in edges {
-            targets[fill[i]] = j;
+        let mut targets = vec![0u32; offsets[lines]];
+        let id = |i: usize| u32::try_from(i).expect("over 2^32 Maklink lines");
+        for &(i, j) in edges {
+            targets[fill[i]] = id(j);
             fill[i] += 1;
-            targets[fill[j]] = i;
+            targets[fill[j]] = id(i);
             fill[j] += 1;
         }
         Self { offsets, targets }
     }
 
     /// The lines adjacent to line `i`.
-    pub fn of(&self, i: usize) -> &[usize] {
-        &self.targets[self.offsets[i]..self.offsets[i + 1]]
+    pub fn of(&self, i: usize) -> impl ExactSizeIterator<Item = usize> + '_ {
+        self.targets[self.offsets[i]..self.offsets[i + 1]]
+            .iter()
+            .map(|&j| j as usize)
+    }
+
+    /// The number of edges (each listed at both ends).
+    pub fn edge_count(&self) -> usize {
+        self.targets.len() / 2
     }
 }
 
@@ -202,8 +214,7 @@ pub fn decompose_with(cspace: &Cspace, params: &MaklinkParams) -> Result<Maklink
             }
         })
         .collect();
-    let edges = graph_edges(&cells, &lines);
-    let adjacency = Adjacency::new(lines.len(), &edges);
+    let adjacency = Adjacency::new(lines.len(), &graph_edges(&cells));
     Ok(Maklink {
         free,
         added: Vec::new(),
@@ -211,18 +222,16 @@ pub fn decompose_with(cspace: &Cspace, params: &MaklinkParams) -> Result<Maklink
         cell_index: CellIndex::new(&cells),
         adjacency,
         cells,
-        edges,
     })
 }
 
 /// The midpoint graph: an edge between every two lines on the boundary of the same cell.
-fn graph_edges(cells: &[Cell], lines: &[MaklinkLine]) -> Vec<(usize, usize, f64)> {
+fn graph_edges(cells: &[Cell]) -> Vec<(usize, usize)> {
     let mut edges = Vec::new();
     for cell in cells {
         for (x, &i) in cell.lines.iter().enumerate() {
             for &j in &cell.lines[x + 1..] {
-                let (p, q) = (lines[i].midpoint(), lines[j].midpoint());
-                edges.push((i.min(j), i.max(j), p.distance(q)));
+                edges.push((i.min(j), i.max(j)));
             }
         }
     }
@@ -230,6 +239,22 @@ fn graph_edges(cells: &[Cell], lines: &[MaklinkLine]) -> Vec<(usize, usize, f64)
 }
 
 impl Maklink {
+    /// The midpoint graph's edges (line i < line j, the distance between their midpoints),
+    /// line by line.
+    pub fn edges(&self) -> impl Iterator<Item = (usize, usize, f64)> + '_ {
+        (0..self.lines.len()).flat_map(move |i| {
+            self.adjacency.of(i).filter(move |&j| i < j).map(move |j| {
+                let d = self.lines[i].midpoint().distance(self.lines[j].midpoint());
+                (i, j, d)
+            })
+        })
+    }
+
+    /// The number of edges of the midpoint graph.
+    pub fn edge_count(&self) -> usize {
+        self.adjacency.edge_count()
+    }
+
     /// The cells containing `p` (several when `p` is on a line or at a vertex); empty when `p`
     /// is not in the free space.
     pub fn cells_at(&self, p: Point, tol: f64) -> Vec<usize> {

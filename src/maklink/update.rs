@@ -157,8 +157,7 @@ impl Maklink {
                 cells[c].lines.push(i);
             }
         }
-        let edges = graph_edges(&cells, &lines);
-        let adjacency = super::Adjacency::new(lines.len(), &edges);
+        let adjacency = super::Adjacency::new(lines.len(), &graph_edges(&cells));
         Ok((
             Maklink {
                 free: self.free.clone(),
@@ -167,7 +166,6 @@ impl Maklink {
                 cell_index: super::CellIndex::new(&cells),
                 adjacency,
                 cells,
-                edges,
             },
             UpdateStats {
                 cancelled_cells,

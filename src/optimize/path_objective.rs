@@ -119,7 +119,6 @@ mod tests {
             added: vec![],
             lines: vec![line((1.0, -1.0), (1.0, 1.0)), line((2.0, 0.0), (2.0, 4.0))],
             cells: vec![],
-            edges: vec![],
             cell_index: crate::maklink::CellIndex::new(&[]),
             adjacency: Default::default(),
         };

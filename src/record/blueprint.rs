@@ -77,7 +77,7 @@ impl Counts {
                 .sum(),
             lines: p.maklink.lines.len(),
             cells: p.maklink.cells.len(),
-            edges: p.maklink.edges.len(),
+            edges: p.maklink.edge_count(),
         }
     }
 }

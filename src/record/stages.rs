@@ -212,7 +212,7 @@ pub fn log_prepared(
             "stage 3 maklink: {} free lines, {} convex cells, {} graph edges, free area {:.1} m² ({:.2} ms; free-space index and distance field {:.2} ms)",
             m.lines.len(),
             m.cells.len(),
-            m.edges.len(),
+            m.edge_count(),
             m.free_area(),
             t.maklink,
             t.index
@@ -233,9 +233,8 @@ fn draw_maklink(rec: &RecordingStream, m: &Maklink) -> rerun::RecordingStreamRes
     let cells: Vec<Vec<[f32; 2]>> = m.cells.iter().map(|c| closed_strip(&c.ring)).collect();
     rec.log(entity::MAKLINK_CELLS, &strips(cells, CELLS, 0.5))?;
     let edges: Vec<Vec<[f32; 2]>> = m
-        .edges
-        .iter()
-        .map(|&(i, j, _)| vec![xy32(m.lines[i].midpoint()), xy32(m.lines[j].midpoint())])
+        .edges()
+        .map(|(i, j, _)| vec![xy32(m.lines[i].midpoint()), xy32(m.lines[j].midpoint())])
         .collect();
     rec.log(entity::MAKLINK_GRAPH, &strips(edges, GRAPH, 0.7))?;
     rec.log(

@@ -25,9 +25,10 @@
 //! takes a detour, and the width says so.
 //!
 //! **Adaptive levels.** Since real paths are mostly straight, a query is first answered with a
-//! coarse segmentation (4 steps per quarter turn, built with the map: ~3k corners per side on
-//! the generated maps instead of ~10k) and only refined to the full m when that bracket is
-//! wider than the target (the full level is then built once, on first use). Both levels'
+//! coarse segmentation (4 steps per quarter turn, its enclosing corners built with the map and
+//! its inscribed ones on the first bracket: ~3k corners per side on the generated maps
+//! instead of ~10k) and only refined to the full m when that bracket is wider than the target
+//! (the full level is then built once, on first use). Both levels'
 //! brackets are certified; the coarse one is looser (on the 15 generated queries ≤ 0.044 %
 //! wide against ≤ 0.0024 % at m = 17, its upper ≤ 0.04 % longer).
 //!
@@ -167,12 +168,14 @@ impl ExactBracket {
 /// lengths (≪ the 1e-4 m that matters).
 const LENGTH_SLACK: f64 = 1e-9;
 
-/// One segmentation of the arcs: the free corners of both approximations.
+/// One segmentation of the arcs: the free corners of both approximations. The inscribed
+/// one is built when a bracket first asks for it: tightening (stage 5b) bends only at the
+/// enclosing corners, and on a noisy 8000 × 8000 px map each set is hundreds of megabytes.
 #[derive(Debug, Clone)]
 struct Level {
     steps: usize,
     upper: ArcNodes,
-    lower: ArcNodes,
+    lower: OnceLock<ArcNodes>,
 }
 
 impl Level {
@@ -180,8 +183,13 @@ impl Level {
         Self {
             steps,
             upper: ArcNodes::new(obstacles, r, steps, Side::Enclosing),
-            lower: ArcNodes::new(obstacles, r, steps, Side::Inscribed),
+            lower: OnceLock::new(),
         }
+    }
+
+    fn lower(&self, obstacles: &PixelObstacles, r: f64) -> &ArcNodes {
+        self.lower
+            .get_or_init(|| ArcNodes::new(obstacles, r, self.steps, Side::Inscribed))
     }
 }
 
@@ -296,7 +304,7 @@ impl ExactReference {
         let l = self.level(0);
         (
             l.upper.len(),
-            l.lower.len(),
+            l.lower(&self.obstacles, self.robot_radius).len(),
             self.obstacles.edge_count(),
             self.obstacles.corners().len(),
         )
@@ -345,7 +353,7 @@ impl ExactReference {
             let level = self.level(i);
             let low = bitangent::shortest_path_within(
                 &self.obstacles,
-                &level.lower,
+                level.lower(&self.obstacles, r),
                 start,
                 goal,
                 &mut left,

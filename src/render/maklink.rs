@@ -66,17 +66,14 @@ pub(crate) fn model_layers(plan: &PlanFigure) -> Vec<Layer> {
     );
     layers.push(
         Layer::lines(
-            m.edges
-                .iter()
-                .filter_map(|&(i, j, _)| {
-                    Some(vec![m.lines.get(i)?.midpoint(), m.lines.get(j)?.midpoint()])
-                })
+            m.edges()
+                .map(|(i, j, _)| vec![m.lines[i].midpoint(), m.lines[j].midpoint()])
                 .collect(),
             style::GRAPH,
             1,
         )
         .alpha(0.45)
-        .legend(format!("midpoint graph: {} edges", m.edges.len())),
+        .legend(format!("midpoint graph: {} edges", m.edge_count())),
     );
     layers.push(Layer::dots(
         m.lines.iter().map(|l| l.midpoint()).collect(),

@@ -300,7 +300,7 @@ impl DistancesToGoal {
                     }
                 }
                 Node::Line(i) => {
-                    g.adjacent(i).iter().for_each(|&j| relax(Node::Line(j)));
+                    g.adjacent(i).for_each(|j| relax(Node::Line(j)));
                     if starts[slot(node)] {
                         relax(Node::Start);
                     }

@@ -98,7 +98,7 @@ impl<'a> QueryGraph<'a> {
     }
 
     /// The lines adjacent to line `i`.
-    fn adjacent(&self, i: usize) -> &'a [usize] {
+    fn adjacent(&self, i: usize) -> impl ExactSizeIterator<Item = usize> + 'a {
         self.maklink.adjacency.of(i)
     }
 
@@ -121,7 +121,7 @@ impl<'a> QueryGraph<'a> {
                 v
             }
             Node::Line(i) => {
-                let mut v: Vec<Node> = self.adjacent(i).iter().map(|&j| Node::Line(j)).collect();
+                let mut v: Vec<Node> = self.adjacent(i).map(Node::Line).collect();
                 if self.goal_lines.contains(&i) {
                     v.push(Node::Goal);
                 }
