@@ -15,6 +15,10 @@ use crate::route::Corridor;
 /// The JSON document; fields of stages not reached are omitted.
 #[derive(Debug, Serialize)]
 pub struct PlanReport {
+    /// Whether the geometry (polygons, lines, cells) is copied in: only for a JSON file (on a
+    /// noisy 8000 × 8000 px map the copy is half a gigabyte).
+    #[serde(skip)]
+    pub geometry: bool,
     pub version: &'static str,
     pub scenario: String,
     /// The seed of every random choice (stage 5).
@@ -84,9 +88,17 @@ pub struct ReplanReport {
 }
 
 impl MaklinkReport {
-    fn new(m: &crate::maklink::Maklink, with_query: bool) -> Self {
+    /// Without `geometry`, no lines nor cells (their counts stay).
+    fn new(m: &crate::maklink::Maklink, with_query: bool, geometry: bool) -> Self {
+        let keep = if geometry { usize::MAX } else { 0 };
         MaklinkReport {
-            lines: m.lines.iter().map(|l| [xy(&l.a), xy(&l.b)]).collect(),
+            line_count: m.lines.len(),
+            lines: m
+                .lines
+                .iter()
+                .take(keep)
+                .map(|l| [xy(&l.a), xy(&l.b)])
+                .collect(),
             cells: m.cells.len(),
             nodes: m.lines.len() + if with_query { 2 } else { 0 },
             edges: m.edge_count(),
@@ -94,6 +106,7 @@ impl MaklinkReport {
             cell_polygons: m
                 .cells
                 .iter()
+                .take(keep)
                 .map(|c| ring(&crate::geometry::remove_collinear(&c.ring, 1e-9)))
                 .collect(),
             free_area_m2: m.free_area(),
@@ -104,6 +117,9 @@ impl MaklinkReport {
 /// Stage 3: the free Maklink lines, the convex cells and the midpoint graph.
 #[derive(Debug, Serialize)]
 pub struct MaklinkReport {
+    /// How many lines (`lines` is empty when the report leaves the geometry out).
+    #[serde(skip)]
+    pub line_count: usize,
     pub lines: Vec<[[f64; 2]; 2]>,
     pub cells: usize,
     /// Graph nodes: the line midpoints, plus S and T when there is a query.
@@ -387,6 +403,20 @@ impl PlanReport {
         query: Option<Query>,
         timing: Timing,
     ) -> Self {
+        Self::with_geometry(scenario, map, prepared, epsilon_auto, query, timing, true)
+    }
+
+    /// [`Self::new`]; without `geometry` the obstacles, c-space obstacles, lines and cells
+    /// are left out (their counts stay): what the summary on stdout needs.
+    pub fn with_geometry(
+        scenario: &str,
+        map: &OccupancyMap,
+        prepared: &Prepared,
+        epsilon_auto: bool,
+        query: Option<Query>,
+        timing: Timing,
+        geometry: bool,
+    ) -> Self {
         let cs = &prepared.cspace;
         // The c-space obstacle each mDP polygon merged into (the first that lists it), built
         // once: noisy maps have hundreds of thousands of both.
@@ -403,6 +433,7 @@ impl PlanReport {
             .approx
             .iter()
             .zip(&prepared.obstacles)
+            .take(if geometry { usize::MAX } else { 0 })
             .enumerate()
             .map(|(k, (a, t))| {
                 let ci = owner(k);
@@ -436,6 +467,7 @@ impl PlanReport {
             redundant_area_ratio: ratio,
         };
         PlanReport {
+            geometry,
             version: env!("CARGO_PKG_VERSION"),
             scenario: scenario.to_string(),
             seed: 0,
@@ -461,6 +493,7 @@ impl PlanReport {
                 obstacles: cs
                     .obstacles
                     .iter()
+                    .take(if geometry { usize::MAX } else { 0 })
                     .map(|o| CspaceObstacleReport {
                         polygon: ring(&o.polygon.exterior),
                         holes: o.polygon.holes.iter().map(|h| ring(h)).collect(),
@@ -488,7 +521,7 @@ impl PlanReport {
     /// Adds stage 3's Maklink model.
     pub fn add_maklink(&mut self, m: &crate::maklink::Maklink) {
         self.stages.push("maklink");
-        self.maklink = Some(MaklinkReport::new(m, self.start.is_some()));
+        self.maklink = Some(MaklinkReport::new(m, self.start.is_some(), self.geometry));
     }
 
     /// Adds stage 4's corridors (none: no path), each with its exact corridor optimum when
@@ -750,7 +783,7 @@ impl PlanReport {
             },
             added_obstacles: r.added.iter().map(|p| ring(&p.exterior)).collect(),
             update: r.stats,
-            maklink: MaklinkReport::new(&r.maklink, with_query),
+            maklink: MaklinkReport::new(&r.maklink, with_query, true),
             route: r.routes.first().map(|c| RouteReport::new(c, None)),
             alternatives: r
                 .routes

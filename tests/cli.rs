@@ -464,6 +464,15 @@ fn plan_writes_the_design_json() {
         assert!(v["timing_ms"][key].as_f64().unwrap() >= 0.0, "{key}");
     }
     assert!(std::fs::metadata(&rrd).unwrap().len() > 10_000);
+    // Without --json the report leaves the geometry out, yet the summary counts the same.
+    let lines = v["maklink"]["lines"].as_array().unwrap().len();
+    let cells = v["maklink"]["cells"].as_u64().unwrap();
+    assert!(lines > 0);
+    let (code, plain, err) = gullpath(&["plan", "maps/generated/map_s2.toml"], &root());
+    assert_eq!(code, 0, "{err}");
+    assert!(plain.contains(&format!(" {lines} lines")), "{plain}");
+    assert!(plain.contains(&format!(" {cells} cells")), "{plain}");
+    assert!(out.contains(&format!(" {lines} lines")), "{out}");
     // Nothing half-written is left behind.
     let leftovers: Vec<_> = std::fs::read_dir(dir.path())
         .unwrap()

@@ -338,6 +338,7 @@ fn execute(
         &answer,
         config,
         replanned.as_ref(),
+        outputs.json.is_some(),
     ));
     // Files first, stdout last.
     if let Some(rec) = recorder {
@@ -446,6 +447,7 @@ fn report(
     answer: &Answer,
     config: &MethodConfig,
     replanned: Option<&Replanned>,
+    geometry: bool,
 ) -> PlanReport {
     let mut timing = Timing::method(
         load_ms,
@@ -455,13 +457,14 @@ fn report(
             _ => None,
         },
     );
-    let mut report = PlanReport::new(
+    let mut report = PlanReport::with_geometry(
         &resolved.scenario.name,
         map,
         prepared,
         resolved.epsilon.is_auto(),
         query,
         timing,
+        geometry,
     );
     report.seed = config.seed;
     report.add_maklink(&prepared.maklink);

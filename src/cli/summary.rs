@@ -85,7 +85,7 @@ pub(super) fn print(out: &mut String, report: &PlanReport, rrd: Option<&Path>) {
             out,
             "maklink",
             Some(t.maklink.unwrap_or(0.0)),
-            format!("{} lines", mk.lines.len()),
+            format!("{} lines", mk.line_count),
         );
         row(out, "", None, format!("{} cells", mk.cells));
         if let Some(ms) = t.index {
