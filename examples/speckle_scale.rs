@@ -1,7 +1,9 @@
 //! Issue 14's scaling maps: square maps with 0.4 % random speckle (a fixed seed), R = 0.05 m at
 //! 0.05 m/px, ε auto. Prints, per size, the obstacles, each preparation stage's time, the
 //! Maklink lines, the peak memory so far, and the log-log slope of preparation time against
-//! the obstacle count between consecutive sizes.
+//! the obstacle count between consecutive sizes. Then, per preparation step, the peak resident
+//! memory while it ran (Linux: the peak is reset at each step through /proc/self/clear_refs;
+//! the exact model is built on a second thread, so its memory shows in the steps beside it).
 //!
 //! `cargo run --release --example speckle_scale -- 1000 2000` (sizes in pixels; default 1000 2000)
 
@@ -15,16 +17,21 @@ fn speckle(size: usize, seed: u64) -> OccupancyMap {
     gullpath::map::speckle::speckle(size, 0.05, 0.004, seed)
 }
 
-/// Peak resident memory of this process so far, MiB (Linux; 0 elsewhere).
-fn peak_rss_mib() -> f64 {
+/// A line of /proc/self/status in MiB (Linux; 0 elsewhere): `VmHWM:` the peak resident
+/// memory, `VmRSS:` the current.
+fn status_mib(key: &str) -> f64 {
     std::fs::read_to_string("/proc/self/status")
         .ok()
         .and_then(|s| {
             s.lines()
-                .find(|l| l.starts_with("VmHWM:"))
+                .find(|l| l.starts_with(key))
                 .and_then(|l| l.split_whitespace().nth(1)?.parse::<f64>().ok())
         })
         .map_or(0.0, |kib| kib / 1024.0)
+}
+
+fn peak_rss_mib() -> f64 {
+    status_mib("VmHWM:")
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -55,9 +62,29 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut last: Option<(f64, f64)> = None;
     for size in sizes {
         let map = speckle(size, 1);
+        // Per step: its name and the peak memory while it ran (reset as each step starts).
+        let mut steps: Vec<(&'static str, f64)> = Vec::new();
+        let mut running: Option<&'static str> = None;
+        let mut peak_of_overall = peak_rss_mib();
+        let mut step_done = |running: &mut Option<&'static str>, next: Option<&'static str>| {
+            let peak = peak_rss_mib();
+            peak_of_overall = peak_of_overall.max(peak);
+            if let Some(name) = running.take() {
+                steps.push((name, peak));
+            }
+            let _ = std::fs::write("/proc/self/clear_refs", "5");
+            *running = next;
+        };
         let t = Instant::now();
-        let prepared = config.prepare(&map)?;
+        let prepared = gullpath::pipeline::prepare_observed(
+            &map,
+            config.epsilon_m(),
+            config.robot_radius,
+            &config.prepare_options(),
+            &mut |step| step_done(&mut running, Some(step.describe())),
+        )?;
         let wall = t.elapsed().as_secs_f64() * 1e3;
+        step_done(&mut running, None);
         let p = &prepared.timing;
         let n = prepared.obstacles.len() as f64;
         println!(
@@ -69,7 +96,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             p.maklink,
             p.index,
             prepared.maklink.lines.len(),
-            peak_rss_mib()
+            peak_of_overall
+        );
+        for (name, peak) in &steps {
+            println!("       peak {peak:>7.0} MiB  {name}");
+        }
+        println!(
+            "       resident after the preparation: {:.0} MiB",
+            status_mib("VmRSS:")
         );
         if let Some((n0, t0)) = last {
             println!(
