@@ -394,21 +394,9 @@ impl PlanReport {
     /// The report of a run that prepared `map` (stages 0–2).
     ///
     /// The Maklink model, routes, optimised path and trajectory are added by the `add_*`
-    /// methods as far as the run got.
+    /// methods as far as the run got. Without `geometry` the obstacles, c-space obstacles,
+    /// lines and cells are left out (their counts stay): what the summary on stdout needs.
     pub fn new(
-        scenario: &str,
-        map: &OccupancyMap,
-        prepared: &Prepared,
-        epsilon_auto: bool,
-        query: Option<Query>,
-        timing: Timing,
-    ) -> Self {
-        Self::with_geometry(scenario, map, prepared, epsilon_auto, query, timing, true)
-    }
-
-    /// [`Self::new`]; without `geometry` the obstacles, c-space obstacles, lines and cells
-    /// are left out (their counts stay): what the summary on stdout needs.
-    pub fn with_geometry(
         scenario: &str,
         map: &OccupancyMap,
         prepared: &Prepared,

@@ -151,6 +151,7 @@ pub(super) fn execute(
         resolved.epsilon.is_auto(),
         Some(query),
         timing,
+        outputs.json.is_some(),
     );
     report.seed = seed;
     report.add_baseline(&run, checked.as_ref(), &evaluation);

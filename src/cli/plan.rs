@@ -240,7 +240,12 @@ fn execute(
     };
     let spinner = super::progress::spinner("preparing the map");
     let prepared = pipeline::prepare_observed(&map, eps, r, &options, &mut |step| {
-        spinner.set_message(format!("preparing the map: {}", step.describe()));
+        spinner.set_message(format!(
+            "preparing the map, step {} of {}: {}",
+            step.number(),
+            pipeline::PrepareStep::ALL.len(),
+            step.describe()
+        ));
     });
     spinner.finish_and_clear();
     // Never freed: the process ends right after, and freeing a noisy 8000 × 8000 px map's
@@ -457,7 +462,7 @@ fn report(
             _ => None,
         },
     );
-    let mut report = PlanReport::with_geometry(
+    let mut report = PlanReport::new(
         &resolved.scenario.name,
         map,
         prepared,

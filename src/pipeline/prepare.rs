@@ -121,6 +121,25 @@ pub enum PrepareStep {
 }
 
 impl PrepareStep {
+    /// Every step, in order.
+    pub const ALL: [PrepareStep; 7] = [
+        PrepareStep::Contours,
+        PrepareStep::Approximate,
+        PrepareStep::DistanceField,
+        PrepareStep::Refine,
+        PrepareStep::Inflate,
+        PrepareStep::Maklink,
+        PrepareStep::FreeSpaceIndex,
+    ];
+
+    /// The step's place in [`Self::ALL`], from 1 (for "step 3 of 7").
+    pub fn number(self) -> usize {
+        Self::ALL
+            .iter()
+            .position(|&s| s == self)
+            .map_or(0, |k| k + 1)
+    }
+
     /// What the step does, for a progress line.
     pub fn describe(self) -> &'static str {
         match self {
@@ -282,19 +301,9 @@ mod tests {
             steps.push(s)
         })
         .unwrap();
-        use PrepareStep::*;
-        assert_eq!(
-            steps,
-            [
-                Contours,
-                Approximate,
-                DistanceField,
-                Refine,
-                Inflate,
-                Maklink,
-                FreeSpaceIndex,
-            ]
-        );
+        assert_eq!(steps, PrepareStep::ALL);
+        let numbers: Vec<usize> = steps.iter().map(|s| s.number()).collect();
+        assert_eq!(numbers, (1..=PrepareStep::ALL.len()).collect::<Vec<_>>());
         let plain = prepare(&map, 0.2, 0.3).unwrap();
         assert_eq!(observed.maklink.lines, plain.maklink.lines);
         assert_eq!(observed.cspace, plain.cspace);
@@ -306,7 +315,7 @@ mod tests {
             ..Default::default()
         };
         prepare_observed(&map, 0.2, 0.3, &paper, &mut |s| steps.push(s)).unwrap();
-        assert!(!steps.contains(&Refine));
+        assert!(!steps.contains(&PrepareStep::Refine));
         assert_eq!(steps.len(), 6);
         assert!(observed.exact.is_some() && plain.exact.is_some());
     }
