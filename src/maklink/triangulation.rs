@@ -134,21 +134,21 @@ pub fn triangulate_with(
     // Even-odd parity from the outside: crossing a constraint edge flips free / blocked.
     let mut parity: Vec<Option<bool>> = vec![None; n];
     let mut queue = std::collections::VecDeque::new();
-    for (t, walls) in constraint.iter().enumerate() {
-        for (k, &wall) in walls.iter().enumerate() {
+    for (t, sides) in constraint.iter().enumerate() {
+        for (k, &is_constraint) in sides.iter().enumerate() {
             if across_of(t, k).is_none() && parity[t].is_none() {
-                parity[t] = Some(wall);
+                parity[t] = Some(is_constraint);
                 queue.push_back(t);
             }
         }
     }
     while let Some(t) = queue.pop_front() {
         let here = parity[t].unwrap_or(false);
-        for (k, &wall) in constraint[t].iter().enumerate() {
+        for (k, &is_constraint) in constraint[t].iter().enumerate() {
             if let Some(u) = across_of(t, k)
                 && parity[u].is_none()
             {
-                parity[u] = Some(here ^ wall);
+                parity[u] = Some(here ^ is_constraint);
                 queue.push_back(u);
             }
         }

@@ -61,8 +61,8 @@ pub struct PrepareTiming {
     pub maklink: f64,
     /// The free-space index, the distance field and the exact model.
     pub index: f64,
-    /// The whole preparation's elapsed time: less than the steps' sum, since the exact model
-    /// is built on a second thread beside the others.
+    /// The whole preparation's elapsed time: it can be less than the steps' sum, since the
+    /// exact model is built on a second thread beside the others.
     pub wall: f64,
 }
 
