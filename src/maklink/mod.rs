@@ -101,8 +101,8 @@ pub struct Maklink {
     pub cells: Vec<Cell>,
     /// The cells on a grid, for [`Maklink::cells_at`] (`CellIndex::new(&cells)`).
     pub cell_index: CellIndex,
-    /// The midpoint graph: each line's neighbours (`Adjacency::new(lines.len(), &edges)`);
-    /// [`Maklink::edges`] lists its edges.
+    /// The midpoint graph: each line's neighbours, built from the pairs of lines on each
+    /// cell's boundary; [`Maklink::edges`] lists its edges.
     pub adjacency: Adjacency,
 }
 
