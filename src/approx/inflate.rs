@@ -12,7 +12,8 @@
 //! The union is local: polygons are grouped by overlapping boxes, and each group is merged on
 //! its own (in parallel) on the integer grid one union of everything would use, so a speckled
 //! map never holds all its pieces in one boolean operation and the result is the same, bit for
-//! bit. The free space is assembled the same way (see [`free_space`]).
+//! bit. The free space is assembled the same way, one border difference and one small one per
+//! obstacle.
 
 use crate::geometry::geo_bridge::{from_geo, ring_to_geo, to_geo};
 use crate::geometry::{
