@@ -105,6 +105,44 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             "       resident after the preparation: {:.0} MiB",
             status_mib("VmRSS:")
         );
+        if std::env::var_os("RETAINED").is_some() {
+            unsafe extern "C" {
+                fn malloc_trim(pad: usize) -> i32;
+            }
+            let mut prepared = prepared;
+            let rss = || {
+                unsafe { malloc_trim(0) };
+                status_mib("VmRSS:")
+            };
+            let mut before = rss();
+            let step = |name: &str, before: &mut f64| {
+                let now = rss();
+                println!("       drop {name}: {:.0} MiB", *before - now);
+                *before = now;
+            };
+            drop(std::mem::take(&mut prepared.obstacles));
+            step("contours", &mut before);
+            drop(std::mem::take(&mut prepared.approx));
+            step("approx", &mut before);
+            drop(std::mem::take(&mut prepared.refinement));
+            step("refinement", &mut before);
+            drop(std::mem::take(&mut prepared.cspace.obstacles));
+            step("cspace obstacles", &mut before);
+            drop(std::mem::take(&mut prepared.cspace.free));
+            step("cspace free", &mut before);
+            drop(std::mem::take(&mut prepared.maklink.free));
+            step("maklink free", &mut before);
+            drop(std::mem::take(&mut prepared.maklink.cells));
+            step("maklink cells", &mut before);
+            drop(std::mem::take(&mut prepared.maklink.lines));
+            step("maklink lines", &mut before);
+            drop(std::mem::take(&mut prepared.maklink.adjacency));
+            step("maklink adjacency", &mut before);
+            drop(std::mem::take(&mut prepared.exact));
+            step("exact", &mut before);
+            drop(prepared);
+            step("rest (index, field, cell index)", &mut before);
+        }
         if let Some((n0, t0)) = last {
             println!(
                 "       slope of log(time) over log(obstacles): {:.2}",

@@ -35,9 +35,13 @@ impl Corner {
 /// The visibility structure of a free space: its boundary corners and edges in a
 /// [`SegmentGrid`]. The smoother's safety checks and the visibility-graph reference both ask it.
 pub struct FreeSpaceIndex {
-    corners: Vec<Corner>,
-    /// Per boundary edge: the corners at its two ends.
-    edge_corners: Vec<(usize, usize)>,
+    /// The boundary vertices, ring after ring; corner k is vertex k.
+    points: Vec<Point>,
+    /// Each vertex's neighbours in its ring (4 B each, not a [`Corner`]'s 48: a noisy
+    /// 8000 × 8000 px map has millions of them).
+    prev: Vec<u32>,
+    next: Vec<u32>,
+    /// Boundary edge k runs from vertex k to vertex `next[k]`.
     grid: SegmentGrid,
     /// Indices of the corners reflex for the free space (the graph's fixed nodes).
     reflex: Vec<usize>,
@@ -49,37 +53,37 @@ const TOL: f64 = super::tol::TOUCH;
 impl FreeSpaceIndex {
     /// Indexes the free space (polygons with holes, the free region on the left of each ring).
     pub fn new(free: &[Polygon], area: &Rect) -> Self {
-        let mut corners = Vec::new();
+        let mut points = Vec::new();
+        let (mut prev, mut next) = (Vec::new(), Vec::new());
         let mut edges = Vec::new();
-        let mut edge_corners = Vec::new();
+        let id = |k: usize| u32::try_from(k).expect("over 2^32 free-space vertices");
         for ring in free
             .iter()
             .flat_map(|p| std::iter::once(&p.exterior).chain(&p.holes))
         {
             let n = ring.len();
-            let base = corners.len();
+            let base = points.len();
             for k in 0..n {
-                corners.push(Corner {
-                    p: ring[k],
-                    prev: ring[(k + n - 1) % n],
-                    next: ring[(k + 1) % n],
-                });
+                points.push(ring[k]);
+                prev.push(id(base + (k + n - 1) % n));
+                next.push(id(base + (k + 1) % n));
                 edges.push((ring[k], ring[(k + 1) % n]));
-                edge_corners.push((base + k, base + (k + 1) % n));
             }
         }
-        let reflex = (0..corners.len())
+        let mut index = Self {
+            points,
+            prev,
+            next,
+            grid: SegmentGrid::new(edges, area),
+            reflex: Vec::new(),
+        };
+        index.reflex = (0..index.points.len())
             .filter(|&k| {
-                let c = corners[k];
+                let c = index.corner(k);
                 cross(c.p - c.prev, c.next - c.p) < 0.0
             })
             .collect();
-        Self {
-            corners,
-            edge_corners,
-            grid: SegmentGrid::new(edges, area),
-            reflex,
-        }
+        index
     }
 
     /// Whether the segment between two points (each a corner index or a free point) stays in
@@ -92,8 +96,8 @@ impl FreeSpaceIndex {
         if p.distance(q) <= TOL {
             return true;
         }
-        if pc.is_some_and(|c| !self.corners[c].admits(q - p))
-            || qc.is_some_and(|c| !self.corners[c].admits(p - q))
+        if pc.is_some_and(|c| !self.corner(c).admits(q - p))
+            || qc.is_some_and(|c| !self.corner(c).admits(p - q))
         {
             return false;
         }
@@ -105,14 +109,13 @@ impl FreeSpaceIndex {
                 return true;
             }
             // A corner touched in the segment's interior must be passed on the free side.
-            let (ca, cb) = self.edge_corners[k];
-            [ca, cb].into_iter().any(|c| {
-                let v = self.corners[c].p;
+            [k, self.next[k] as usize].into_iter().any(|c| {
+                let v = self.points[c];
                 let t = (v - p).dot(d) / (len * len);
                 t > TOL / len
                     && t < 1.0 - TOL / len
                     && distance_point_segment(v, p, q) <= TOL
-                    && !(self.corners[c].admits(d) && self.corners[c].admits(-d))
+                    && !(self.corner(c).admits(d) && self.corner(c).admits(-d))
             })
         });
         !blocked
@@ -125,8 +128,12 @@ impl FreeSpaceIndex {
     }
 
     /// The corner with index `c`.
-    pub fn corner(&self, c: usize) -> &Corner {
-        &self.corners[c]
+    pub fn corner(&self, c: usize) -> Corner {
+        Corner {
+            p: self.points[c],
+            prev: self.points[self.prev[c] as usize],
+            next: self.points[self.next[c] as usize],
+        }
     }
 
     /// Indices of the corners reflex for the free space: where shortest paths may bend.

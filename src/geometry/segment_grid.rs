@@ -4,7 +4,9 @@
 
 use super::{Point, Rect};
 
-/// Segments bucketed by the grid cells their bounding boxes overlap.
+/// Segments bucketed by the grid cells their bounding boxes overlap. The buckets are packed
+/// (one offset per cell, one `u32` per entry): a noisy 8000 × 8000 px map has millions of
+/// boundary edges, and a `Vec` per cell cost more than the segments themselves.
 #[derive(Debug, Clone)]
 pub struct SegmentGrid {
     pub segments: Vec<(Point, Point)>,
@@ -12,7 +14,9 @@ pub struct SegmentGrid {
     size: f64,
     nx: usize,
     ny: usize,
-    buckets: Vec<Vec<usize>>,
+    /// Cell c's segments are `entries[offsets[c]..offsets[c + 1]]`, in increasing order.
+    offsets: Vec<u32>,
+    entries: Vec<u32>,
 }
 
 impl SegmentGrid {
@@ -28,19 +32,45 @@ impl SegmentGrid {
             size,
             nx,
             ny,
-            buckets: vec![Vec::new(); nx * ny],
+            offsets: vec![0; nx * ny + 1],
+            entries: Vec::new(),
         };
-        for (k, &(a, b)) in segments.iter().enumerate() {
-            let (c0, r0) = g.cell(a.min(b));
-            let (c1, r1) = g.cell(a.max(b));
-            for r in r0..=r1 {
-                for c in c0..=c1 {
-                    g.buckets[r * nx + c].push(k);
-                }
+        // Counted, then filled: the cells of segment k are its box's.
+        let cells_of = |g: &Self, (a, b): (Point, Point)| {
+            let ((c0, r0), (c1, r1)) = (g.cell(a.min(b)), g.cell(a.max(b)));
+            (r0..=r1).flat_map(move |r| (c0..=c1).map(move |c| r * nx + c))
+        };
+        let id = |k: usize| u32::try_from(k).expect("over 2^32 segments in a grid");
+        let mut count = vec![0u32; nx * ny];
+        for &s in &segments {
+            for cell in cells_of(&g, s) {
+                count[cell] += 1;
+            }
+        }
+        let mut total = 0u32;
+        for (cell, n) in count.iter().enumerate() {
+            g.offsets[cell] = total;
+            total = total
+                .checked_add(*n)
+                .expect("over 2^32 grid entries");
+        }
+        g.offsets[nx * ny] = total;
+        let mut fill: Vec<u32> = g.offsets[..nx * ny].to_vec();
+        g.entries = vec![0; total as usize];
+        for (k, &s) in segments.iter().enumerate() {
+            for cell in cells_of(&g, s) {
+                g.entries[fill[cell] as usize] = id(k);
+                fill[cell] += 1;
             }
         }
         g.segments = segments;
         g
+    }
+
+    /// The segments bucketed in cell `cell` (row-major), in increasing order.
+    fn bucket(&self, cell: usize) -> impl Iterator<Item = usize> + '_ {
+        let (lo, hi) = (self.offsets[cell] as usize, self.offsets[cell + 1] as usize);
+        self.entries[lo..hi].iter().map(|&k| k as usize)
     }
 
     fn cell(&self, p: Point) -> (usize, usize) {
@@ -83,7 +113,7 @@ impl SegmentGrid {
         let t_dx = if dx > 0.0 { 1.0 / dx } else { f64::INFINITY };
         let t_dy = if dy > 0.0 { 1.0 / dy } else { f64::INFINITY };
         for _ in 0..(self.nx + self.ny + 2) {
-            if self.buckets[r * self.nx + c].iter().any(|&k| visit(k)) {
+            if self.bucket(r * self.nx + c).any(&mut visit) {
                 return true;
             }
             if (c, r) == (c1, r1) {
