@@ -50,9 +50,7 @@ impl SegmentGrid {
         let mut total = 0u32;
         for (cell, n) in count.iter().enumerate() {
             g.offsets[cell] = total;
-            total = total
-                .checked_add(*n)
-                .expect("over 2^32 grid entries");
+            total = total.checked_add(*n).expect("over 2^32 grid entries");
         }
         g.offsets[nx * ny] = total;
         let mut fill: Vec<u32> = g.offsets[..nx * ny].to_vec();
