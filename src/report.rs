@@ -486,7 +486,7 @@ impl PlanReport {
                         polygon: ring(&o.polygon.exterior),
                         holes: o.polygon.holes.iter().map(|h| ring(h)).collect(),
                         members: o.members.clone(),
-                        clipped: o.clipped.iter().map(polygon).collect(),
+                        clipped: o.clipped().iter().map(polygon).collect(),
                     })
                     .collect(),
             },

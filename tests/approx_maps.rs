@@ -162,15 +162,20 @@ fn border_obstacles_merge_with_the_wall() {
     let p = prepare(&m, 0.2, 0.1).unwrap();
     // Unknown space surrounds the arena and touches the border: its polygon reaches the wall.
     let ws = p.cspace.workspace;
-    let touches_wall = p.cspace.obstacles.iter().flat_map(|o| &o.clipped).any(|c| {
-        c.exterior
-            .iter()
-            .any(|q| (q.x - ws.min.x).abs() < 1e-6 || (q.y - ws.max.y).abs() < 1e-6)
-    });
+    let touches_wall = p
+        .cspace
+        .obstacles
+        .iter()
+        .flat_map(|o| o.clipped())
+        .any(|c| {
+            c.exterior
+                .iter()
+                .any(|q| (q.x - ws.min.x).abs() < 1e-6 || (q.y - ws.max.y).abs() < 1e-6)
+        });
     assert!(touches_wall);
     let grown =
         gullpath::geometry::Rect::new(ws.min - Point::splat(1e-6), ws.max + Point::splat(1e-6));
-    for c in p.cspace.obstacles.iter().flat_map(|o| &o.clipped) {
+    for c in p.cspace.obstacles.iter().flat_map(|o| o.clipped()) {
         assert!(
             c.exterior.iter().all(|&q| grown.contains(q)),
             "clipped piece leaves the workspace"

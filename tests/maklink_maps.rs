@@ -56,7 +56,7 @@ fn lines_cells_and_routes_on_the_generated_maps() {
                             "map {k}: lines cross"
                         );
                     }
-                    for free in &prepared.cspace.free {
+                    for free in prepared.cspace.free.iter() {
                         for (c, d) in free.edges() {
                             assert!(
                                 !segments_cross(l.a, l.b, c, d, 1e-9),

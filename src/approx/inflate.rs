@@ -70,9 +70,20 @@ pub struct CspaceObstacle {
     pub polygon: Polygon,
     /// Indices of the mDP polygons (obstacles) it contains.
     pub members: Vec<usize>,
+    /// `polygon` clipped to the robot centre's workspace ([`CspaceObstacle::clipped`]);
+    /// `None` when the polygon lies inside it (no copy: a speckled map has 250,000 of them).
+    clipped: Option<Vec<Polygon>>,
+}
+
+impl CspaceObstacle {
     /// `polygon` clipped to the robot centre's workspace; what planners treat as blocked
     /// (besides everything outside the workspace). Clipping may split it into pieces.
-    pub clipped: Vec<Polygon>,
+    pub fn clipped(&self) -> &[Polygon] {
+        match &self.clipped {
+            Some(pieces) => pieces,
+            None => std::slice::from_ref(&self.polygon),
+        }
+    }
 }
 
 /// The configuration space of a disc robot.
@@ -84,8 +95,9 @@ pub struct Cspace {
     pub robot_radius: f64,
     /// The free space: `workspace` minus the obstacles, one polygon per connected component
     /// (exterior counter-clockwise, holes clockwise). Planners take the free space from here,
-    /// so they all see exactly the same boundary coordinates.
-    pub free: Vec<Polygon>,
+    /// so they all see exactly the same boundary coordinates. Shared with the Maklink model
+    /// built from it ([`crate::maklink::Maklink::free`]), not copied.
+    pub free: std::sync::Arc<Vec<Polygon>>,
 }
 
 /// Why the configuration space cannot be built.
@@ -220,7 +232,12 @@ pub fn inflate_joined(
         .flatten_iter()
         .collect();
     merged.sort_by_key(|(o, _)| o.members.first().copied().unwrap_or(usize::MAX));
-    let free = free_space(&merged, inner, &inner_geo, extent.map_or(0.0, group_gap));
+    let free = std::sync::Arc::new(free_space(
+        &merged,
+        inner,
+        &inner_geo,
+        extent.map_or(0.0, group_gap),
+    ));
     let obstacles = merged.into_iter().map(|(o, _)| o).collect();
     Ok(Cspace {
         workspace: inner,
@@ -321,14 +338,16 @@ impl MergeGroup<'_> {
         let bounds = bounding_box(&polygon.exterior);
         // Only an obstacle reaching the workspace's shrunk border needs clipping.
         let clipped = if bounds.is_some_and(|b| strictly_inside(b, inner)) {
-            vec![polygon.clone()]
+            None
         } else {
-            geo::BooleanOps::intersection(g, self.inner_geo)
-                .0
-                .iter()
-                .map(|c| tidy(from_geo(c)))
-                .filter(|c| c.area() > EPS)
-                .collect()
+            Some(
+                geo::BooleanOps::intersection(g, self.inner_geo)
+                    .0
+                    .iter()
+                    .map(|c| tidy(from_geo(c)))
+                    .filter(|c| c.area() > EPS)
+                    .collect(),
+            )
         };
         let members = match bounds {
             Some(b) => members
@@ -614,7 +633,7 @@ mod tests {
         assert_eq!(cs.obstacles[0].members, vec![0, 1]);
         let corner = &cs.obstacles[1];
         assert_eq!(corner.members, vec![2]);
-        let clip = corner.clipped[0].bounding_box().unwrap();
+        let clip = corner.clipped()[0].bounding_box().unwrap();
         assert!((clip.min.x - 0.5).abs() < 1e-6, "{clip:?}");
         let m = 0.5 + InflateParams::new(0.5).margin;
         assert_eq!(
@@ -679,16 +698,15 @@ mod tests {
                         && b.max.x < inner.max.x
                         && b.max.y < inner.max.y
                 });
-                let clipped = if inside {
-                    vec![polygon.clone()]
-                } else {
+                // (Then a copy of the polygon; now no copy, the same `clipped()`.)
+                let clipped = (!inside).then(|| {
                     geo::BooleanOps::intersection(g, &inner_geo)
                         .0
                         .iter()
                         .map(|c| tidy(from_geo(c)))
                         .filter(|c| c.area() > EPS)
                         .collect()
-                };
+                });
                 let mut members: Vec<usize> = match bounds {
                     Some(b) => {
                         let lo = firsts.partition_point(|f| f.0 < b.min.x - 1e-6);
@@ -720,7 +738,8 @@ mod tests {
             .iter()
             .map(|g| tidy(from_geo(g)))
             .filter(|p| p.area() > EPS)
-            .collect();
+            .collect::<Vec<_>>()
+            .into();
         Ok(Cspace {
             workspace: inner,
             obstacles,
@@ -746,7 +765,7 @@ mod tests {
         };
         assert_eq!(brief(&cs.free), brief(&global.free));
         assert_eq!(cs.free, global.free);
-        for f in &cs.free {
+        for f in cs.free.iter() {
             assert!(signed_area(&f.exterior) > 0.0);
             assert!(f.holes.iter().all(|h| signed_area(h) < 0.0));
         }

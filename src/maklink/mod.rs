@@ -94,7 +94,7 @@ pub struct Cell {
 #[derive(Debug, Clone)]
 pub struct Maklink {
     /// The free space it decomposes (before any added obstacle).
-    pub free: Vec<Polygon>,
+    pub free: std::sync::Arc<Vec<Polygon>>,
     /// Obstacles inserted later by [`Maklink::insert_obstacle`].
     pub added: Vec<Polygon>,
     pub lines: Vec<MaklinkLine>,

@@ -102,10 +102,11 @@ impl DistanceField {
                 }
             }
         }
-        // Phase 2: along each row, the lower envelope of the parabolas (c − c')² + vertical².
-        let mut squared = vec![NONE; w * h];
+        // Phase 2: along each row, the lower envelope of the parabolas (c − c')² + vertical²,
+        // written over the row's vertical distances (one w × h array, not two).
+        let mut squared = vertical;
         for r in 0..h {
-            let row = &vertical[r * w..(r + 1) * w];
+            let row = &squared[r * w..(r + 1) * w];
             for (x, &y) in f[..w].iter_mut().zip(row.iter()) {
                 *x = if y == NONE {
                     f64::INFINITY

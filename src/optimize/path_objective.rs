@@ -115,7 +115,7 @@ mod tests {
             cells: [0, 1],
         };
         let m = Maklink {
-            free: vec![],
+            free: Default::default(),
             added: vec![],
             lines: vec![line((1.0, -1.0), (1.0, 1.0)), line((2.0, 0.0), (2.0, 4.0))],
             cells: vec![],

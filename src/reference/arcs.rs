@@ -47,16 +47,16 @@ pub enum Side {
 pub struct ArcNodes {
     pub side: Side,
     pub points: Vec<Point>,
-    /// Per point: the unit outward normals bounding its normal cone (counter-clockwise, ≤ φ
-    /// apart). A segment through the point can be part of a taut path only if one of its two
-    /// normals lies in the cone (it touches the obstacle there without entering it).
-    pub cones: Vec<(Point, Point)>,
-    /// Per point: its cone's class, the index of D's vertex (inscribed) or of the pair of D's
-    /// edges (enclosing) it comes from, modulo half a turn (2m classes). A line tangent at two
-    /// points has its normal (mod π) in both cones, so their classes are equal or adjacent.
-    pub class: Vec<usize>,
-    /// The points of each class.
-    pub by_class: Vec<Vec<usize>>,
+    /// Per point: which corner offset it is (quadrant · `offsets` + offset), which fixes its
+    /// cone and its class ([`ArcNodes::cone`], [`ArcNodes::class`]); 4 B, not the 40 B of a
+    /// cone and a class per point (a noisy 8000 × 8000 px map has millions of points).
+    kind: Vec<u32>,
+    /// Offsets per quadrant (m, or m + 1 when both ends of the quarter turn are points).
+    offsets: usize,
+    /// Per kind: the cone's bounding normals.
+    cone_of_kind: Vec<(Point, Point)>,
+    /// The points of each class (u32: see `kind`).
+    pub by_class: Vec<Vec<u32>>,
     /// Per class: its points in a wedge-query index (see [`ClassIndex`]).
     pub index: Vec<ClassIndex>,
     /// Polygon step φ, rad.
@@ -109,22 +109,27 @@ impl ArcNodes {
             })
             .collect();
         let mut points = Vec::new();
-        let mut cones = Vec::new();
-        let mut class = Vec::new();
+        let mut kind = Vec::new();
         let mut by_class = vec![Vec::new(); 2 * m];
+        let id = |k: usize| u32::try_from(k).expect("over 2^32 arc nodes");
         for c in obstacles.corners() {
             for (k, d) in dirs.iter().enumerate() {
-                let (off, c0, c1) = d[c.quadrant as usize];
+                let (off, _, _) = d[c.quadrant as usize];
                 let p = c.p + off;
                 if obstacles.inside_walls(p, wall) && obstacles.point_clearance(p) >= accept {
-                    let j = (c.quadrant as usize * m + k) % (2 * m);
-                    by_class[j].push(points.len());
+                    by_class[(c.quadrant as usize * m + k) % (2 * m)].push(id(points.len()));
                     points.push(p);
-                    cones.push((c0, c1));
-                    class.push(j);
+                    kind.push(id(c.quadrant as usize * dirs.len() + k));
                 }
             }
         }
+        let offsets = dirs.len();
+        let cone_of_kind = (0..4 * offsets)
+            .map(|which| {
+                let (_, c0, c1) = dirs[which % offsets][which / offsets];
+                (c0, c1)
+            })
+            .collect();
         // The normal window of class j (mod π) is centred at ψ_j with half-width φ/2.
         let index = (0..2 * m)
             .map(|j| {
@@ -138,8 +143,9 @@ impl ArcNodes {
         Self {
             side,
             points,
-            cones,
-            class,
+            kind,
+            offsets,
+            cone_of_kind,
             by_class,
             index,
             phi,
@@ -159,7 +165,7 @@ impl ArcNodes {
             self.tangent_candidates(k).for_each(visit);
             return;
         }
-        let j = self.class[k];
+        let j = self.class(k);
         let p = self.points[k];
         let h = self.phi / 2.0;
         // (class, window of the line's angle relative to that class's centre).
@@ -171,7 +177,7 @@ impl ArcNodes {
     /// Whether a segment through point `k` with direction `d` touches the approximation there
     /// without entering it (a normal of the segment lies in the cone, to a round-off margin).
     pub fn tangent(&self, k: usize, d: Point) -> bool {
-        let (c0, c1) = self.cones[k];
+        let (c0, c1) = self.cone(k);
         let n = Point::new(-d.y, d.x);
         let t = 1e-9 * n.length();
         let (s0, s1, mid) = (cross(c0, n), cross(n, c1), n.dot(c0 + c1));
@@ -182,11 +188,28 @@ impl ArcNodes {
     /// adjacent ones.
     pub fn tangent_candidates(&self, k: usize) -> impl Iterator<Item = usize> + '_ {
         let c = self.by_class.len();
-        let j = self.class[k];
+        let j = self.class(k);
         [(j + c - 1) % c, j, (j + 1) % c]
             .into_iter()
             .take(c.min(3))
-            .flat_map(move |i| self.by_class[i].iter().copied())
+            .flat_map(move |i| self.by_class[i].iter().map(|&v| v as usize))
+    }
+
+    /// Point `k`'s normal cone: the unit outward normals bounding it (counter-clockwise, ≤ φ
+    /// apart). A segment through the point can be part of a taut path only if one of its two
+    /// normals lies in the cone (it touches the obstacle there without entering it).
+    pub fn cone(&self, k: usize) -> (Point, Point) {
+        self.cone_of_kind[self.kind[k] as usize]
+    }
+
+    /// Point `k`'s class: the index of D's vertex (inscribed) or of the pair of D's edges
+    /// (enclosing) it comes from, modulo half a turn (2m classes). A line tangent at two
+    /// points has its normal (mod π) in both cones, so their classes are equal or adjacent.
+    pub fn class(&self, k: usize) -> usize {
+        let kind = self.kind[k] as usize;
+        let (quadrant, offset) = (kind / self.offsets, kind % self.offsets);
+        let m = self.by_class.len() / 2;
+        (quadrant * m + offset) % (2 * m)
     }
 
     pub fn len(&self) -> usize {
@@ -216,7 +239,7 @@ struct Bucket {
     a_lo: f64,
     a_hi: f64,
     /// (b, point index), sorted by b.
-    entries: Vec<(f64, usize)>,
+    entries: Vec<(f64, u32)>,
 }
 
 /// Angular slack of the prefilter, rad (≫ the 1e-9 of [`ArcNodes::tangent`]).
@@ -225,17 +248,22 @@ const WEDGE_SLACK: f64 = 1e-6;
 impl ClassIndex {
     /// Indexes `members` (indices into `points`) for the class whose normal window is centred
     /// at angle `psi`.
-    fn new(psi: f64, points: &[Point], members: &[usize]) -> Self {
+    fn new(psi: f64, points: &[Point], members: &[u32]) -> Self {
         let t = unit(psi + FRAC_PI_2);
         let w = Point::new(-t.y, t.x);
-        let mut by_a: Vec<(f64, usize)> = members.iter().map(|&i| (t.dot(points[i]), i)).collect();
+        let mut by_a: Vec<(f64, u32)> = members
+            .iter()
+            .map(|&i| (t.dot(points[i as usize]), i))
+            .collect();
         by_a.sort_by(|x, y| x.0.total_cmp(&y.0));
         let size = ((by_a.len() as f64).sqrt().ceil() as usize).max(8);
         let buckets = by_a
             .chunks(size)
             .map(|chunk| {
-                let mut entries: Vec<(f64, usize)> =
-                    chunk.iter().map(|&(_, i)| (w.dot(points[i]), i)).collect();
+                let mut entries: Vec<(f64, u32)> = chunk
+                    .iter()
+                    .map(|&(_, i)| (w.dot(points[i as usize]), i))
+                    .collect();
                 entries.sort_by(|x, y| x.0.total_cmp(&y.0));
                 Bucket {
                     a_lo: chunk[0].0,
@@ -264,7 +292,7 @@ impl ClassIndex {
                 if bv > b_hi {
                     break;
                 }
-                visit(i);
+                visit(i as usize);
             }
         }
     }

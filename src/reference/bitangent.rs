@@ -159,7 +159,7 @@ fn search(
     let local = subset.map(|(list, _)| {
         let mut by_class = vec![Vec::new(); nodes.by_class.len()];
         for &k in list {
-            by_class[nodes.class[k]].push(k);
+            by_class[nodes.class(k)].push(k);
         }
         by_class
     });
@@ -199,7 +199,7 @@ fn search(
         // outward normal `out` then points to the outside of the turn). Pruning edges only
         // removes paths, and every path left is checked, so the result stays collision-free.
         let taut = (taut && u < n).then(|| {
-            let (c0, c1) = nodes.cones[u];
+            let (c0, c1) = nodes.cone(u);
             (p - pos(e.parent), c0 + c1)
         });
         let mut queued = 0usize;
@@ -242,7 +242,7 @@ fn search(
             (true, None) => (0..n).for_each(&mut visit),
             (false, Some(local)) => {
                 let c = local.len();
-                let j = nodes.class[u];
+                let j = nodes.class(u);
                 for i in [(j + c - 1) % c, j, (j + 1) % c].into_iter().take(c.min(3)) {
                     local[i].iter().copied().for_each(&mut visit);
                 }
