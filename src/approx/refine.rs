@@ -635,6 +635,7 @@ impl Grid {
         };
         let (free_cols, band_cols) = (columns(threshold), columns(band));
         let mut runs = Vec::new();
+        let mut row_buf = Vec::new();
         let mut row_start = Vec::with_capacity(h + 1);
         // Candidates for the ridge test, (row, col), tested once the pass has read the field
         // two rows below them (so the rows it reads are still in cache).
@@ -699,7 +700,7 @@ impl Grid {
             }
             let row_free = wall >= threshold;
             let base = (row + 1) * stride + 1;
-            let d2s = field.squared_row(row);
+            let d2s = field.squared_row(row, &mut row_buf);
             for &(lo, hi) in &merged {
                 let (start, end) = (lo.max(band_cols.start), hi.min(band_cols.end));
                 let mut run: Option<u32> = None;

@@ -19,7 +19,41 @@ pub struct DistanceField {
     origin: Point,
     /// Row-major like the map (row 0 at the top); [`NONE`] when nothing is occupied, at most
     /// [`SATURATED`] (a map more than 65,535 px from corner to corner).
-    squared: Vec<u32>,
+    squared: Squared,
+}
+
+/// The squared distances, in 2 bytes a pixel when every one fits (no pixel 256 px or more
+/// from the nearest occupied one: an 8000 × 8000 px speckled map is then 128 MB, not 256),
+/// else in 4. The values are the same either way.
+#[derive(Debug, Clone, PartialEq)]
+enum Squared {
+    /// `u16::MAX` for [`NONE`].
+    Narrow(Vec<u16>),
+    Wide(Vec<u32>),
+}
+
+impl Squared {
+    fn from_wide(wide: Vec<u32>) -> Self {
+        let fits = wide.iter().all(|&d| d == NONE || d < u32::from(u16::MAX));
+        if !fits {
+            return Squared::Wide(wide);
+        }
+        Squared::Narrow(
+            wide.iter()
+                .map(|&d| if d == NONE { u16::MAX } else { d as u16 })
+                .collect(),
+        )
+    }
+
+    fn get(&self, i: usize) -> u32 {
+        match self {
+            Squared::Narrow(v) => match v[i] {
+                u16::MAX => NONE,
+                d => u32::from(d),
+            },
+            Squared::Wide(v) => v[i],
+        }
+    }
 }
 
 /// "Nothing occupied" in [`DistanceField::squared`].
@@ -128,23 +162,32 @@ impl DistanceField {
             height: h,
             resolution: map.resolution(),
             origin: map.origin(),
-            squared,
+            squared: Squared::from_wide(squared),
         }
     }
 
     /// The squared distance from the centre of pixel (row, col) to the nearest occupied
     /// centre, in pixels² (∞ when nothing is occupied).
     pub fn squared_centre_distance(&self, row: usize, col: usize) -> f64 {
-        match self.squared[row * self.width + col] {
+        match self.squared.get(row * self.width + col) {
             NONE => f64::INFINITY,
             d => f64::from(d),
         }
     }
 
     /// Row `row`'s squared centre distances, pixels² (column 0 first; `u32::MAX` when nothing
-    /// is occupied, so every comparison "at least" holds).
-    pub fn squared_row(&self, row: usize) -> &[u32] {
-        &self.squared[row * self.width..(row + 1) * self.width]
+    /// is occupied, so every comparison "at least" holds): the field's own row, or `buf`
+    /// filled with it when the field keeps 2 bytes a pixel.
+    pub fn squared_row<'a>(&'a self, row: usize, buf: &'a mut Vec<u32>) -> &'a [u32] {
+        let range = row * self.width..(row + 1) * self.width;
+        match &self.squared {
+            Squared::Wide(v) => &v[range],
+            Squared::Narrow(_) => {
+                buf.clear();
+                buf.extend(range.map(|i| self.squared.get(i)));
+                buf
+            }
+        }
     }
 
     /// Distance from the centre of pixel (row, col) to the nearest occupied centre, m.
@@ -175,7 +218,7 @@ impl DistanceField {
         let col = (q.x.floor() as usize).min(self.width - 1);
         let row = self.height - 1 - (q.y.floor() as usize).min(self.height - 1);
         let outside = (p - self.origin) / self.resolution - q;
-        if self.squared[row * self.width + col] == SATURATED {
+        if self.squared.get(row * self.width + col) == SATURATED {
             return f64::INFINITY;
         }
         self.centre_distance(row, col) + self.resolution * (1.0 + outside.length())
