@@ -244,6 +244,24 @@ mod tests {
     }
 
     #[test]
+    fn far_pixels_keep_four_bytes_and_near_ones_two_with_the_same_values() {
+        for width in [200usize, 300] {
+            // Two rows, occupied at column 0 of both.
+            let occ = (0..2 * width).map(|i| i % width == 0).collect();
+            let map = OccupancyMap::new(Path::new("t"), width, 2, 0.1, Point::ZERO, occ).unwrap();
+            let field = DistanceField::new(&map);
+            let narrow = matches!(field.squared, Squared::Narrow(_));
+            assert_eq!(narrow, width == 200, "{width}");
+            let mut buf = Vec::new();
+            let row = field.squared_row(0, &mut buf).to_vec();
+            for (c, &d) in row.iter().enumerate() {
+                assert_eq!(d as usize, c * c);
+                assert_eq!(field.squared_centre_distance(0, c), (c * c) as f64);
+            }
+        }
+    }
+
+    #[test]
     fn matches_brute_force_and_bounds_the_square_distance() {
         for seed in 0..6 {
             let (w, h) = (23 + seed as usize, 17);
