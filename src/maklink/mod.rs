@@ -191,12 +191,21 @@ pub fn decompose_with(cspace: &Cspace, params: &MaklinkParams) -> Result<Maklink
     }
     let mesh = triangulation::triangulate_with(&free, &cspace.workspace, params)?;
     let cc = convex_cells::convex_cells_with(&mesh, params);
+    // Each cell's line list sized exactly (1.4 M cells on a noisy 8000² map: growth by
+    // doubling left a third of it unused).
+    let mut on_cell = vec![0usize; cc.cells.len()];
+    for l in &cc.lines {
+        for &c in &l.cells {
+            on_cell[c] += 1;
+        }
+    }
     let mut cells: Vec<Cell> = cc
         .cells
         .iter()
-        .map(|r| Cell {
+        .zip(on_cell)
+        .map(|(r, n)| Cell {
             ring: r.iter().map(|&v| mesh.points[v]).collect(),
-            lines: Vec::new(),
+            lines: Vec::with_capacity(n),
         })
         .collect();
     let lines: Vec<MaklinkLine> = cc
