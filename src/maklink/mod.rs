@@ -104,6 +104,11 @@ pub struct Maklink {
     /// The midpoint graph: each line's neighbours, built from the pairs of lines on each
     /// cell's boundary; [`Maklink::edges`] lists its edges.
     pub adjacency: Adjacency,
+    /// One point inside each hole of `free` and each of `added`, sorted by x
+    /// ([`crate::route::homotopy::winding_points`]): where the homotopy signature's rays start.
+    /// Kept in step with `free` and `added` by [`decompose`] and [`Maklink::insert_obstacle`],
+    /// so a query does not recompute them.
+    pub winding_points: Vec<Point>,
 }
 
 /// The midpoint graph's adjacency lists, packed (u32 line numbers: a noisy 8000 × 8000 px
@@ -224,6 +229,7 @@ pub fn decompose_with(cspace: &Cspace, params: &MaklinkParams) -> Result<Maklink
         })
         .collect();
     let adjacency = Adjacency::new(lines.len(), &graph_edges(&cells));
+    let winding_points = crate::route::homotopy::winding_points(&free, &[]);
     Ok(Maklink {
         free,
         added: Vec::new(),
@@ -231,6 +237,7 @@ pub fn decompose_with(cspace: &Cspace, params: &MaklinkParams) -> Result<Maklink
         cell_index: CellIndex::new(&cells),
         adjacency,
         cells,
+        winding_points,
     })
 }
 

@@ -62,6 +62,7 @@ impl Maklink {
         added.push(obstacle.clone());
         if cancelled_cells == 0 {
             let mut m = self.clone();
+            m.winding_points = crate::route::homotopy::winding_points(&m.free, &added);
             m.added = added;
             return Ok((m, UpdateStats::default()));
         }
@@ -158,9 +159,11 @@ impl Maklink {
             }
         }
         let adjacency = super::Adjacency::new(lines.len(), &graph_edges(&cells));
+        let winding_points = crate::route::homotopy::winding_points(&self.free, &added);
         Ok((
             Maklink {
                 free: self.free.clone(),
+                winding_points,
                 added,
                 lines,
                 cell_index: super::CellIndex::new(&cells),

@@ -121,6 +121,7 @@ mod tests {
             cells: vec![],
             cell_index: crate::maklink::CellIndex::new(&[]),
             adjacency: Default::default(),
+            winding_points: vec![],
         };
         let c = Corridor {
             lines: vec![0, 1],

@@ -43,13 +43,16 @@ const STATES_PER_LINE: usize = 4;
 const MAX_STRETCH: f64 = 3.0;
 
 /// Representative points of the obstacles around which routes can wind: one inside each hole
-/// of the free space and inside each added obstacle, sorted by x.
-fn representatives(maklink: &Maklink) -> Vec<Point> {
-    let mut reps: Vec<Point> = maklink
-        .free
+/// of `free` and inside each of the `added` obstacles, sorted by x. The rays of the crossing
+/// signature start at them; [`Maklink::winding_points`] keeps them, computed once per model.
+pub fn winding_points(
+    free: &[crate::geometry::Polygon],
+    added: &[crate::geometry::Polygon],
+) -> Vec<Point> {
+    let mut reps: Vec<Point> = free
         .iter()
         .flat_map(|f| f.holes.iter())
-        .chain(maklink.added.iter().map(|p| &p.exterior))
+        .chain(added.iter().map(|p| &p.exterior))
         .filter_map(|ring| interior_point(ring))
         .collect();
     reps.sort_by(|a, b| a.x.total_cmp(&b.x));
@@ -119,10 +122,10 @@ fn add_hashed_crossings(reps: &[Point], keys: &[u64], p: Point, q: Point, sig: &
 
 /// The crossing signature of a polyline.
 pub fn signature(maklink: &Maklink, points: &[Point]) -> Vec<(u32, i32)> {
-    let reps = representatives(maklink);
+    let reps = &maklink.winding_points;
     let mut sig = Signature::new();
     for w in points.windows(2) {
-        add_crossings(&reps, w[0], w[1], &mut sig);
+        add_crossings(reps, w[0], w[1], &mut sig);
     }
     sig
 }
@@ -159,7 +162,7 @@ pub fn homotopy_routes(
         // Not connected at all.
         return Ok(Vec::new());
     };
-    let reps = representatives(maklink);
+    let reps = &maklink.winding_points;
     let keys: Vec<u64> = (0..reps.len()).map(ray_key).collect();
     let mut states: Vec<(Node, u64, Option<usize>)> = vec![(Node::Start, 0, None)];
     let mut dist: Vec<u64> = vec![0];
@@ -216,7 +219,7 @@ pub fn homotopy_routes(
                 continue;
             }
             let mut next_sig = sig;
-            add_hashed_crossings(&reps, &keys, from, g.position(next), &mut next_sig);
+            add_hashed_crossings(reps, &keys, from, g.position(next), &mut next_sig);
             let nd = d + cost;
             match index.entry((next, next_sig)) {
                 hashbrown::hash_map::Entry::Occupied(e) => {
@@ -246,12 +249,21 @@ pub fn homotopy_routes(
     Ok(out)
 }
 
-/// The index of a node in per-node arrays: S, T, then the lines.
+/// The index of a node in per-node arrays: S, T, then the lines (the order of [`Node`]).
 fn slot(n: Node) -> usize {
     match n {
         Node::Start => 0,
         Node::Goal => 1,
         Node::Line(i) => i + 2,
+    }
+}
+
+/// The node of a slot ([`slot`]'s inverse).
+fn node(k: usize) -> Node {
+    match k {
+        0 => Node::Start,
+        1 => Node::Goal,
+        _ => Node::Line(k - 2),
     }
 }
 
@@ -274,38 +286,46 @@ impl DistancesToGoal {
         for &i in &g.start_lines {
             starts[slot(Node::Line(i))] = true;
         }
-        let mut goal_lines: Vec<Node> = g.goal_lines.iter().map(|&i| Node::Line(i)).collect();
-        goal_lines.sort_unstable_by_key(|&n| slot(n));
-        dist[slot(Node::Goal)] = 0;
-        let mut heap = BinaryHeap::from([Reverse((0u64, Node::Goal))]);
-        while let Some(Reverse((d, node))) = heap.pop() {
-            if d > dist[slot(node)] {
+        let mut goal_lines: Vec<usize> =
+            g.goal_lines.iter().map(|&i| slot(Node::Line(i))).collect();
+        goal_lines.sort_unstable();
+        // Every node's position by slot, so the relaxations read 16 bytes a node.
+        let at: Vec<Point> = (0..n).map(|k| g.position(node(k))).collect();
+        const START: usize = 0;
+        const GOAL: usize = 1;
+        dist[GOAL] = 0;
+        // Slots order as nodes do (S, T, lines by number), so the pops come in the same order
+        // as a heap of (distance, node) would give them.
+        let mut heap = BinaryHeap::from([Reverse((0u64, GOAL as u32))]);
+        while let Some(Reverse((d, k))) = heap.pop() {
+            let k = k as usize;
+            if d > dist[k] {
                 continue;
             }
-            let at = g.position(node);
-            let mut relax = |m: Node| {
-                let nd = d + super::cost(g.position(m).distance(at));
-                if nd < dist[slot(m)] {
-                    dist[slot(m)] = nd;
-                    next[slot(m)] = Some(node);
-                    heap.push(Reverse((nd, m)));
+            let here = at[k];
+            let mut relax = |m: usize| {
+                let nd = d + super::cost(at[m].distance(here));
+                if nd < dist[m] {
+                    dist[m] = nd;
+                    next[m] = Some(node(k));
+                    heap.push(Reverse((nd, m as u32)));
                 }
             };
-            // The nodes with an edge into `node`.
-            match node {
-                Node::Goal => {
+            // The nodes with an edge into node k.
+            match k {
+                GOAL => {
                     goal_lines.iter().for_each(|&m| relax(m));
                     if g.direct {
-                        relax(Node::Start);
+                        relax(START);
                     }
                 }
-                Node::Line(i) => {
-                    g.adjacent(i).for_each(|j| relax(Node::Line(j)));
-                    if starts[slot(node)] {
-                        relax(Node::Start);
+                START => {}
+                _ => {
+                    g.adjacent(k - 2).for_each(|j| relax(j + 2));
+                    if starts[k] {
+                        relax(START);
                     }
                 }
-                Node::Start => {}
             }
         }
         Self { dist, next }
@@ -362,7 +382,8 @@ mod tests {
     #[test]
     fn signatures_count_net_crossings() {
         let m = room();
-        let reps = representatives(&m);
+        let reps = &m.winding_points;
+        assert_eq!(*reps, winding_points(&m.free, &m.added));
         assert_eq!(reps.len(), 2);
         // Over both boxes left to right: +1 on both rays; back again: cancelled.
         let over = [Point::new(1.0, 5.0), Point::new(9.0, 5.0)];

@@ -50,8 +50,17 @@ const YEN_CANDIDATES_PER_CORRIDOR: usize = 4;
 /// Tolerance for a point on a cell's boundary, m.
 const ON_BOUNDARY: f64 = crate::geometry::tol::TOUCH;
 
+/// A length as a route cost: whole nanometres, rounded half away from zero.
 fn cost(d: f64) -> u64 {
-    (d * 1e9).round() as u64
+    // `(d * 1e9).round() as u64` to the bit, without the libm call `round` is on baseline
+    // x86-64: below 2⁵³ the truncation and the remainder are exact, above it x is whole.
+    let x = d * 1e9;
+    let whole = x as u64;
+    if x - whole as f64 >= 0.5 {
+        whole.saturating_add(1)
+    } else {
+        whole
+    }
 }
 
 /// The graph of one query: line adjacency plus the lines S and T see.
@@ -260,6 +269,35 @@ mod tests {
 
     fn room() -> Maklink {
         crate::maklink::fixtures::two_boxes()
+    }
+
+    #[test]
+    fn costs_round_half_away_from_zero_like_round() {
+        let mut x = 0x2545_f491_4f6c_dd1du64;
+        let mut samples = vec![
+            0.0,
+            0.5e-9,
+            1.5e-9,
+            2.5e-9,
+            1e-12,
+            0.4999999999e-9,
+            1e7,
+            1e12,
+        ];
+        for _ in 0..100_000 {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            // Lengths from 1e-12 m to 1e6 m, and halves exactly.
+            let e = (x % 19) as i32 - 12;
+            samples.push((x >> 11) as f64 / (1u64 << 53) as f64 * 10f64.powi(e));
+            samples.push(((x >> 40) as f64 + 0.5) * 1e-9);
+        }
+        for d in samples {
+            assert_eq!(cost(d), (d * 1e9).round() as u64, "{d:e}");
+        }
+        assert_eq!(cost(f64::NAN), 0);
+        assert_eq!(cost(f64::INFINITY), u64::MAX);
     }
 
     #[test]
