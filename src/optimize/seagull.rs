@@ -163,9 +163,49 @@ pub fn spiral(u: f64, v: f64, k: f64) -> f64 {
     u * u * u * (3.0 * k * v).exp() * k * (2.0 * k).sin() * 0.5
 }
 
+/// The spiral factor x'·y'·z' at k = 2π·`r` for `r` ∈ [0, 1], from [`SPIRAL_STEPS`] + 1 samples
+/// over [0, 2π] joined linearly: the exp and sin of [`spiral`] for every coordinate of every
+/// move were a third of iSOA's time. The samples are [`spiral`]'s own values; between them
+/// the error is below 2·10⁻⁵ of the factor's peak (`spiral_table_is_within_its_bound`).
+#[derive(Debug)]
+pub struct SpiralTable {
+    samples: Vec<f64>,
+}
+
+/// Intervals of [`SpiralTable`] over [0, 2π] (32 KiB of samples: the table stays in cache).
+pub const SPIRAL_STEPS: usize = 4096;
+
+impl SpiralTable {
+    pub fn new(u: f64, v: f64) -> Self {
+        let samples = (0..=SPIRAL_STEPS)
+            .map(|i| spiral(u, v, std::f64::consts::TAU * i as f64 / SPIRAL_STEPS as f64))
+            .collect();
+        Self { samples }
+    }
+
+    /// x'·y'·z' at k = 2π·`r`.
+    pub fn at(&self, r: f64) -> f64 {
+        let pos = r.clamp(0.0, 1.0) * SPIRAL_STEPS as f64;
+        let i = pos as usize;
+        if i >= SPIRAL_STEPS {
+            return self.samples[SPIRAL_STEPS];
+        }
+        let (lo, hi) = (self.samples[i], self.samples[i + 1]);
+        lo + (hi - lo) * (pos - i as f64)
+    }
+
+    /// max |x'·y'·z'| over the samples.
+    pub fn peak(&self) -> f64 {
+        self.samples
+            .iter()
+            .fold(f64::MIN_POSITIVE, |m, s| m.max(s.abs()))
+    }
+}
+
 /// One coordinate's update P' = w·|A·x + B·(leader − from)|·x'y'z' + offset, B = 2·A²·rd:
 /// SOA's Eq. (5) with `from` = x and `offset` = leader (the global best); iSOA's Eq. (7) with
-/// both the agent's own best. `k` ∈ [0, 2π], `rd` ∈ [0, 1], `w` the inertia weight (1 = none).
+/// both the agent's own best. `spiral` is x'·y'·z' (see [`spiral`]), `rd` ∈ [0, 1], `w` the
+/// inertia weight (1 = none).
 #[allow(clippy::too_many_arguments)]
 pub fn update(
     x: f64,
@@ -174,13 +214,12 @@ pub fn update(
     offset: f64,
     a: f64,
     rd: f64,
-    k: f64,
+    spiral: f64,
     w: f64,
-    (u, v): (f64, f64),
 ) -> f64 {
     let b = 2.0 * a * a * rd;
     let d = (a * x + b * (leader - from)).abs();
-    w * d * spiral(u, v, k) + offset
+    w * d * spiral + offset
 }
 
 fn bring_back(x: f64, how: BoundHandling) -> f64 {
@@ -216,9 +255,10 @@ pub fn minimize(
     rng: &mut ChaCha8Rng,
     mut observer: impl FnMut(&Iteration),
 ) -> Optimum {
+    let table = SpiralTable::new(params.spiral_u, params.spiral_v);
     let spiral_max = match params.spiral {
         Spiral::Literal => 1.0,
-        Spiral::Normalized => spiral_peak(params.spiral_u, params.spiral_v),
+        Spiral::Normalized => table.peak(),
     };
     let n = params.population.max(1);
     let total = params.iterations;
@@ -248,27 +288,15 @@ pub fn minimize(
         });
         for j in 0..n {
             for i in 0..dim {
-                let (rd, k) = (
-                    rng.random::<f64>(),
-                    rng.random::<f64>() * std::f64::consts::TAU,
-                );
+                // rd ∈ [0, 1] and k = 2π·r, r ∈ [0, 1].
+                let (rd, r) = (rng.random::<f64>(), rng.random::<f64>());
                 let x = pop[j][i];
                 let from = if params.memory { own[j][i] } else { x };
                 let offset = match params.anchor {
                     Anchor::PersonalBest => own[j][i],
                     Anchor::GlobalBest => best[i],
                 };
-                let x = update(
-                    x,
-                    best[i],
-                    from,
-                    offset,
-                    a,
-                    rd,
-                    k,
-                    w / spiral_max,
-                    (params.spiral_u, params.spiral_v),
-                );
+                let x = update(x, best[i], from, offset, a, rd, table.at(r), w / spiral_max);
                 pop[j][i] = bring_back(x, params.bounds);
             }
             values[j] = objective(&pop[j]);
@@ -312,14 +340,6 @@ pub fn minimize(
     }
 }
 
-/// max |x'·y'·z'| over k ∈ [0, 2π], by dense sampling (the factor is smooth).
-fn spiral_peak(u: f64, v: f64) -> f64 {
-    let n = 4096;
-    (0..=n)
-        .map(|i| spiral(u, v, std::f64::consts::TAU * i as f64 / n as f64).abs())
-        .fold(f64::MIN_POSITIVE, f64::max)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -340,11 +360,31 @@ mod tests {
         let k = std::f64::consts::FRAC_PI_4;
         // SOA, Eq. 5: x = 0.2, best = 0.6, A = 1, rd = 0.5 → B = 1, D = |0.2 + 0.4| = 0.6,
         // r = e^{π/4}, x'y'z' = r³·(π/4)·cos·sin; P' = 0.6·x'y'z' + 0.6.
-        let soa = update(0.2, 0.6, 0.2, 0.6, 1.0, 0.5, k, 1.0, (1.0, 1.0));
+        let soa = update(0.2, 0.6, 0.2, 0.6, 1.0, 0.5, spiral(1.0, 1.0, k), 1.0);
         assert!((soa - 3.085955793116449).abs() < 1e-12, "{soa}");
         // iSOA, Eq. 7 with personal best 0.5 and inertia 0.9: D = |0.2 + 1·(0.6 − 0.5)| = 0.3.
-        let isoa = update(0.2, 0.6, 0.5, 0.5, 1.0, 0.5, k, 0.9, (1.0, 1.0));
+        let isoa = update(0.2, 0.6, 0.5, 0.5, 1.0, 0.5, spiral(1.0, 1.0, k), 0.9);
         assert!((isoa - 1.6186801069024022).abs() < 1e-12, "{isoa}");
+    }
+
+    #[test]
+    fn spiral_table_is_within_its_bound() {
+        for (u, v) in [(1.0, 1.0), (0.5, 0.2), (2.0, 0.05)] {
+            let table = SpiralTable::new(u, v);
+            let peak = table.peak();
+            // Between the samples (4 points per interval) and at them.
+            for i in 0..=4 * SPIRAL_STEPS {
+                let r = i as f64 / (4 * SPIRAL_STEPS) as f64;
+                let exact = spiral(u, v, std::f64::consts::TAU * r);
+                let err = (table.at(r) - exact).abs();
+                assert!(err <= 2e-5 * peak, "u {u} v {v} r {r}: {err:e} of {peak:e}");
+                if i % 4 == 0 {
+                    assert_eq!(table.at(r), exact);
+                }
+            }
+            // The peak: the 2π end's e^{6πv}·2π·sin(4π) is 0; the largest is inside.
+            assert!(peak > spiral(u, v, 6.0).abs() * 0.99);
+        }
     }
 
     #[test]
