@@ -6,7 +6,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 use super::path_objective::PathObjective;
-use super::seagull::{SeagullParams, minimize};
+use super::seagull::{SeagullParams, minimize_with};
 use crate::geometry::Point;
 use crate::maklink::Maklink;
 use crate::route::Corridor;
@@ -203,9 +203,9 @@ fn run_one(
     rng.set_stream(k as u64);
     let mut best_per_iteration = Vec::with_capacity(params.iterations);
     let (mut population, mut best_path) = (Vec::new(), Vec::new());
-    let o = minimize(
+    let o = minimize_with(
         f.dim(),
-        |g| f.length(g),
+        &mut super::PathLength::new(&f),
         params,
         &mut rng,
         |it| {

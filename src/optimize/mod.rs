@@ -5,6 +5,7 @@
 pub mod corridors;
 pub mod funnel;
 pub mod mutation;
+pub mod objective;
 pub mod path_objective;
 pub mod seagull;
 
@@ -12,4 +13,5 @@ pub use corridors::{
     CorridorRun, Optimized, Optimizer, PrunedCorridor, optimize_corridors, optimize_shortest,
 };
 pub use funnel::{CorridorOptimum, corridor_optimum, path_length, waypoints};
-pub use path_objective::PathObjective;
+pub use objective::Objective;
+pub use path_objective::{PathLength, PathObjective};

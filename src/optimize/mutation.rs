@@ -22,6 +22,8 @@
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 
+use super::Objective;
+
 /// The mutation operator's parameters.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Mutation {
@@ -52,7 +54,7 @@ impl Mutation {
         sigma: &mut f64,
         best: &mut [f64],
         best_value: &mut f64,
-        objective: &mut impl FnMut(&[f64]) -> f64,
+        objective: &mut impl Objective,
         bound: impl Fn(f64) -> f64,
         scratch: &mut Vec<f64>,
         rng: &mut ChaCha8Rng,
@@ -65,10 +67,14 @@ impl Mutation {
         if d == 0 || self.trials == 0 {
             return out;
         }
+        // A mutant is measured against the best (`value_near`: only its moved coordinates),
+        // and one that looks better is measured whole before it is kept.
+        objective.set_base(best);
         for _ in 0..self.trials {
             scratch.clear();
             scratch.extend_from_slice(best);
             let anchor = rng.random_range(0..d);
+            let changed;
             if rng.random::<f64>() < self.block_share {
                 let len = ((d as f64 + 1.0).powf(rng.random::<f64>()) as usize).clamp(1, d);
                 let lo = anchor.saturating_sub(rng.random_range(0..len));
@@ -78,23 +84,32 @@ impl Mutation {
                     *sigma
                 };
                 let step = scale * standard_cauchy(rng);
-                for g in &mut scratch[lo..(lo + len).min(d)] {
+                let hi = (lo + len).min(d);
+                for g in &mut scratch[lo..hi] {
                     *g = bound(*g + step);
                 }
+                changed = lo..hi;
             } else {
                 let rate = 1.0 / d as f64;
+                let (mut lo, mut hi) = (anchor, anchor + 1);
                 for (i, g) in scratch.iter_mut().enumerate() {
                     if i == anchor || rng.random::<f64>() < rate {
                         *g = bound(*g + *sigma * standard_normal(rng));
+                        (lo, hi) = (lo.min(i), hi.max(i + 1));
                     }
                 }
+                changed = lo..hi;
             }
-            let f = objective(scratch);
+            let f = objective.value_near(scratch, changed);
             out.evaluations += 1;
             if f < *best_value {
-                best.copy_from_slice(scratch);
-                *best_value = f;
-                out.successes += 1;
+                let f = objective.value(scratch);
+                if f < *best_value {
+                    best.copy_from_slice(scratch);
+                    *best_value = f;
+                    out.successes += 1;
+                    objective.set_base(best);
+                }
             }
         }
         let widen = out.successes * 5 > self.trials;

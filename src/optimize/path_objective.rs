@@ -7,6 +7,9 @@
 //! ≥ R from the obstacle, and consecutive waypoints lie in the closure of one convex cell, so
 //! every segment of the path stays in the free space whatever γ the optimiser tries.
 
+use std::ops::Range;
+
+use super::Objective;
 use crate::geometry::Point;
 use crate::maklink::Maklink;
 use crate::route::Corridor;
@@ -103,6 +106,70 @@ impl PathObjective {
     }
 }
 
+/// [`PathObjective::length`] as an [`Objective`], with the shortcut the mutation operator
+/// uses: for a γ that differs from the base only in γ_lo..γ_hi, only the segments from W_lo to
+/// W_hi+1 are measured again (a block mutant moves a few waypoints of a hundred).
+#[derive(Debug, Clone)]
+pub struct PathLength<'a> {
+    f: &'a PathObjective,
+    /// The base's segment lengths: S → W_1, W_1 → W_2, …, W_d → T.
+    segments: Vec<f64>,
+    /// The base's length.
+    total: f64,
+}
+
+impl<'a> PathLength<'a> {
+    pub fn new(f: &'a PathObjective) -> Self {
+        Self {
+            f,
+            segments: Vec::with_capacity(f.dim() + 1),
+            total: f64::NAN,
+        }
+    }
+}
+
+/// P_0 = S, P_i = W_i(γ_i), P_(d+1) = T.
+fn point(f: &PathObjective, gammas: &[f64], i: usize) -> Point {
+    match i {
+        0 => f.start,
+        _ if i > gammas.len() => f.goal,
+        _ => f.waypoint(i - 1, gammas[i - 1]),
+    }
+}
+
+impl Objective for PathLength<'_> {
+    fn value(&mut self, x: &[f64]) -> f64 {
+        self.f.length(x)
+    }
+
+    fn set_base(&mut self, x: &[f64]) {
+        let f = self.f;
+        self.segments.clear();
+        self.segments
+            .extend((0..=x.len()).map(|i| point(f, x, i).distance(point(f, x, i + 1))));
+        self.total = self.f.length(x);
+    }
+
+    fn value_near(&mut self, x: &[f64], changed: Range<usize>) -> f64 {
+        // Segment j joins P_j and P_(j+1); γ_i is P_(i+1): segments lo..=hi change.
+        if self.segments.len() != x.len() + 1 {
+            return self.f.length(x);
+        }
+        if changed.is_empty() {
+            return self.total;
+        }
+        let (lo, hi) = (changed.start, changed.end.min(x.len()));
+        let mut sum = self.total;
+        let mut prev = point(self.f, x, lo);
+        for j in lo..=hi {
+            let next = point(self.f, x, j + 1);
+            sum += prev.distance(next) - self.segments[j];
+            prev = next;
+        }
+        sum
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -131,6 +198,74 @@ mod tests {
             length: 0.0,
         };
         (m, c)
+    }
+
+    #[test]
+    fn lengths_near_the_base_match_the_full_length() {
+        let (m, c) = corridor();
+        let f = PathObjective::new(&m, &c);
+        let mut p = PathLength::new(&f);
+        let base = [0.3, 0.8];
+        p.set_base(&base);
+        assert_eq!(p.value_near(&base, 0..0), f.length(&base));
+        for (x, changed) in [
+            ([0.9, 0.8], 0..1),
+            ([0.3, 0.1], 1..2),
+            ([0.0, 1.0], 0..2),
+            ([0.9, 0.8], 0..2),
+        ] {
+            let near = p.value_near(&x, changed.clone());
+            assert!((near - f.length(&x)).abs() < 1e-12, "{x:?} {changed:?}");
+        }
+        p.set_base(&[0.0, 1.0]);
+        assert!((p.value_near(&[0.0, 0.5], 1..2) - f.length(&[0.0, 0.5])).abs() < 1e-12);
+    }
+
+    #[test]
+    fn lengths_near_the_base_match_on_a_long_corridor() {
+        // 40 vertical lines at x = 1..40, from y = −1 to y = 2 + (i mod 3).
+        let lines: Vec<MaklinkLine> = (0..40)
+            .map(|i| MaklinkLine {
+                a: Point::new(1.0 + i as f64, -1.0),
+                b: Point::new(1.0 + i as f64, 2.0 + (i % 3) as f64),
+                cells: [i, i + 1],
+            })
+            .collect();
+        let mut waypoints = vec![Point::ZERO];
+        waypoints.extend(lines.iter().map(|l| l.midpoint()));
+        waypoints.push(Point::new(41.0, 0.5));
+        let c = Corridor {
+            lines: (0..40).collect(),
+            waypoints,
+            length: 0.0,
+        };
+        let (mut m, _) = corridor();
+        m.lines = lines;
+        let f = PathObjective::new(&m, &c);
+        let mut p = PathLength::new(&f);
+        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut base: Vec<f64> = (0..40).map(|_| next()).collect();
+        for round in 0..200 {
+            p.set_base(&base);
+            let lo = (next() * 40.0) as usize;
+            let hi = (lo + 1 + (next() * 10.0) as usize).min(40);
+            let mut x = base.clone();
+            x[lo..hi].iter_mut().for_each(|g| *g = next());
+            let near = p.value_near(&x, lo..hi);
+            assert!(
+                (near - f.length(&x)).abs() < 1e-12,
+                "round {round}: {lo}..{hi}"
+            );
+            if round % 3 == 0 {
+                base = x;
+            }
+        }
     }
 
     #[test]

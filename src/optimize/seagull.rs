@@ -22,6 +22,8 @@
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 
+use super::Objective;
+
 pub use super::mutation::Mutation;
 
 /// The control factor's schedule.
@@ -235,6 +237,25 @@ fn bring_back(x: f64, how: BoundHandling) -> f64 {
     }
 }
 
+/// NaN never wins a comparison: it counts as +∞.
+struct NanIsInfinite<'o, O>(&'o mut O);
+
+impl<O: Objective> Objective for NanIsInfinite<'_, O> {
+    fn value(&mut self, x: &[f64]) -> f64 {
+        finite_or_infinity(self.0.value(x))
+    }
+    fn set_base(&mut self, x: &[f64]) {
+        self.0.set_base(x);
+    }
+    fn value_near(&mut self, x: &[f64], changed: std::ops::Range<usize>) -> f64 {
+        finite_or_infinity(self.0.value_near(x, changed))
+    }
+}
+
+fn finite_or_infinity(f: f64) -> f64 {
+    if f.is_nan() { f64::INFINITY } else { f }
+}
+
 /// Minimises `objective` over [0, 1]^`dim` with SOA or iSOA (per `params`), drawing every random
 /// number from `rng`; `observer` sees each iteration.
 ///
@@ -253,6 +274,17 @@ pub fn minimize(
     mut objective: impl FnMut(&[f64]) -> f64,
     params: &SeagullParams,
     rng: &mut ChaCha8Rng,
+    observer: impl FnMut(&Iteration),
+) -> Optimum {
+    minimize_with(dim, &mut objective, params, rng, observer)
+}
+
+/// [`minimize`] of an [`Objective`] (whose mutants may be measured by their moved coordinates).
+pub fn minimize_with(
+    dim: usize,
+    objective: &mut impl Objective,
+    params: &SeagullParams,
+    rng: &mut ChaCha8Rng,
     mut observer: impl FnMut(&Iteration),
 ) -> Optimum {
     let table = SpiralTable::new(params.spiral_u, params.spiral_v);
@@ -262,15 +294,11 @@ pub fn minimize(
     };
     let n = params.population.max(1);
     let total = params.iterations;
-    // NaN never wins a comparison: count it as +∞.
-    let mut objective = move |x: &[f64]| {
-        let f = objective(x);
-        if f.is_nan() { f64::INFINITY } else { f }
-    };
+    let mut objective = NanIsInfinite(objective);
     let mut pop: Vec<Vec<f64>> = (0..n)
         .map(|_| (0..dim).map(|_| rng.random::<f64>()).collect())
         .collect();
-    let mut values: Vec<f64> = pop.iter().map(|x| objective(x)).collect();
+    let mut values: Vec<f64> = pop.iter().map(|x| objective.value(x)).collect();
     let mut evaluations = n;
     let mut own = pop.clone();
     let mut own_values = values.clone();
@@ -299,7 +327,7 @@ pub fn minimize(
                 let x = update(x, best[i], from, offset, a, rd, table.at(r), w / spiral_max);
                 pop[j][i] = bring_back(x, params.bounds);
             }
-            values[j] = objective(&pop[j]);
+            values[j] = objective.value(&pop[j]);
             evaluations += 1;
             if values[j] < own_values[j] {
                 own[j].clone_from(&pop[j]);
