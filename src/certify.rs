@@ -186,17 +186,28 @@ pub fn certify_with_field(
         .iter()
         .map(|&(p, _)| field.lower_bound(p).min(bounds.inner_distance(p).max(0.0)))
         .collect();
-    let mut order: Vec<usize> = (0..samples.len()).collect();
-    order.sort_by(|&a, &b| lower[a].total_cmp(&lower[b]).then(a.cmp(&b)));
+    let exact =
+        |p: Point| map.clearance(p, field.upper_bound(p).min(map.width_m() + map.height_m()));
+    // The sample of the smallest lower bound is the first one the loop below measures, and
+    // its clearance bounds the minimum: only the samples whose lower bound is within it (or
+    // within R) can be measured at all, so only they are sorted.
+    let first = (0..samples.len()).min_by(|&a, &b| lower[a].total_cmp(&lower[b]));
+    let reach = first
+        .map_or(f64::INFINITY, |i| exact(samples[i].0))
+        .max(robot_radius);
+    let mut order: Vec<(f64, usize)> = (0..samples.len())
+        .filter(|&i| lower[i] <= reach)
+        .map(|i| (lower[i], i))
+        .collect();
+    order.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
     let mut tally = Tally::new(trajectory.pieces.len());
-    for &i in &order {
+    for &(_, i) in &order {
         // Nothing further along the order can be below the minimum or below R.
         if lower[i] > tally.min.max(robot_radius) {
             break;
         }
         let (p, k) = samples[i];
-        let d = map.clearance(p, field.upper_bound(p).min(map.width_m() + map.height_m()));
-        tally.add(i, k, d, robot_radius);
+        tally.add(i, k, exact(p), robot_radius);
     }
     tally.certificate(&samples, max_gap, robot_radius)
 }

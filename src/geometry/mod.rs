@@ -148,6 +148,14 @@ impl Polygon {
 }
 
 /// The length of a polyline, m (the sum of its segments, in order).
+/// ⌊x⌋ as an index below `len` (≥ 1): 0 for x < 1 or NaN, `len` − 1 from x ≥ `len` − 1 on.
+/// It equals `x.floor().clamp(0.0, (len - 1) as f64) as usize` for every x, without the libm
+/// call `floor` is on baseline x86-64: the cast truncates (floor for x ≥ 0) and saturates.
+#[inline]
+pub fn floor_index(x: f64, len: usize) -> usize {
+    (x as usize).min(len.saturating_sub(1))
+}
+
 pub fn polyline_length(points: &[Point]) -> f64 {
     // `+ 0.0`: an empty sum is −0.
     points.windows(2).map(|w| w[0].distance(w[1])).sum::<f64>() + 0.0
@@ -223,6 +231,39 @@ pub(crate) mod geo_bridge {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn floor_index_is_the_clamped_floor() {
+        let mut x = 0x1234_5678_9abc_def1u64;
+        let mut values = vec![
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            -0.0,
+            -0.5,
+            -1.0,
+            0.0,
+            0.999_999,
+            1.0,
+            6.999_999_999,
+            7.0,
+            9.5,
+            1e300,
+            -1e300,
+        ];
+        for _ in 0..10_000 {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            values.push(((x >> 11) as f64 / (1u64 << 53) as f64 - 0.3) * 20.0);
+        }
+        for len in [1usize, 2, 8, 1000] {
+            for &v in &values {
+                let slow = v.floor().clamp(0.0, (len - 1) as f64) as usize;
+                assert_eq!(super::floor_index(v, len), slow, "{v} {len}");
+            }
+        }
+    }
+
     use super::*;
 
     #[test]

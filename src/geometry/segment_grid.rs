@@ -74,8 +74,8 @@ impl SegmentGrid {
     fn cell(&self, p: Point) -> (usize, usize) {
         let q = (p - self.min) / self.size;
         (
-            (q.x.floor().max(0.0) as usize).min(self.nx - 1),
-            (q.y.floor().max(0.0) as usize).min(self.ny - 1),
+            super::floor_index(q.x, self.nx),
+            super::floor_index(q.y, self.ny),
         )
     }
 

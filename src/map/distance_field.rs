@@ -7,7 +7,7 @@
 //! this to skip the exact computation where it cannot matter.
 
 use super::OccupancyMap;
-use crate::geometry::Point;
+use crate::geometry::{Point, floor_index};
 
 /// Squared distances, in pixels², from each pixel centre to the nearest occupied centre: whole
 /// numbers (dx² + dy²), kept as `u32` (4 bytes a pixel; half the memory and bandwidth of f64).
@@ -203,8 +203,8 @@ impl DistanceField {
         if !(q.x >= 0.0 && q.y >= 0.0 && q.x <= self.width as f64 && q.y <= self.height as f64) {
             return 0.0;
         }
-        let col = (q.x.floor() as usize).min(self.width - 1);
-        let row = self.height - 1 - (q.y.floor() as usize).min(self.height - 1);
+        let col = floor_index(q.x, self.width);
+        let row = self.height - 1 - floor_index(q.y, self.height);
         (self.centre_distance(row, col) - std::f64::consts::SQRT_2 * self.resolution).max(0.0)
     }
 
@@ -215,8 +215,8 @@ impl DistanceField {
             Point::ZERO,
             Point::new(self.width as f64, self.height as f64),
         );
-        let col = (q.x.floor() as usize).min(self.width - 1);
-        let row = self.height - 1 - (q.y.floor() as usize).min(self.height - 1);
+        let col = floor_index(q.x, self.width);
+        let row = self.height - 1 - floor_index(q.y, self.height);
         let outside = (p - self.origin) / self.resolution - q;
         if self.squared.get(row * self.width + col) == SATURATED {
             return f64::INFINITY;

@@ -16,7 +16,7 @@ pub mod speckle;
 
 use std::path::{Path, PathBuf};
 
-use crate::geometry::{Point, Rect};
+use crate::geometry::{Point, Rect, floor_index};
 use crate::units::fmt_num;
 
 pub use contours::{TracedObstacle, trace_contours};
@@ -326,8 +326,8 @@ impl OccupancyMap {
         if !(q.x >= 0.0 && q.y >= 0.0) {
             return None;
         }
-        let col = (q.x.floor() as usize).min(self.width.saturating_sub(1));
-        let from_bottom = (q.y.floor() as usize).min(self.height.saturating_sub(1));
+        let col = floor_index(q.x, self.width);
+        let from_bottom = floor_index(q.y, self.height);
         (q.x <= self.width as f64 && q.y <= self.height as f64)
             .then(|| (self.height - 1 - from_bottom, col))
     }
@@ -425,10 +425,10 @@ impl OccupancyMap {
         if hi.x + reach < 0.0 || hi.y + reach < 0.0 || lo.x - reach > w || lo.y - reach > h {
             return best;
         }
-        let c0 = (lo.x - reach).floor().clamp(0.0, w - 1.0) as usize;
-        let c1 = (hi.x + reach).floor().clamp(0.0, w - 1.0) as usize;
-        let b0 = (lo.y - reach).floor().clamp(0.0, h - 1.0) as usize;
-        let b1 = (hi.y + reach).floor().clamp(0.0, h - 1.0) as usize;
+        let c0 = floor_index(lo.x - reach, self.width);
+        let c1 = floor_index(hi.x + reach, self.width);
+        let b0 = floor_index(lo.y - reach, self.height);
+        let b1 = floor_index(hi.y + reach, self.height);
         for from_bottom in b0..=b1 {
             let row = self.height - 1 - from_bottom;
             let line = &self.occupied[row * self.width..(row + 1) * self.width];

@@ -13,7 +13,7 @@
 
 use super::ExactReference;
 use super::bitangent;
-use crate::geometry::{Point, distance_point_segment, polyline_length};
+use crate::geometry::{Point, distance_point_segment, floor_index, polyline_length};
 
 /// A taut path from the input's start to its goal, collision-free in the true model.
 #[derive(Debug, Clone, PartialEq)]
@@ -58,10 +58,7 @@ impl NodeGrid {
 
     fn cell(&self, p: Point) -> (usize, usize) {
         let q = (p - self.min) / self.size;
-        (
-            (q.x.floor().max(0.0) as usize).min(self.nx - 1),
-            (q.y.floor().max(0.0) as usize).min(self.ny - 1),
-        )
+        (floor_index(q.x, self.nx), floor_index(q.y, self.ny))
     }
 
     /// Marks in `mask` (and lists in `out`) the points within `w` of the segment a → b.

@@ -53,6 +53,11 @@ impl CubicBezier {
             .fold(0.0, f64::max)
     }
 
+    /// Whether `max_curvature(n) <= kappa`, stopping at the first sample over `kappa`.
+    pub fn curvature_within(&self, n: usize, kappa: f64) -> bool {
+        kappa >= 0.0 && !(0..=n).any(|i| self.curvature(i as f64 / n as f64) > kappa)
+    }
+
     /// Points along the curve at most `spacing` apart, from T0 to T3: t ∈ [0, 1] is cut into 8
     /// parts, and each part evenly into as many steps as its own speed bound needs. On a part
     /// [a, b] the velocity is a quadratic Bezier whose control points are the blossom values

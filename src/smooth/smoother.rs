@@ -272,6 +272,26 @@ fn estimated_max_curvature(c: &CubicBezier, n: usize) -> f64 {
         .fold(0.0, f64::max)
 }
 
+/// Whether `estimated_max_curvature(c, n) <= kappa`, stopping at the first point over it.
+fn estimate_within(c: &CubicBezier, n: usize, kappa: f64) -> bool {
+    if kappa.is_nan() || kappa < 0.0 {
+        return false;
+    }
+    let point = |i: usize| c.point(i as f64 / n as f64);
+    if n < 2 {
+        return true;
+    }
+    let (mut p0, mut p1) = (point(0), point(1));
+    for i in 2..=n {
+        let p2 = point(i);
+        if three_point_curvature(p0, p1, p2) > kappa {
+            return false;
+        }
+        (p0, p1) = (p1, p2);
+    }
+    true
+}
+
 fn piece(
     a: Point,
     b: Point,
@@ -290,10 +310,11 @@ fn piece(
         return straight(a, b, None);
     }
     let kappa = params.max_curvature;
+    // `estimated_max_curvature(..) <= κ && max_curvature(..) <= κ`, stopping at the first
+    // sample over κ (most arms tried fail).
     let fits = |s: f64| {
         let c = curve(a, b, ta, tb, s);
-        estimated_max_curvature(&c, ESTIMATE_SAMPLES) <= kappa
-            && c.max_curvature(CURVATURE_SAMPLES) <= kappa
+        estimate_within(&c, ESTIMATE_SAMPLES, kappa) && c.curvature_within(CURVATURE_SAMPLES, kappa)
     };
     // The smallest arm on the grid that fits, then the golden-section search below it.
     let Some(g) = ARM_GRID.iter().rposition(|&s| fits(s)) else {
@@ -325,6 +346,30 @@ mod tests {
 
     fn angle_between(a: Point, b: Point) -> f64 {
         cross(a, b).atan2(a.dot(b)).abs()
+    }
+
+    #[test]
+    fn early_exits_give_the_full_maxima_verdicts() {
+        let (a, b) = (Point::ZERO, Point::new(3.0, 1.0));
+        for (ta, tb) in [
+            (Point::new(1.0, 0.0), Point::new(0.0, 1.0)),
+            (Point::new(0.6, 0.8), Point::new(0.8, -0.6)),
+            (Point::new(-0.6, 0.8), Point::new(1.0, 0.0)),
+        ] {
+            for s in [0.02, 0.05, 0.1, 0.2, 0.33, 0.5] {
+                let c = curve(a, b, ta, tb, s);
+                for kappa in [-1.0, 0.0, 0.3, 1.0, 2.5, 10.0, 100.0, f64::NAN] {
+                    assert_eq!(
+                        estimate_within(&c, ESTIMATE_SAMPLES, kappa),
+                        estimated_max_curvature(&c, ESTIMATE_SAMPLES) <= kappa
+                    );
+                    assert_eq!(
+                        c.curvature_within(CURVATURE_SAMPLES, kappa),
+                        c.max_curvature(CURVATURE_SAMPLES) <= kappa
+                    );
+                }
+            }
+        }
     }
 
     #[test]
