@@ -411,6 +411,13 @@ impl OccupancyMap {
 
     /// The smallest `distance(lower-left corner)` (in pixels, × resolution for metres) over the
     /// occupied pixels within `max` of the pixel-space box [lo, hi], capped at `max`.
+    ///
+    /// `distance` must be at least the gap between the box and the pixel square (the distance
+    /// of a point or a segment inside the box is). The rows are visited from the box outwards,
+    /// and in each only the columns whose gap is still below the best distance found: the scan
+    /// covers a disc of the shrinking best distance, not the square of `max`. What it leaves
+    /// out is farther than the best by more than rounding (a margin of 10⁻⁹), so the minimum
+    /// is the one a full scan gives, bit for bit.
     fn nearest_square(
         &self,
         lo: Point,
@@ -429,19 +436,64 @@ impl OccupancyMap {
         let c1 = floor_index(hi.x + reach, self.width);
         let b0 = floor_index(lo.y - reach, self.height);
         let b1 = floor_index(hi.y + reach, self.height);
-        for from_bottom in b0..=b1 {
+        // The best distance in pixels, widened by the margin, that a gap must stay below.
+        let limit = |best: f64| best / res * (1.0 + 1e-9) + 1e-9;
+        // Scans row `from_bottom` (its gap to the box `gap_y`); false once the best is 0.
+        let scan_row = |from_bottom: usize, gap_y: f64, best: &mut f64| -> bool {
+            let l = limit(*best);
+            let gap_x = (l * l - gap_y * gap_y).max(0.0).sqrt();
+            let (first, last) = (
+                floor_index(lo.x - gap_x - 1.0, self.width).max(c0),
+                floor_index(hi.x + gap_x + 1.0, self.width).min(c1),
+            );
             let row = self.height - 1 - from_bottom;
             let line = &self.occupied[row * self.width..(row + 1) * self.width];
             for (col, _) in line
                 .iter()
                 .enumerate()
-                .take(c1 + 1)
-                .skip(c0)
+                .take(last + 1)
+                .skip(first)
                 .filter(|(_, o)| **o)
             {
-                best = best.min(distance(Point::new(col as f64, from_bottom as f64)) * res);
-                if best == 0.0 {
+                *best = best.min(distance(Point::new(col as f64, from_bottom as f64)) * res);
+                if *best == 0.0 {
+                    return false;
+                }
+            }
+            true
+        };
+        // The rows the box spans (gap 0), then outwards on both sides while the gap is below
+        // the best.
+        let inner = (
+            floor_index(lo.y, self.height).clamp(b0, b1),
+            floor_index(hi.y, self.height).clamp(b0, b1),
+        );
+        for r in inner.0..=inner.1 {
+            if !scan_row(r, 0.0, &mut best) {
+                return 0.0;
+            }
+        }
+        let (mut down, mut up) = (inner.0.checked_sub(1).filter(|&r| r >= b0), inner.1 + 1);
+        while down.is_some() || up <= b1 {
+            if let Some(r) = down {
+                // Row r's squares span [r, r + 1]: their gap below the box is lo.y − (r + 1).
+                let gap = (lo.y - (r as f64 + 1.0)).max(0.0);
+                if gap > limit(best) {
+                    down = None;
+                } else if !scan_row(r, gap, &mut best) {
                     return 0.0;
+                } else {
+                    down = r.checked_sub(1).filter(|&r| r >= b0);
+                }
+            }
+            if up <= b1 {
+                let gap = (up as f64 - hi.y).max(0.0);
+                if gap > limit(best) {
+                    up = b1 + 1;
+                } else if !scan_row(up, gap, &mut best) {
+                    return 0.0;
+                } else {
+                    up += 1;
                 }
             }
         }
@@ -601,6 +653,90 @@ mod tests {
         // Row 0 (top): X . .   Row 1: . . .
         let occ = vec![true, false, false, false, false, false];
         OccupancyMap::new(Path::new("t"), 3, 2, 0.5, Point::new(1.0, 2.0), occ).unwrap()
+    }
+
+    /// The scan of every occupied pixel within `max` of the box, as `nearest_square` was.
+    fn nearest_square_full(
+        m: &OccupancyMap,
+        lo: Point,
+        hi: Point,
+        max: f64,
+        distance: impl Fn(Point) -> f64,
+    ) -> f64 {
+        let mut best = max;
+        let reach = max / m.resolution;
+        let (w, h) = (m.width as f64, m.height as f64);
+        if hi.x + reach < 0.0 || hi.y + reach < 0.0 || lo.x - reach > w || lo.y - reach > h {
+            return best;
+        }
+        let c0 = (lo.x - reach).floor().clamp(0.0, w - 1.0) as usize;
+        let c1 = (hi.x + reach).floor().clamp(0.0, w - 1.0) as usize;
+        let b0 = (lo.y - reach).floor().clamp(0.0, h - 1.0) as usize;
+        let b1 = (hi.y + reach).floor().clamp(0.0, h - 1.0) as usize;
+        for from_bottom in b0..=b1 {
+            let row = m.height - 1 - from_bottom;
+            for col in c0..=c1 {
+                if m.occupied[row * m.width + col] {
+                    let d = distance(Point::new(col as f64, from_bottom as f64));
+                    best = best.min(d * m.resolution);
+                }
+            }
+        }
+        best
+    }
+
+    #[test]
+    fn the_pruned_scan_gives_the_full_scans_minimum_bit_for_bit() {
+        let map = speckle::speckle(120, 0.05, 0.02, 5);
+        let mut x = 987654321u64;
+        let mut next = || {
+            x = x
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (x >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut zero = 0;
+        for i in 0..4000 {
+            // Points and segments in and around the 6 m × 6 m map, caps from 0 to 2 m.
+            let a = Point::new(next() * 8.0 - 1.0, next() * 8.0 - 1.0);
+            let b = if i % 2 == 0 {
+                a
+            } else {
+                a + Point::new(next() - 0.5, next() - 0.5) * (4.0 * next())
+            };
+            let max = next() * 2.0;
+            let (qa, qb) = (
+                (a - map.origin) / map.resolution,
+                (b - map.origin) / map.resolution,
+            );
+            let (lo, hi) = (qa.min(qb), qa.max(qb));
+            let seg = |sq: Point| segment_square_distance(qa, qb, sq, sq + Point::ONE);
+            let fast = map.nearest_square(lo, hi, max, seg);
+            assert_eq!(
+                fast,
+                nearest_square_full(&map, lo, hi, max, seg),
+                "{a:?} {b:?} {max}"
+            );
+            zero += usize::from(fast == 0.0);
+            if i % 2 == 0 {
+                let d = map.distance_to_occupied(a, max);
+                let point = |sq: Point| {
+                    (sq - qa)
+                        .max(qa - (sq + Point::ONE))
+                        .max(Point::ZERO)
+                        .length()
+                };
+                assert_eq!(
+                    d,
+                    nearest_square_full(&map, qa, qa, max, point),
+                    "{a:?} {max}"
+                );
+            }
+        }
+        assert!(
+            zero > 50 && zero < 3000,
+            "{zero} of the segments touch a pixel"
+        );
     }
 
     #[test]
