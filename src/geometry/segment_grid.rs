@@ -65,6 +65,13 @@ impl SegmentGrid {
         g
     }
 
+    /// Drops the segments the grid was built from, keeping the buckets: for a caller that
+    /// indexed stand-ins (e.g. grown boxes) and looks up its own data by index; `segments` is
+    /// empty afterwards, and [`SegmentGrid::any_near`] works as before.
+    pub fn drop_segments(&mut self) {
+        self.segments = Vec::new();
+    }
+
     /// The segments bucketed in cell `cell` (row-major), in increasing order.
     fn bucket(&self, cell: usize) -> impl Iterator<Item = usize> + '_ {
         let (lo, hi) = (self.offsets[cell] as usize, self.offsets[cell + 1] as usize);

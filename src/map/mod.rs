@@ -149,7 +149,9 @@ pub struct OccupancyMap {
     height: usize,
     resolution: f64,
     origin: Point,
-    occupied: Vec<bool>,
+    /// Shared: a clone of the map (the exact pixel model keeps one) shares the pixels until it
+    /// is changed ([`OccupancyMap::with_polygons`]).
+    occupied: std::sync::Arc<Vec<bool>>,
 }
 
 impl OccupancyMap {
@@ -177,7 +179,7 @@ impl OccupancyMap {
             height,
             resolution,
             origin,
-            occupied,
+            occupied: std::sync::Arc::new(occupied),
         })
     }
 
@@ -263,6 +265,7 @@ impl OccupancyMap {
     pub fn with_polygons(&self, polygons: &[crate::geometry::Polygon]) -> OccupancyMap {
         use crate::geometry::Containment;
         let mut out = self.clone();
+        let occupied = std::sync::Arc::make_mut(&mut out.occupied);
         for poly in polygons {
             let Some(bb) = poly.bounding_box() else {
                 continue;
@@ -296,7 +299,7 @@ impl OccupancyMap {
                                 .is_some_and(|(p, q)| inside((p + q) * 0.5))
                         });
                     if overlaps {
-                        out.occupied[row * self.width + col] = true;
+                        occupied[row * self.width + col] = true;
                     }
                 }
             }

@@ -129,9 +129,12 @@ impl PixelObstacles {
                 )
             })
             .collect();
+        // The grown boxes only place the edges in buckets; the queries read `edges`.
+        let mut grid = SegmentGrid::new(boxes, &area);
+        grid.drop_segments();
         Self {
             map: map.clone(),
-            grid: SegmentGrid::new(boxes, &area),
+            grid,
             edges,
             reach,
             corners,
