@@ -107,7 +107,7 @@ impl MaklinkReport {
                 .cells
                 .iter()
                 .take(keep)
-                .map(|c| ring(&crate::geometry::remove_collinear(&c.ring, 1e-9)))
+                .map(|c| ring(&crate::geometry::remove_collinear(c.ring, 1e-9)))
                 .collect(),
             free_area_m2: m.free_area(),
         }

@@ -3,7 +3,7 @@
 //! The route and the corridor optimum ask this for every query's start and goal, and noisy
 //! maps have hundreds of thousands of cells.
 
-use super::Cell;
+use super::Cells;
 use crate::geometry::{Containment, Point, Rect, SegmentGrid, bounding_box, point_in_ring};
 
 /// The cells' boxes, grown by [`CellIndex::PAD`], on a grid.
@@ -17,11 +17,11 @@ impl CellIndex {
     /// larger tolerance test every cell.
     pub const PAD: f64 = 1e-6;
 
-    pub fn new(cells: &[Cell]) -> Self {
+    pub fn new(cells: &Cells) -> Self {
         let boxes: Vec<(Point, Point)> = cells
             .iter()
             .map(|c| {
-                let b = bounding_box(&c.ring).unwrap_or(Rect::new(Point::ZERO, Point::ZERO));
+                let b = bounding_box(c.ring).unwrap_or(Rect::new(Point::ZERO, Point::ZERO));
                 (
                     b.min - Point::splat(Self::PAD),
                     b.max + Point::splat(Self::PAD),
@@ -44,8 +44,8 @@ impl CellIndex {
 
     /// The indices of the cells of `cells` (the ones indexed) whose ring contains `p` within
     /// `tol` (inside or on the boundary), ascending.
-    pub fn cells_at(&self, cells: &[Cell], p: Point, tol: f64) -> Vec<usize> {
-        let inside = |k: usize| point_in_ring(p, &cells[k].ring, tol) != Containment::Outside;
+    pub fn cells_at(&self, cells: &Cells, p: Point, tol: f64) -> Vec<usize> {
+        let inside = |k: usize| point_in_ring(p, cells.get(k).ring, tol) != Containment::Outside;
         if tol > Self::PAD || self.grid.segments.len() != cells.len() {
             return (0..cells.len()).filter(|&k| inside(k)).collect();
         }
@@ -84,7 +84,7 @@ mod tests {
         for p in points {
             for tol in [1e-9, 1e-7] {
                 let all: Vec<usize> = (0..m.cells.len())
-                    .filter(|&k| point_in_ring(p, &m.cells[k].ring, tol) != Containment::Outside)
+                    .filter(|&k| point_in_ring(p, m.cells.get(k).ring, tol) != Containment::Outside)
                     .collect();
                 assert_eq!(index.cells_at(&m.cells, p, tol), all, "{p:?}");
                 shared += usize::from(all.len() > 1);

@@ -14,6 +14,7 @@
 //! their midpoints, weighted by Euclidean length.
 
 pub mod cell_index;
+pub mod cells;
 pub mod convex_cells;
 pub mod triangulation;
 pub mod update;
@@ -22,6 +23,7 @@ use crate::approx::Cspace;
 use crate::geometry::{Point, Polygon, cross, signed_area};
 
 pub use cell_index::CellIndex;
+pub use cells::{CellRef, Cells};
 pub use triangulation::TriangulationError;
 pub use update::UpdateStats;
 
@@ -98,7 +100,7 @@ pub struct Maklink {
     /// Obstacles inserted later by [`Maklink::insert_obstacle`].
     pub added: Vec<Polygon>,
     pub lines: Vec<MaklinkLine>,
-    pub cells: Vec<Cell>,
+    pub cells: Cells,
     /// The cells on a grid, for [`Maklink::cells_at`] (`CellIndex::new(&cells)`).
     pub cell_index: CellIndex,
     /// The midpoint graph: each line's neighbours, built from the pairs of lines on each
@@ -196,38 +198,21 @@ pub fn decompose_with(cspace: &Cspace, params: &MaklinkParams) -> Result<Maklink
     }
     let mesh = triangulation::triangulate_with(&free, &cspace.workspace, params)?;
     let cc = convex_cells::convex_cells_with(&mesh, params);
-    // Each cell's line list sized exactly (1.4 M cells on a noisy 8000² map: growth by
-    // doubling left a third of it unused).
-    let mut on_cell = vec![0usize; cc.cells.len()];
-    for l in &cc.lines {
-        for &c in &l.cells {
-            on_cell[c] += 1;
-        }
-    }
-    let mut cells: Vec<Cell> = cc
-        .cells
-        .iter()
-        .zip(on_cell)
-        .map(|(r, n)| Cell {
-            ring: r.iter().map(|&v| mesh.points[v]).collect(),
-            lines: Vec::with_capacity(n),
-        })
-        .collect();
     let lines: Vec<MaklinkLine> = cc
         .lines
         .iter()
-        .enumerate()
-        .map(|(i, l)| {
-            for &c in &l.cells {
-                cells[c].lines.push(i);
-            }
-            MaklinkLine {
-                a: mesh.points[l.a],
-                b: mesh.points[l.b],
-                cells: l.cells,
-            }
+        .map(|l| MaklinkLine {
+            a: mesh.points[l.a],
+            b: mesh.points[l.b],
+            cells: l.cells,
         })
         .collect();
+    // Each cell lists its lines in line order (packed: 1.4 M cells on a noisy 8000² map).
+    let line_cells: Vec<[usize; 2]> = cc.lines.iter().map(|l| l.cells).collect();
+    let cells = Cells::from_rings(
+        cc.cells.iter().map(|r| r.iter().map(|&v| mesh.points[v])),
+        &line_cells,
+    );
     let adjacency = Adjacency::new(lines.len(), &graph_edges(&cells));
     let winding_points = crate::route::homotopy::winding_points(&free, &[]);
     Ok(Maklink {
@@ -242,11 +227,11 @@ pub fn decompose_with(cspace: &Cspace, params: &MaklinkParams) -> Result<Maklink
 }
 
 /// The midpoint graph: an edge between every two lines on the boundary of the same cell.
-fn graph_edges(cells: &[Cell]) -> Vec<(usize, usize)> {
+fn graph_edges(cells: &Cells) -> Vec<(usize, usize)> {
     let mut edges = Vec::new();
-    for cell in cells {
-        for (x, &i) in cell.lines.iter().enumerate() {
-            for &j in &cell.lines[x + 1..] {
+    for cell in cells.iter() {
+        for (x, i) in cell.lines().enumerate() {
+            for j in cell.lines().skip(x + 1) {
                 edges.push((i.min(j), i.max(j)));
             }
         }
@@ -295,7 +280,7 @@ impl Maklink {
     pub fn check(&self, tol: f64, rel_tol: f64) -> Result<(), String> {
         for (k, c) in self.cells.iter().enumerate() {
             let n = c.ring.len();
-            if n < 3 || signed_area(&c.ring) <= 0.0 {
+            if n < 3 || signed_area(c.ring) <= 0.0 {
                 return Err(format!("cell {k} is degenerate or clockwise"));
             }
             for i in 0..n {
@@ -306,7 +291,7 @@ impl Maklink {
                 }
             }
         }
-        let cells: f64 = self.cells.iter().map(|c| signed_area(&c.ring)).sum();
+        let cells: f64 = self.cells.iter().map(|c| signed_area(c.ring)).sum();
         let free = self.free_area();
         if (cells - free).abs() > rel_tol * free {
             return Err(format!("cells cover {cells} m² of {free} m² free space"));
@@ -454,7 +439,7 @@ mod tests {
             assert_eq!(touching, 1, "corner {corner:?}");
         }
         // Adjacent lines (same cell) are joined in the graph: the middle cell holds 4 lines.
-        assert!(m.cells.iter().any(|c| c.lines.len() == 4));
+        assert!(m.cells.iter().any(|c| c.lines().len() == 4));
         for (i, l) in m.lines.iter().enumerate() {
             for k in &m.lines[i + 1..] {
                 assert!(!segments_cross(l.a, l.b, k.a, k.b, 1e-9));

@@ -45,7 +45,7 @@ impl Maklink {
             .cells
             .iter()
             .map(|c| {
-                let near = match (bbox, crate::geometry::bounding_box(&c.ring)) {
+                let near = match (bbox, crate::geometry::bounding_box(c.ring)) {
                     (Some(a), Some(b)) => {
                         a.min.x <= b.max.x
                             && b.min.x <= a.max.x
@@ -54,7 +54,7 @@ impl Maklink {
                     }
                     _ => false,
                 };
-                near && to_geo(&Polygon::new(c.ring.clone(), vec![])).intersects(&ob)
+                near && to_geo(&Polygon::new(c.ring.to_vec(), vec![])).intersects(&ob)
             })
             .collect();
         let cancelled_cells = affected.iter().filter(|&&a| a).count();
@@ -72,7 +72,7 @@ impl Maklink {
             .iter()
             .zip(&affected)
             .filter(|(_, a)| **a)
-            .map(|(c, _)| to_geo(&Polygon::new(c.ring.clone(), vec![])))
+            .map(|(c, _)| to_geo(&Polygon::new(c.ring.to_vec(), vec![])))
             .collect();
         let region = geo::unary_union(&region);
         let free: Vec<Polygon> = geo::BooleanOps::difference(&region, &ob)
@@ -89,7 +89,7 @@ impl Maklink {
             if !affected[k] {
                 number[k] = cells.len();
                 cells.push(Cell {
-                    ring: c.ring.clone(),
+                    ring: c.ring.to_vec(),
                     lines: Vec::new(),
                 });
             }
@@ -158,6 +158,7 @@ impl Maklink {
                 cells[c].lines.push(i);
             }
         }
+        let cells = super::Cells::from_cells(&cells);
         let adjacency = super::Adjacency::new(lines.len(), &graph_edges(&cells));
         let winding_points = crate::route::homotopy::winding_points(&self.free, &added);
         Ok((

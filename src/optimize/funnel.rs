@@ -90,7 +90,7 @@ fn portals(maklink: &Maklink, corridor: &Corridor) -> Option<Vec<(Point, Point)>
             [a, b] if b == cell => a,
             _ => return None,
         };
-        let viewer = centroid(&maklink.cells[cell].ring);
+        let viewer = centroid(maklink.cells.get(cell).ring);
         out.push(if orient(viewer, l.b, l.a) > 0.0 {
             (l.a, l.b)
         } else {

@@ -185,8 +185,8 @@ mod tests {
             free: Default::default(),
             added: vec![],
             lines: vec![line((1.0, -1.0), (1.0, 1.0)), line((2.0, 0.0), (2.0, 4.0))],
-            cells: vec![],
-            cell_index: crate::maklink::CellIndex::new(&[]),
+            cells: Default::default(),
+            cell_index: crate::maklink::CellIndex::new(&Default::default()),
             adjacency: Default::default(),
             winding_points: vec![],
         };

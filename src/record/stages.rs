@@ -230,7 +230,7 @@ pub fn log_maklink(rec: &RecordingStream, m: &Maklink) -> rerun::RecordingStream
 fn draw_maklink(rec: &RecordingStream, m: &Maklink) -> rerun::RecordingStreamResult<()> {
     let lines: Vec<Vec<[f32; 2]>> = m.lines.iter().map(|l| vec![xy32(l.a), xy32(l.b)]).collect();
     rec.log(entity::MAKLINK_LINES, &strips(lines, LINES, 1.0))?;
-    let cells: Vec<Vec<[f32; 2]>> = m.cells.iter().map(|c| closed_strip(&c.ring)).collect();
+    let cells: Vec<Vec<[f32; 2]>> = m.cells.iter().map(|c| closed_strip(c.ring)).collect();
     rec.log(entity::MAKLINK_CELLS, &strips(cells, CELLS, 0.5))?;
     let edges: Vec<Vec<[f32; 2]>> = m
         .edges()

@@ -18,10 +18,11 @@ use crate::smooth::Trajectory;
 pub(crate) fn cell_colours(m: &Maklink, palette: usize) -> Vec<usize> {
     let mut colour = vec![usize::MAX; m.cells.len()];
     for k in 0..m.cells.len() {
-        let used: Vec<usize> = m.cells[k]
-            .lines
-            .iter()
-            .filter_map(|&l| m.lines.get(l))
+        let used: Vec<usize> = m
+            .cells
+            .get(k)
+            .lines()
+            .filter_map(|l| m.lines.get(l))
             .flat_map(|l| l.cells)
             .filter(|&c| c != k && c < colour.len())
             .map(|c| colour[c])
@@ -46,7 +47,7 @@ pub(crate) fn model_layers(plan: &PlanFigure) -> Vec<Layer> {
                 .iter()
                 .zip(&colours)
                 .filter(|(_, c)| **c == i)
-                .map(|(cell, _)| Polygon::new(cell.ring.clone(), vec![]))
+                .map(|(cell, _)| Polygon::new(cell.ring.to_vec(), vec![]))
                 .collect();
             Layer::areas(cells, rgb, 0.6)
         })

@@ -89,7 +89,7 @@ impl<'a> QueryGraph<'a> {
         let lines_of = |cells: &[usize]| -> Vec<usize> {
             let mut v: Vec<usize> = cells
                 .iter()
-                .flat_map(|&c| maklink.cells[c].lines.iter().copied())
+                .flat_map(|&c| maklink.cells.get(c).lines())
                 .collect();
             v.sort_unstable();
             v.dedup();
