@@ -31,18 +31,19 @@ pub fn convex_cells(mesh: &FreeMesh) -> ConvexCells {
 
 /// [`convex_cells`] with the tolerances given (`params.straight`).
 pub fn convex_cells_with(mesh: &FreeMesh, params: &MaklinkParams) -> ConvexCells {
-    let n = mesh.triangles.len();
+    let n = mesh.triangle_count();
     let mut cell_ring: Vec<Option<Vec<usize>>> =
-        mesh.triangles.iter().map(|t| Some(t.to_vec())).collect();
+        (0..n).map(|t| Some(mesh.triangle(t).to_vec())).collect();
     let mut parent: Vec<usize> = (0..n).collect();
-    // Inner edges once each: (a, b, t1, t2).
-    let mut inner: Vec<(usize, usize, usize, usize)> = Vec::new();
-    for (t, tri) in mesh.triangles.iter().enumerate() {
+    // Inner edges once each: (a, b, t1, t2), as u32 (the mesh's indices fit).
+    let mut inner: Vec<[u32; 4]> = Vec::new();
+    for t in 0..n {
+        let tri = mesh.triangle(t);
         for k in 0..3 {
-            if let Some(u) = mesh.neighbours[t][k]
+            if let Some(u) = mesh.neighbour(t, k)
                 && t < u
             {
-                inner.push((tri[k], tri[(k + 1) % 3], t, u));
+                inner.push([tri[k], tri[(k + 1) % 3], t, u].map(|i| i as u32));
             }
         }
     }
@@ -51,11 +52,20 @@ pub fn convex_cells_with(mesh: &FreeMesh, params: &MaklinkParams) -> ConvexCells
     let mut order: Vec<(f64, usize)> = inner
         .iter()
         .enumerate()
-        .map(|(k, e)| (mesh.points[e.0].distance_squared(mesh.points[e.1]), k))
+        .map(|(k, e)| {
+            (
+                mesh.points[e[0] as usize].distance_squared(mesh.points[e[1] as usize]),
+                k,
+            )
+        })
         .collect();
     order.par_sort_unstable_by(|x, y| y.0.total_cmp(&x.0).then(x.1.cmp(&y.1)));
     let mut kept = Vec::new();
-    for e in order.into_iter().map(|(_, k)| inner[k]) {
+    for e in order
+        .into_iter()
+        .map(|(_, k)| inner[k].map(|i| i as usize))
+        .map(|e| (e[0], e[1], e[2], e[3]))
+    {
         let (c1, c2) = (find(&mut parent, e.2), find(&mut parent, e.3));
         if c1 == c2 {
             continue;

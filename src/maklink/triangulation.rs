@@ -17,11 +17,34 @@ use crate::geometry::{Point, Polygon, Rect, SegmentGrid};
 #[derive(Debug, Clone)]
 pub struct FreeMesh {
     pub points: Vec<Point>,
-    /// Counter-clockwise vertex indices of the free triangles.
-    pub triangles: Vec<[usize; 3]>,
-    /// Across edge k (from vertex k to k+1): the neighbouring free triangle, if the edge is not
-    /// on the free-space boundary.
-    pub neighbours: Vec<[Option<usize>; 3]>,
+    /// Counter-clockwise vertex indices of the free triangles (u32: a noisy 8000² map has
+    /// millions, and the mesh is the peak of the decomposition's memory).
+    triangles: Vec<[u32; 3]>,
+    /// Across edge k (from vertex k to k+1): the neighbouring free triangle, or
+    /// [`FreeMesh::NONE`] on the free-space boundary.
+    neighbours: Vec<[u32; 3]>,
+}
+
+impl FreeMesh {
+    /// No neighbour: the edge is on the free-space boundary.
+    const NONE: u32 = u32::MAX;
+
+    /// The number of free triangles.
+    pub fn triangle_count(&self) -> usize {
+        self.triangles.len()
+    }
+
+    /// Triangle `t`'s vertex indices, counter-clockwise.
+    pub fn triangle(&self, t: usize) -> [usize; 3] {
+        self.triangles[t].map(|v| v as usize)
+    }
+
+    /// The free triangle across edge k (from vertex k to k + 1) of triangle `t`, if the edge
+    /// is not on the free-space boundary.
+    pub fn neighbour(&self, t: usize, k: usize) -> Option<usize> {
+        let u = self.neighbours[t][k];
+        (u != Self::NONE).then_some(u as usize)
+    }
 }
 
 /// Why the free space could not be triangulated.
@@ -158,20 +181,18 @@ pub fn triangulate_with(
     for (i, &t) in free_ids.iter().enumerate() {
         new_id[t] = i;
     }
-    let triangles = free_ids
-        .iter()
-        .map(|&t| tris[t].map(|v| v as usize))
-        .collect();
+    let triangles = free_ids.iter().map(|&t| tris[t]).collect();
     let neighbours = free_ids
         .iter()
         .map(|&t| {
-            let mut nb = [None; 3];
+            let mut nb = [FreeMesh::NONE; 3];
             for k in 0..3 {
                 if !constraint[t][k]
                     && let Some(u) = across_of(t, k)
                     && new_id[u] != usize::MAX
                 {
-                    nb[k] = Some(new_id[u]);
+                    // Below the face count, which fits in u32 (checked above).
+                    nb[k] = new_id[u] as u32;
                 }
             }
             nb
