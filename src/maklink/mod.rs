@@ -83,7 +83,8 @@ impl MaklinkLine {
     }
 }
 
-/// A convex free cell.
+/// A convex free cell, owned (as a decomposition is built; [`Maklink::cells`] keeps them
+/// packed, and [`CellRef::to_cell`] gives one back).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Cell {
     /// Counter-clockwise; may contain collinear vertices (line ends on its sides).
@@ -100,6 +101,7 @@ pub struct Maklink {
     /// Obstacles inserted later by [`Maklink::insert_obstacle`].
     pub added: Vec<Polygon>,
     pub lines: Vec<MaklinkLine>,
+    /// The convex free cells, packed ([`Cells::get`] gives cell k's ring and lines).
     pub cells: Cells,
     /// The cells on a grid, for [`Maklink::cells_at`] (`CellIndex::new(&cells)`).
     pub cell_index: CellIndex,
