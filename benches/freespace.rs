@@ -214,7 +214,7 @@ fn workload(path: &std::path::Path) -> Workload {
         .free
         .reflex()
         .iter()
-        .map(|&c| prepared.free.corner(c).p)
+        .map(|&c| prepared.free.corner(c as usize).p)
         .collect();
     // Every pair of reflex corners, thinned to about 3,000 by a fixed stride.
     let pairs = reflex.len() * reflex.len().saturating_sub(1) / 2;

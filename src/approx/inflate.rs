@@ -238,7 +238,9 @@ pub fn inflate_joined(
         &inner_geo,
         extent.map_or(0.0, group_gap),
     ));
-    let obstacles = merged.into_iter().map(|(o, _)| o).collect();
+    // Collected in place into `merged`'s allocation, which also held the geo polygons.
+    let mut obstacles: Vec<CspaceObstacle> = merged.into_iter().map(|(o, _)| o).collect();
+    obstacles.shrink_to_fit();
     Ok(Cspace {
         workspace: inner,
         obstacles,

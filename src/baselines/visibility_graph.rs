@@ -72,12 +72,15 @@ impl VisibilityGraph {
         let pos = |v: usize| match v {
             0 => (start, None),
             1 => (goal, None),
-            _ => (self.index.corner(reflex[v - 2]).p, Some(reflex[v - 2])),
+            _ => {
+                let c = reflex[v - 2] as usize;
+                (self.index.corner(c).p, Some(c))
+            }
         };
         // Whether the line through node v along d is tangent there (always at start and goal).
         let tangent = |v: usize, d: Point| {
             v < 2 || {
-                let c = self.index.corner(reflex[v - 2]);
+                let c = self.index.corner(reflex[v - 2] as usize);
                 let (a, b) = (cross(d, c.prev - c.p), cross(d, c.next - c.p));
                 !(a > 0.0 && b < 0.0 || a < 0.0 && b > 0.0)
             }
@@ -191,7 +194,10 @@ mod tests {
         let pos = |v: usize| match v {
             0 => (start, None),
             1 => (goal, None),
-            _ => (g.index.corner(reflex[v - 2]).p, Some(reflex[v - 2])),
+            _ => {
+                let c = reflex[v - 2] as usize;
+                (g.index.corner(c).p, Some(c))
+            }
         };
         let nm = |d: f64| (d * 1e9).round() as u64;
         let (_, cost) = pathfinding::directed::astar::astar(

@@ -41,10 +41,11 @@ pub struct FreeSpaceIndex {
     /// 8000 × 8000 px map has millions of them).
     prev: Vec<u32>,
     next: Vec<u32>,
-    /// Boundary edge k runs from vertex k to vertex `next[k]`.
+    /// Boundary edge k runs from vertex k to vertex `next[k]`; the grid keeps only its
+    /// buckets (the edges' ends are `points`, not a second copy).
     grid: SegmentGrid,
     /// Indices of the corners reflex for the free space (the graph's fixed nodes).
-    reflex: Vec<usize>,
+    reflex: Vec<u32>,
 }
 
 /// How close counts as touching, m (see [`super::tol::TOUCH`]).
@@ -53,14 +54,16 @@ const TOL: f64 = super::tol::TOUCH;
 impl FreeSpaceIndex {
     /// Indexes the free space (polygons with holes, the free region on the left of each ring).
     pub fn new(free: &[Polygon], area: &Rect) -> Self {
-        let mut points = Vec::new();
-        let (mut prev, mut next) = (Vec::new(), Vec::new());
-        let mut edges = Vec::new();
+        let rings = || {
+            free.iter()
+                .flat_map(|p| std::iter::once(&p.exterior).chain(&p.holes))
+        };
+        let total: usize = rings().map(Vec::len).sum();
+        let mut points = Vec::with_capacity(total);
+        let (mut prev, mut next) = (Vec::with_capacity(total), Vec::with_capacity(total));
+        let mut edges = Vec::with_capacity(total);
         let id = |k: usize| u32::try_from(k).expect("over 2^32 free-space vertices");
-        for ring in free
-            .iter()
-            .flat_map(|p| std::iter::once(&p.exterior).chain(&p.holes))
-        {
+        for ring in rings() {
             let n = ring.len();
             let base = points.len();
             for k in 0..n {
@@ -70,11 +73,13 @@ impl FreeSpaceIndex {
                 edges.push((ring[k], ring[(k + 1) % n]));
             }
         }
+        let mut grid = SegmentGrid::new(edges, area);
+        grid.drop_segments();
         let mut index = Self {
             points,
             prev,
             next,
-            grid: SegmentGrid::new(edges, area),
+            grid,
             reflex: Vec::new(),
         };
         index.reflex = (0..index.points.len())
@@ -82,6 +87,7 @@ impl FreeSpaceIndex {
                 let c = index.corner(k);
                 cross(c.p - c.prev, c.next - c.p) < 0.0
             })
+            .map(id)
             .collect();
         index
     }
@@ -104,7 +110,7 @@ impl FreeSpaceIndex {
         let d = q - p;
         let len = d.length();
         let blocked = self.grid.any_near(p, q, |k| {
-            let (a, b) = self.grid.segments[k];
+            let (a, b) = (self.points[k], self.points[self.next[k] as usize]);
             if segments_cross(p, q, a, b, TOL) {
                 return true;
             }
@@ -137,7 +143,7 @@ impl FreeSpaceIndex {
     }
 
     /// Indices of the corners reflex for the free space: where shortest paths may bend.
-    pub fn reflex(&self) -> &[usize] {
+    pub fn reflex(&self) -> &[u32] {
         &self.reflex
     }
 }

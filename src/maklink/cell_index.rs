@@ -6,10 +6,14 @@
 use super::Cells;
 use crate::geometry::{Containment, Point, Rect, SegmentGrid, bounding_box, point_in_ring};
 
-/// The cells' boxes, grown by [`CellIndex::PAD`], on a grid.
+/// The cells' boxes, grown by [`CellIndex::PAD`], on a grid. The grid keeps only its
+/// buckets: a box is computed again from its cell's ring when a query needs it (a few
+/// points), not kept (1.4 M cells on a noisy 8000 × 8000 px map).
 #[derive(Debug, Clone)]
 pub struct CellIndex {
     grid: SegmentGrid,
+    /// The number of cells indexed.
+    cells: usize,
 }
 
 impl CellIndex {
@@ -18,16 +22,7 @@ impl CellIndex {
     pub const PAD: f64 = 1e-6;
 
     pub fn new(cells: &Cells) -> Self {
-        let boxes: Vec<(Point, Point)> = cells
-            .iter()
-            .map(|c| {
-                let b = bounding_box(c.ring).unwrap_or(Rect::new(Point::ZERO, Point::ZERO));
-                (
-                    b.min - Point::splat(Self::PAD),
-                    b.max + Point::splat(Self::PAD),
-                )
-            })
-            .collect();
+        let boxes: Vec<(Point, Point)> = cells.iter().map(|c| Self::padded_box(c.ring)).collect();
         let area = boxes
             .iter()
             .fold(None, |acc: Option<Rect>, &(lo, hi)| {
@@ -37,21 +32,33 @@ impl CellIndex {
                 })
             })
             .unwrap_or(Rect::new(Point::ZERO, Point::ONE));
+        let mut grid = SegmentGrid::new(boxes, &area);
+        grid.drop_segments();
         Self {
-            grid: SegmentGrid::new(boxes, &area),
+            grid,
+            cells: cells.len(),
         }
+    }
+
+    /// A cell's box grown by [`Self::PAD`], as (min, max) corners.
+    fn padded_box(ring: &[Point]) -> (Point, Point) {
+        let b = bounding_box(ring).unwrap_or(Rect::new(Point::ZERO, Point::ZERO));
+        (
+            b.min - Point::splat(Self::PAD),
+            b.max + Point::splat(Self::PAD),
+        )
     }
 
     /// The indices of the cells of `cells` (the ones indexed) whose ring contains `p` within
     /// `tol` (inside or on the boundary), ascending.
     pub fn cells_at(&self, cells: &Cells, p: Point, tol: f64) -> Vec<usize> {
         let inside = |k: usize| point_in_ring(p, cells.get(k).ring, tol) != Containment::Outside;
-        if tol > Self::PAD || self.grid.segments.len() != cells.len() {
+        if tol > Self::PAD || self.cells != cells.len() {
             return (0..cells.len()).filter(|&k| inside(k)).collect();
         }
         let mut found = Vec::new();
         self.grid.any_near(p, p, |k| {
-            let (lo, hi) = self.grid.segments[k];
+            let (lo, hi) = Self::padded_box(cells.get(k).ring);
             if p.x >= lo.x && p.y >= lo.y && p.x <= hi.x && p.y <= hi.y && inside(k) {
                 found.push(k);
             }

@@ -211,10 +211,7 @@ pub fn decompose_with(cspace: &Cspace, params: &MaklinkParams) -> Result<Maklink
         .collect();
     // Each cell lists its lines in line order (packed: 1.4 M cells on a noisy 8000² map).
     let line_cells: Vec<[usize; 2]> = cc.lines.iter().map(|l| l.cells).collect();
-    let cells = Cells::from_rings(
-        cc.cells.iter().map(|r| r.iter().map(|&v| mesh.points[v])),
-        &line_cells,
-    );
+    let cells = Cells::from_rings(cc.rings().map(|r| r.map(|v| mesh.points[v])), &line_cells);
     let adjacency = Adjacency::new(lines.len(), &graph_edges(&cells));
     let winding_points = crate::route::homotopy::winding_points(&free, &[]);
     Ok(Maklink {

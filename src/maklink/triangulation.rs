@@ -8,6 +8,7 @@
 //! paper's second kind of Maklink line, §2) are available as candidates.
 
 use rayon::prelude::*;
+use spade::handles::{FixedFaceHandle, InnerTag};
 use spade::{ConstrainedDelaunayTriangulation, Point2, Triangulation};
 
 use super::MaklinkParams;
@@ -120,84 +121,83 @@ pub fn triangulate_with(
             Point::new(p.x, p.y)
         })
         .collect();
-    // Inner faces, and for each directed edge whether it is a constraint and who is across,
-    // as u32 indices (`NONE`: the outer face) so the copy is small beside the triangulation,
-    // which is dropped before the free triangles are picked.
-    const NONE: u32 = u32::MAX;
+    // Inner faces are spade's faces 1.. (0 is the outer face): inner face t is face t + 1.
+    // Everything below reads the triangulation in place and keeps only the free triangles,
+    // so nothing per face but a parity byte and a number sits beside it (on a noisy
+    // 8000 × 8000 px map the triangulation is the preparation's peak memory).
     let index = |i: usize| u32::try_from(i).map_err(|_| too_many(i));
-    // Spade's face handles are dense indices (the outer face is 0).
-    let mut index_of_face: Vec<u32> = vec![NONE; cdt.num_all_faces()];
-    for (i, f) in cdt.inner_faces().enumerate() {
-        index_of_face[f.fix().index()] = index(i)?;
-    }
+    index(points.len())?;
     let n = cdt.num_inner_faces();
-    let mut tris: Vec<[u32; 3]> = Vec::with_capacity(n);
-    let mut across: Vec<[u32; 3]> = Vec::with_capacity(n);
-    let mut constraint: Vec<[bool; 3]> = Vec::with_capacity(n);
-    for f in cdt.inner_faces() {
-        let edges = f.adjacent_edges();
-        let mut tri = [0; 3];
-        for (k, e) in edges.iter().enumerate() {
-            tri[k] = index(e.from().fix().index())?;
-        }
-        tris.push(tri);
-        across.push(edges.map(|e| {
-            e.rev()
-                .face()
-                .as_inner()
-                .map_or(NONE, |g| index_of_face[g.fix().index()])
-        }));
-        constraint.push(edges.map(|e| e.as_undirected().data().is_constraint_edge()));
-    }
-    drop(index_of_face);
-    drop(cdt);
-    let across_of =
-        |t: usize, k: usize| Some(across[t][k] as usize).filter(|_| across[t][k] != NONE);
-
+    index(n)?;
+    let number = |f: FixedFaceHandle<InnerTag>| f.index() - 1;
+    // A triangle's three edges: (from vertex, inner face across, is a constraint).
+    let sides = |f: FixedFaceHandle<InnerTag>| {
+        cdt.face(f).adjacent_edges().map(|e| {
+            (
+                e.from().fix().index() as u32,
+                e.rev().face().as_inner().map(|g| g.fix()),
+                e.as_undirected().data().is_constraint_edge(),
+            )
+        })
+    };
     // Even-odd parity from the outside: crossing a constraint edge flips free / blocked.
-    let mut parity: Vec<Option<bool>> = vec![None; n];
+    const UNSEEN: u8 = 0;
+    const BLOCKED: u8 = 1;
+    const FREE: u8 = 2;
+    let flip = |here: u8, is_constraint: bool| {
+        if (here == FREE) ^ is_constraint {
+            FREE
+        } else {
+            BLOCKED
+        }
+    };
+    let mut parity: Vec<u8> = vec![UNSEEN; n];
     let mut queue = std::collections::VecDeque::new();
-    for (t, sides) in constraint.iter().enumerate() {
-        for (k, &is_constraint) in sides.iter().enumerate() {
-            if across_of(t, k).is_none() && parity[t].is_none() {
-                parity[t] = Some(is_constraint);
-                queue.push_back(t);
+    for f in cdt.fixed_inner_faces() {
+        for (_, across, is_constraint) in sides(f) {
+            if across.is_none() && parity[number(f)] == UNSEEN {
+                parity[number(f)] = flip(BLOCKED, is_constraint);
+                queue.push_back(f);
             }
         }
     }
-    while let Some(t) = queue.pop_front() {
-        let here = parity[t].unwrap_or(false);
-        for (k, &is_constraint) in constraint[t].iter().enumerate() {
-            if let Some(u) = across_of(t, k)
-                && parity[u].is_none()
+    while let Some(f) = queue.pop_front() {
+        let here = parity[number(f)];
+        for (_, across, is_constraint) in sides(f) {
+            if let Some(g) = across
+                && parity[number(g)] == UNSEEN
             {
-                parity[u] = Some(here ^ is_constraint);
-                queue.push_back(u);
+                parity[number(g)] = flip(here, is_constraint);
+                queue.push_back(g);
             }
         }
     }
-    let free_ids: Vec<usize> = (0..n).filter(|&t| parity[t] == Some(true)).collect();
-    let mut new_id = vec![usize::MAX; n];
-    for (i, &t) in free_ids.iter().enumerate() {
-        new_id[t] = i;
+    drop(queue);
+    // The free triangles, numbered in face order (below the face count: fits in u32).
+    let mut new_id = vec![FreeMesh::NONE; n];
+    let mut count = 0u32;
+    for (t, &p) in parity.iter().enumerate() {
+        if p == FREE {
+            new_id[t] = count;
+            count += 1;
+        }
     }
-    let triangles = free_ids.iter().map(|&t| tris[t]).collect();
-    let neighbours = free_ids
-        .iter()
-        .map(|&t| {
-            let mut nb = [FreeMesh::NONE; 3];
-            for k in 0..3 {
-                if !constraint[t][k]
-                    && let Some(u) = across_of(t, k)
-                    && new_id[u] != usize::MAX
-                {
-                    // Below the face count, which fits in u32 (checked above).
-                    nb[k] = new_id[u] as u32;
-                }
-            }
-            nb
+    drop(parity);
+    let free = || {
+        cdt.fixed_inner_faces()
+            .filter(|&f| new_id[number(f)] != FreeMesh::NONE)
+    };
+    let triangles: Vec<[u32; 3]> = free().map(|f| sides(f).map(|(v, _, _)| v)).collect();
+    let neighbours: Vec<[u32; 3]> = free()
+        .map(|f| {
+            sides(f).map(|(_, across, is_constraint)| match across {
+                Some(g) if !is_constraint => new_id[number(g)],
+                _ => FreeMesh::NONE,
+            })
         })
         .collect();
+    drop(new_id);
+    drop(cdt);
     Ok(FreeMesh {
         points,
         triangles,

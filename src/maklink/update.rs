@@ -114,9 +114,9 @@ impl Maklink {
                 }
             }
             let cc = convex_cells::convex_cells_with(&mesh, params);
-            for r in &cc.cells {
+            for r in cc.rings() {
                 cells.push(Cell {
-                    ring: r.iter().map(|&v| mesh.points[v]).collect(),
+                    ring: r.map(|v| mesh.points[v]).collect(),
                     lines: Vec::new(),
                 });
             }

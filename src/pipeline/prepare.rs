@@ -245,6 +245,7 @@ fn method_model(
         .map(|r| r.fans.clone())
         .unwrap_or_default();
     let cspace = crate::approx::inflate_joined(&mdp, &fans, map.bounds(), &params)?;
+    drop((mdp, fans));
     let t3 = Instant::now();
     step(PrepareStep::Maklink);
     let t3b = Instant::now();
