@@ -71,10 +71,11 @@ impl Cells {
     }
 
     /// Cells of the given rings whose lines are given by the two cells each line separates
-    /// (`line_cells[i]` for line i): each cell lists its lines in line order.
+    /// (the i-th item of `line_cells` for line i, read twice: to count, then to fill): each
+    /// cell lists its lines in line order.
     pub fn from_rings<R: IntoIterator<Item = Point>>(
         rings: impl IntoIterator<Item = R>,
-        line_cells: &[[usize; 2]],
+        line_cells: impl Iterator<Item = [usize; 2]> + Clone,
     ) -> Self {
         let mut out = Cells {
             ring_start: vec![0],
@@ -88,8 +89,8 @@ impl Cells {
         let n = out.len();
         // Counted, then filled in line order.
         let mut start = vec![0u32; n + 1];
-        for cs in line_cells {
-            for &c in cs {
+        for cs in line_cells.clone() {
+            for c in cs {
                 start[c + 1] += 1;
             }
         }
@@ -100,8 +101,8 @@ impl Cells {
         }
         let mut fill: Vec<u32> = start[..n].to_vec();
         out.lines = vec![0; start[n] as usize];
-        for (i, cs) in line_cells.iter().enumerate() {
-            for &c in cs {
+        for (i, cs) in line_cells.enumerate() {
+            for c in cs {
                 out.lines[fill[c] as usize] = id(i);
                 fill[c] += 1;
             }
@@ -176,7 +177,7 @@ mod tests {
         // Lines 0 and 1 separate cells 1|0 and 0|1, line 2 cells 1|1 (listed twice).
         let by_lines = Cells::from_rings(
             cells.iter().map(|c| c.ring.iter().copied()),
-            &[[1, 0], [0, 1], [1, 1]],
+            [[1, 0], [0, 1], [1, 1]].into_iter(),
         );
         assert_eq!(by_lines.get(0).lines().collect::<Vec<_>>(), vec![0, 1]);
         assert_eq!(

@@ -125,13 +125,18 @@ pub struct Adjacency {
 }
 
 impl Adjacency {
-    /// From the edges (i, j) between lines; each edge is listed at both ends.
+    /// From the edges (i, j) between lines, listed twice by `edges()` (to count, then to
+    /// fill: a noisy 8000² map has 8.5 M of them, not worth holding); each edge is listed at
+    /// both ends.
     ///
     /// # Panics
     /// If a line number does not fit in 32 bits (over 4 billion lines).
-    pub fn new(lines: usize, edges: &[(usize, usize)]) -> Self {
+    pub fn new<I: IntoIterator<Item = (usize, usize)>>(
+        lines: usize,
+        edges: impl Fn() -> I,
+    ) -> Self {
         let mut offsets = vec![0usize; lines + 1];
-        for &(i, j) in edges {
+        for (i, j) in edges() {
             offsets[i + 1] += 1;
             offsets[j + 1] += 1;
         }
@@ -141,7 +146,7 @@ impl Adjacency {
         let mut fill = offsets.clone();
         let mut targets = vec![0u32; offsets[lines]];
         let id = |i: usize| u32::try_from(i).expect("over 2^32 Maklink lines");
-        for &(i, j) in edges {
+        for (i, j) in edges() {
             targets[fill[i]] = id(j);
             fill[i] += 1;
             targets[fill[j]] = id(i);
@@ -194,11 +199,35 @@ pub fn decompose(cspace: &Cspace) -> Result<Maklink, MaklinkError> {
 
 /// [`decompose`] with the tolerances given.
 pub fn decompose_with(cspace: &Cspace, params: &MaklinkParams) -> Result<Maklink, MaklinkError> {
-    let free = cspace.free.clone();
-    if free.is_empty() {
+    let mesh = triangulate_free(cspace, params)?;
+    Ok(decompose_mesh(cspace, mesh, params))
+}
+
+/// The first half of [`decompose_with`]: the constrained triangulation of the free space (the
+/// decomposition's peak memory; a caller may start other work once it returns).
+pub fn triangulate_free(
+    cspace: &Cspace,
+    params: &MaklinkParams,
+) -> Result<triangulation::FreeMesh, MaklinkError> {
+    if cspace.free.is_empty() {
         return Err(MaklinkError::NoFreeSpace);
     }
-    let mesh = triangulation::triangulate_with(&free, &cspace.workspace, params)?;
+    Ok(triangulation::triangulate_with(
+        &cspace.free,
+        &cspace.workspace,
+        params,
+    )?)
+}
+
+/// The second half of [`decompose_with`]: convex cells, lines and the midpoint graph from
+/// the triangulation of `cspace`'s free space ([`triangulate_free`]). The mesh is dropped
+/// as soon as the cells are built.
+pub fn decompose_mesh(
+    cspace: &Cspace,
+    mesh: triangulation::FreeMesh,
+    params: &MaklinkParams,
+) -> Maklink {
+    let free = cspace.free.clone();
     let cc = convex_cells::convex_cells_with(&mesh, params);
     let lines: Vec<MaklinkLine> = cc
         .lines
@@ -210,11 +239,14 @@ pub fn decompose_with(cspace: &Cspace, params: &MaklinkParams) -> Result<Maklink
         })
         .collect();
     // Each cell lists its lines in line order (packed: 1.4 M cells on a noisy 8000² map).
-    let line_cells: Vec<[usize; 2]> = cc.lines.iter().map(|l| l.cells).collect();
-    let cells = Cells::from_rings(cc.rings().map(|r| r.map(|v| mesh.points[v])), &line_cells);
-    let adjacency = Adjacency::new(lines.len(), &graph_edges(&cells));
+    let cells = Cells::from_rings(
+        cc.rings().map(|r| r.map(|v| mesh.points[v])),
+        lines.iter().map(|l| l.cells),
+    );
+    drop((cc, mesh));
+    let adjacency = Adjacency::new(lines.len(), || graph_edges(&cells));
     let winding_points = crate::route::homotopy::winding_points(&free, &[]);
-    Ok(Maklink {
+    Maklink {
         free,
         added: Vec::new(),
         lines,
@@ -222,20 +254,16 @@ pub fn decompose_with(cspace: &Cspace, params: &MaklinkParams) -> Result<Maklink
         adjacency,
         cells,
         winding_points,
-    })
+    }
 }
 
 /// The midpoint graph: an edge between every two lines on the boundary of the same cell.
-fn graph_edges(cells: &Cells) -> Vec<(usize, usize)> {
-    let mut edges = Vec::new();
-    for cell in cells.iter() {
-        for (x, i) in cell.lines().enumerate() {
-            for j in cell.lines().skip(x + 1) {
-                edges.push((i.min(j), i.max(j)));
-            }
-        }
-    }
-    edges
+fn graph_edges(cells: &Cells) -> impl Iterator<Item = (usize, usize)> + '_ {
+    cells.iter().flat_map(|cell| {
+        cell.lines()
+            .enumerate()
+            .flat_map(move |(x, i)| cell.lines().skip(x + 1).map(move |j| (i.min(j), i.max(j))))
+    })
 }
 
 impl Maklink {

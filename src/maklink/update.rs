@@ -159,7 +159,7 @@ impl Maklink {
             }
         }
         let cells = super::Cells::from_cells(&cells);
-        let adjacency = super::Adjacency::new(lines.len(), &graph_edges(&cells));
+        let adjacency = super::Adjacency::new(lines.len(), || graph_edges(&cells));
         let winding_points = crate::route::homotopy::winding_points(&self.free, &added);
         Ok((
             Maklink {

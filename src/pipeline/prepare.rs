@@ -175,20 +175,19 @@ pub fn prepare_observed(
 ) -> Result<Prepared, PrepareError> {
     crate::approx::check_epsilon(epsilon)?;
     let start = Instant::now();
-    // The exact model needs only the map: it is built on a second thread beside the other
-    // steps (each step's time is its own elapsed time; `wall` is the whole).
+    // The exact model needs only the map: it is built on a second thread beside the steps
+    // after the triangulation (not beside the triangulation itself, the preparation's peak
+    // memory). Each step's time is its own elapsed time; `wall` is the whole.
     let want_exact = !(options.paper || robot_radius <= 0.0);
-    let (model, exact) = rayon::join(
-        || method_model(map, epsilon, robot_radius, options, step),
-        || {
-            want_exact.then(|| {
-                let t = Instant::now();
-                let exact = crate::reference::ExactReference::new(map, robot_radius).ok();
-                (exact, t.elapsed().as_secs_f64() * 1e3)
-            })
-        },
-    );
-    let mut prepared = model?;
+    let exact_model = || {
+        want_exact.then(|| {
+            let t = Instant::now();
+            let exact = crate::reference::ExactReference::new(map, robot_radius).ok();
+            (exact, t.elapsed().as_secs_f64() * 1e3)
+        })
+    };
+    let (mut prepared, exact) =
+        method_model(map, epsilon, robot_radius, options, step, exact_model)?;
     if let Some((exact, ms)) = exact {
         prepared.exact = exact;
         prepared.timing.index += ms;
@@ -197,14 +196,16 @@ pub fn prepare_observed(
     Ok(prepared)
 }
 
-/// Everything but the exact model.
-fn method_model(
+/// Everything but the exact model, which `beside` builds on a second thread once the free
+/// space is triangulated; its result is returned beside the model.
+fn method_model<E: Send>(
     map: &OccupancyMap,
     epsilon: f64,
     robot_radius: f64,
     options: &PrepareOptions,
     step: &mut (dyn FnMut(PrepareStep) + Send),
-) -> Result<Prepared, PrepareError> {
+    beside: impl FnOnce() -> E + Send,
+) -> Result<(Prepared, E), PrepareError> {
     let params = InflateParams::new(robot_radius);
     step(PrepareStep::Contours);
     let t0 = Instant::now();
@@ -249,14 +250,21 @@ fn method_model(
     let t3 = Instant::now();
     step(PrepareStep::Maklink);
     let t3b = Instant::now();
-    let maklink = crate::maklink::decompose(&cspace)?;
-    let t4 = Instant::now();
-    step(PrepareStep::FreeSpaceIndex);
-    let t4b = Instant::now();
-    let free = FreeSpaceIndex::new(&cspace.free, &cspace.workspace);
-    let t4c = Instant::now();
+    let params = crate::maklink::MaklinkParams::default();
+    let mesh = crate::maklink::triangulate_free(&cspace, &params)?;
+    let ((maklink, t4, t4b, free, t4c), beside) = rayon::join(
+        || {
+            let maklink = crate::maklink::decompose_mesh(&cspace, mesh, &params);
+            let t4 = Instant::now();
+            step(PrepareStep::FreeSpaceIndex);
+            let t4b = Instant::now();
+            let free = FreeSpaceIndex::new(&cspace.free, &cspace.workspace);
+            (maklink, t4, t4b, free, Instant::now())
+        },
+        beside,
+    );
     let ms = |a: Instant, b: Instant| (b - a).as_secs_f64() * 1e3;
-    Ok(Prepared {
+    let prepared = Prepared {
         obstacles,
         approx,
         cspace,
@@ -279,7 +287,8 @@ fn method_model(
             index: ms(t2b, t_field) + ms(t4b, t4c),
             wall: 0.0,
         },
-    })
+    };
+    Ok((prepared, beside))
 }
 
 #[cfg(test)]
