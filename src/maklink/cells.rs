@@ -73,19 +73,26 @@ impl Cells {
     /// Cells of the given rings whose lines are given by the two cells each line separates
     /// (the i-th item of `line_cells` for line i, read twice: to count, then to fill): each
     /// cell lists its lines in line order.
+    ///
+    /// `rings` is read twice too: the points are sized first, so the array is never grown by
+    /// doubling (old and new copies at once: 190 MB instead of 110 on a noisy 8000² map).
     pub fn from_rings<R: IntoIterator<Item = Point>>(
-        rings: impl IntoIterator<Item = R>,
+        rings: impl Iterator<Item = R> + Clone,
         line_cells: impl Iterator<Item = [usize; 2]> + Clone,
     ) -> Self {
+        let (count, points) = rings
+            .clone()
+            .fold((0, 0), |(n, p), r| (n + 1, p + r.into_iter().count()));
         let mut out = Cells {
-            ring_start: vec![0],
+            ring_start: Vec::with_capacity(count + 1),
+            points: Vec::with_capacity(points),
             ..Cells::default()
         };
+        out.ring_start.push(0);
         for ring in rings {
             out.points.extend(ring);
             out.ring_start.push(id(out.points.len()));
         }
-        out.points.shrink_to_fit();
         let n = out.len();
         // Counted, then filled in line order.
         let mut start = vec![0u32; n + 1];

@@ -48,7 +48,9 @@ impl ConvexCells {
     }
 
     /// Every cell's ring, in cell order.
-    pub fn rings(&self) -> impl Iterator<Item = impl ExactSizeIterator<Item = usize> + '_> + '_ {
+    pub fn rings(
+        &self,
+    ) -> impl Iterator<Item = impl ExactSizeIterator<Item = usize> + '_> + Clone + '_ {
         (0..self.len()).map(|k| self.ring(k))
     }
 }
