@@ -61,7 +61,6 @@ impl FreeSpaceIndex {
         let total: usize = rings().map(Vec::len).sum();
         let mut points = Vec::with_capacity(total);
         let (mut prev, mut next) = (Vec::with_capacity(total), Vec::with_capacity(total));
-        let mut edges = Vec::with_capacity(total);
         let id = |k: usize| u32::try_from(k).expect("over 2^32 free-space vertices");
         for ring in rings() {
             let n = ring.len();
@@ -70,11 +69,13 @@ impl FreeSpaceIndex {
                 points.push(ring[k]);
                 prev.push(id(base + (k + n - 1) % n));
                 next.push(id(base + (k + 1) % n));
-                edges.push((ring[k], ring[(k + 1) % n]));
             }
         }
-        let mut grid = SegmentGrid::new(edges, area);
-        grid.drop_segments();
+        let grid = SegmentGrid::buckets_only(
+            points.len(),
+            |k| (points[k], points[next[k] as usize]),
+            area,
+        );
         let mut index = Self {
             points,
             prev,

@@ -22,8 +22,16 @@ pub struct SegmentGrid {
 impl SegmentGrid {
     /// Indexes `segments` over `area` with about two segments' spacing per cell.
     pub fn new(segments: Vec<(Point, Point)>, area: &Rect) -> Self {
-        let n = segments.len().max(1) as f64;
-        let size = ((area.area() / n).sqrt() * 2.0).max(1e-3);
+        let mut g = Self::buckets_only(segments.len(), |k| segments[k], area);
+        g.segments = segments;
+        g
+    }
+
+    /// The grid of `n` segments, segment k being `segment(k)` (asked twice: to count, then to
+    /// fill), without keeping them: `segments` is empty, for a caller that looks up its own
+    /// data by index (no copy of millions of edges or boxes, even for a moment).
+    pub fn buckets_only(n: usize, segment: impl Fn(usize) -> (Point, Point), area: &Rect) -> Self {
+        let size = ((area.area() / n.max(1) as f64).sqrt() * 2.0).max(1e-3);
         let nx = ((area.width() / size).ceil() as usize).clamp(1, 4096);
         let ny = ((area.height() / size).ceil() as usize).clamp(1, 4096);
         let mut g = Self {
@@ -42,8 +50,8 @@ impl SegmentGrid {
         };
         let id = |k: usize| u32::try_from(k).expect("over 2^32 segments in a grid");
         let mut count = vec![0u32; nx * ny];
-        for &s in &segments {
-            for cell in cells_of(&g, s) {
+        for k in 0..n {
+            for cell in cells_of(&g, segment(k)) {
                 count[cell] += 1;
             }
         }
@@ -53,23 +61,16 @@ impl SegmentGrid {
             total = total.checked_add(*n).expect("over 2^32 grid entries");
         }
         g.offsets[nx * ny] = total;
+        drop(count);
         let mut fill: Vec<u32> = g.offsets[..nx * ny].to_vec();
         g.entries = vec![0; total as usize];
-        for (k, &s) in segments.iter().enumerate() {
-            for cell in cells_of(&g, s) {
+        for k in 0..n {
+            for cell in cells_of(&g, segment(k)) {
                 g.entries[fill[cell] as usize] = id(k);
                 fill[cell] += 1;
             }
         }
-        g.segments = segments;
         g
-    }
-
-    /// Drops the segments the grid was built from, keeping the buckets: for a caller that
-    /// indexed stand-ins (e.g. grown boxes) and looks up its own data by index; `segments` is
-    /// empty afterwards, and [`SegmentGrid::any_near`] works as before.
-    pub fn drop_segments(&mut self) {
-        self.segments = Vec::new();
     }
 
     /// The segments bucketed in cell `cell` (row-major), in increasing order.

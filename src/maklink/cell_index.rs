@@ -22,18 +22,18 @@ impl CellIndex {
     pub const PAD: f64 = 1e-6;
 
     pub fn new(cells: &Cells) -> Self {
-        let boxes: Vec<(Point, Point)> = cells.iter().map(|c| Self::padded_box(c.ring)).collect();
-        let area = boxes
+        let area = cells
             .iter()
-            .fold(None, |acc: Option<Rect>, &(lo, hi)| {
+            .map(|c| Self::padded_box(c.ring))
+            .fold(None, |acc: Option<Rect>, (lo, hi)| {
                 Some(match acc {
                     None => Rect::new(lo, hi),
                     Some(r) => Rect::new(r.min.min(lo), r.max.max(hi)),
                 })
             })
             .unwrap_or(Rect::new(Point::ZERO, Point::ONE));
-        let mut grid = SegmentGrid::new(boxes, &area);
-        grid.drop_segments();
+        let grid =
+            SegmentGrid::buckets_only(cells.len(), |k| Self::padded_box(cells.get(k).ring), &area);
         Self {
             grid,
             cells: cells.len(),

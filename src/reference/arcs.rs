@@ -123,6 +123,10 @@ impl ArcNodes {
                 }
             }
         }
+        // Kept for the model's lifetime: no slack from growing (millions of points at 8000²).
+        points.shrink_to_fit();
+        kind.shrink_to_fit();
+        by_class.iter_mut().for_each(Vec::shrink_to_fit);
         let offsets = dirs.len();
         let cone_of_kind = (0..4 * offsets)
             .map(|which| {

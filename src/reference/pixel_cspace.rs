@@ -115,23 +115,26 @@ impl PixelObstacles {
                 }
             }
         }
+        // Kept for the model's lifetime: no slack from growing (millions at 8000²).
+        edges.shrink_to_fit();
+        corners.shrink_to_fit();
         let bounds = map.bounds();
         let area = Rect::new(
             bounds.min - Point::splat(reach),
             bounds.max + Point::splat(reach),
         );
-        let boxes = edges
-            .iter()
-            .map(|&(a, b)| {
+        // The grown boxes only place the edges in buckets; the queries read `edges`.
+        let grid = SegmentGrid::buckets_only(
+            edges.len(),
+            |k| {
+                let (a, b) = edges[k];
                 (
                     a.min(b) - Point::splat(reach),
                     a.max(b) + Point::splat(reach),
                 )
-            })
-            .collect();
-        // The grown boxes only place the edges in buckets; the queries read `edges`.
-        let mut grid = SegmentGrid::new(boxes, &area);
-        grid.drop_segments();
+            },
+            &area,
+        );
         Self {
             map: map.clone(),
             grid,

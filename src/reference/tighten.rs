@@ -35,7 +35,10 @@ pub(crate) struct NodeGrid {
     size: f64,
     nx: usize,
     ny: usize,
-    cells: Vec<Vec<u32>>,
+    /// Cell c's points are `entries[offsets[c]..offsets[c + 1]]`, ascending (packed: up to
+    /// 4096² cells, and a `Vec` each cost more than the points).
+    offsets: Vec<u32>,
+    entries: Vec<u32>,
 }
 
 impl NodeGrid {
@@ -47,11 +50,27 @@ impl NodeGrid {
             size,
             nx,
             ny,
-            cells: vec![Vec::new(); nx * ny],
+            offsets: vec![0; nx * ny + 1],
+            entries: vec![0; points.len()],
         };
-        for (k, &p) in points.iter().enumerate() {
-            let (c, r) = g.cell(p);
-            g.cells[r * nx + c].push(k as u32);
+        let id = |k: usize| u32::try_from(k).expect("over 2^32 tube nodes");
+        let cells: Vec<u32> = points
+            .iter()
+            .map(|&p| {
+                let (c, r) = g.cell(p);
+                id(r * nx + c)
+            })
+            .collect();
+        for &c in &cells {
+            g.offsets[c as usize + 1] += 1;
+        }
+        for c in 0..nx * ny {
+            g.offsets[c + 1] += g.offsets[c];
+        }
+        let mut fill = g.offsets.clone();
+        for (k, &c) in cells.iter().enumerate() {
+            g.entries[fill[c as usize] as usize] = id(k);
+            fill[c as usize] += 1;
         }
         g
     }
@@ -75,7 +94,9 @@ impl NodeGrid {
         let (c1, r1) = self.cell(a.max(b) + Point::splat(w));
         for r in r0..=r1 {
             for c in c0..=c1 {
-                for &k in &self.cells[r * self.nx + c] {
+                let cell = r * self.nx + c;
+                let range = self.offsets[cell] as usize..self.offsets[cell + 1] as usize;
+                for &k in &self.entries[range] {
                     let k = k as usize;
                     if !mask[k] && distance_point_segment(points[k], a, b) <= w {
                         mask[k] = true;
