@@ -65,8 +65,8 @@ impl FreeSpaceIndex {
         for ring in rings() {
             let n = ring.len();
             let base = points.len();
+            points.extend_from_slice(ring);
             for k in 0..n {
-                points.push(ring[k]);
                 prev.push(id(base + (k + n - 1) % n));
                 next.push(id(base + (k + 1) % n));
             }
