@@ -292,10 +292,10 @@ impl Maklink {
     /// Area of the free space, m², less what the added obstacles cover.
     pub fn free_area(&self) -> f64 {
         use crate::geometry::geo_bridge::to_geo;
-        let free = geo::MultiPolygon::new(self.free.iter().map(to_geo).collect());
         if self.added.is_empty() {
             return self.free.iter().map(Polygon::area).sum();
         }
+        let free = geo::MultiPolygon::new(self.free.iter().map(to_geo).collect());
         let added = geo::MultiPolygon::new(self.added.iter().map(to_geo).collect());
         let left = geo::BooleanOps::difference(&free, &added);
         geo::Area::unsigned_area(&left)
