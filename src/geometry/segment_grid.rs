@@ -178,4 +178,44 @@ mod tests {
             }
         }
     }
+
+    #[test]
+    fn buckets_only_visits_what_the_full_grid_visits_in_the_same_order() {
+        let area = Rect::new(Point::ZERO, Point::new(50.0, 30.0));
+        let mut x = 7u64;
+        let mut next = || {
+            x = x
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (x >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let segs: Vec<(Point, Point)> = (0..500)
+            .map(|_| {
+                let a = Point::new(next() * 50.0, next() * 30.0);
+                (a, a + Point::new(next() * 6.0 - 3.0, next() * 6.0 - 3.0))
+            })
+            .collect();
+        let full = SegmentGrid::new(segs.clone(), &area);
+        let bare = SegmentGrid::buckets_only(segs.len(), |k| segs[k], &area);
+        assert!(bare.segments.is_empty() && full.segments == segs);
+        let mut total = 0;
+        for _ in 0..200 {
+            let (a, b) = (
+                Point::new(next() * 50.0, next() * 30.0),
+                Point::new(next() * 50.0, next() * 30.0),
+            );
+            let visits = |g: &SegmentGrid| {
+                let mut seen = Vec::new();
+                g.any_near(a, b, |k| {
+                    seen.push(k);
+                    false
+                });
+                seen
+            };
+            let seen = visits(&full);
+            total += seen.len();
+            assert_eq!(seen, visits(&bare));
+        }
+        assert!(total > 1000, "{total}");
+    }
 }
