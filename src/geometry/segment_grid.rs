@@ -182,13 +182,9 @@ mod tests {
     #[test]
     fn buckets_only_visits_what_the_full_grid_visits_in_the_same_order() {
         let area = Rect::new(Point::ZERO, Point::new(50.0, 30.0));
-        let mut x = 7u64;
-        let mut next = || {
-            x = x
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (x >> 11) as f64 / (1u64 << 53) as f64
-        };
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        let mut next = || rng.random::<f64>();
         let segs: Vec<(Point, Point)> = (0..500)
             .map(|_| {
                 let a = Point::new(next() * 50.0, next() * 30.0);
