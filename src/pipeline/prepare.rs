@@ -175,9 +175,11 @@ pub fn prepare_observed(
 ) -> Result<Prepared, PrepareError> {
     crate::approx::check_epsilon(epsilon)?;
     let start = Instant::now();
-    // The exact model needs only the map: it is built on a second thread beside the steps
-    // after the triangulation (not beside the triangulation itself, the preparation's peak
-    // memory). Each step's time is its own elapsed time; `wall` is the whole.
+    // The exact model needs only the map: it is built on a second thread beside the other
+    // steps, all of them on a small map (its time hides behind theirs), only those after the
+    // triangulation on a large one (whose memory peak it would add to: 1.62 instead of 1.35 GB
+    // at 8000 × 8000 px of speckle). Each step's time is its own elapsed time; `wall` is the
+    // whole.
     let want_exact = !(options.paper || robot_radius <= 0.0);
     let exact_model = || {
         want_exact.then(|| {
@@ -186,8 +188,15 @@ pub fn prepare_observed(
             (exact, t.elapsed().as_secs_f64() * 1e3)
         })
     };
-    let (mut prepared, exact) =
-        method_model(map, epsilon, robot_radius, options, step, exact_model)?;
+    let (mut prepared, exact) = if map.width() * map.height() < EXACT_AFTER_TRIANGULATION_FROM {
+        let (model, exact) = rayon::join(
+            || method_model(map, epsilon, robot_radius, options, step, || ()),
+            exact_model,
+        );
+        (model?.0, exact)
+    } else {
+        method_model(map, epsilon, robot_radius, options, step, exact_model)?
+    };
     if let Some((exact, ms)) = exact {
         prepared.exact = exact;
         prepared.timing.index += ms;
@@ -195,6 +204,10 @@ pub fn prepare_observed(
     prepared.timing.wall = start.elapsed().as_secs_f64() * 1e3;
     Ok(prepared)
 }
+
+/// From this many pixels on, the exact model is built only beside the steps after the
+/// triangulation (see [`prepare_observed`]).
+const EXACT_AFTER_TRIANGULATION_FROM: usize = 16 << 20;
 
 /// Everything but the exact model, which `beside` builds on a second thread once the free
 /// space is triangulated; its result is returned beside the model.
