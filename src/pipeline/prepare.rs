@@ -343,6 +343,26 @@ mod tests {
         assert!(observed.exact.is_some() && plain.exact.is_some());
     }
 
+    #[test]
+    fn a_large_map_builds_the_exact_model_after_the_triangulation_with_the_same_model() {
+        // 4096² px: the exact model starts after the triangulation (EXACT_AFTER_…).
+        let map = OccupancyMap::from_fn(4096, 4096, 0.05, |c, r| {
+            (1000..1400).contains(&c) && (900..3000).contains(&r)
+                || (2500..2600).contains(&c) && (200..3900).contains(&r)
+        });
+        assert!(map.width() * map.height() >= EXACT_AFTER_TRIANGULATION_FROM);
+        let prepared = prepare(&map, 0.1, 0.3).unwrap();
+        let alone = crate::maklink::decompose(&prepared.cspace).unwrap();
+        assert_eq!(prepared.maklink.lines, alone.lines);
+        assert_eq!(prepared.maklink.cells, alone.cells);
+        let exact = prepared.exact.as_ref().expect("the exact model");
+        let direct = crate::reference::ExactReference::new(&map, 0.3).unwrap();
+        let (a, b) = (Point::new(10.0, 10.0), Point::new(190.0, 190.0));
+        let (x, y) = (exact.query(a, b).unwrap(), direct.query(a, b).unwrap());
+        assert_eq!((x.lower_m, x.upper_m), (y.lower_m, y.upper_m));
+        assert!(x.upper_m > a.distance(b));
+    }
+
     /// Records which stages were announced and which finished.
     #[derive(Default)]
     struct Log(Vec<(bool, Stage)>);
