@@ -105,7 +105,8 @@ pub fn convex_cells_with(mesh: &FreeMesh, params: &MaklinkParams) -> ConvexCells
     // Each cell (named by its union-find root, a triangle) starts its ring at this half-edge.
     let mut start: Vec<u32> = (0..n).map(|t| id(3 * t)).collect();
     let mut parent: Vec<u32> = (0..n).map(id).collect();
-    // Inner edges once each, as the half-edge pair (h in the lower triangle, its twin).
+    // Inner edges once each, as the half-edge pair (h in the lower triangle, its twin; the
+    // mesh's neighbours are mutual, so the twin is always found).
     let mut inner: Vec<[u32; 2]> = Vec::new();
     for t in 0..n {
         for k in 0..3 {
