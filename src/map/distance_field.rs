@@ -119,7 +119,7 @@ impl DistanceField {
         let mut vertical = vec![NONE; w * h];
         for r in 0..h {
             for c in 0..w {
-                vertical[r * w + c] = if occ[r * w + c] {
+                vertical[r * w + c] = if occ.get(r, c) {
                     0
                 } else if r > 0 {
                     vertical[(r - 1) * w + c].saturating_add(1)

@@ -105,9 +105,9 @@ mod tests {
     fn threshold_splits_grey_values() {
         let bytes = png(2, 2, &[0, 127, 128, 255]);
         let m = image_map_from_bytes(Path::new("t.png"), &bytes, 0.1, Point::ZERO, 128).unwrap();
-        assert_eq!(m.occupancy(), &[true, true, false, false]);
+        assert_eq!(m.occupancy().to_vec(), &[true, true, false, false]);
         let m = image_map_from_bytes(Path::new("t.png"), &bytes, 0.1, Point::ZERO, 100).unwrap();
-        assert_eq!(m.occupancy(), &[true, false, false, false]);
+        assert_eq!(m.occupancy().to_vec(), &[true, false, false, false]);
     }
 
     #[test]
@@ -140,6 +140,6 @@ mod tests {
     fn pgm_is_read() {
         let bytes = b"P5\n2 2\n255\n\x00\xff\xff\x00".to_vec();
         let m = image_map_from_bytes(Path::new("t.pgm"), &bytes, 0.1, Point::ZERO, 128).unwrap();
-        assert_eq!(m.occupancy(), &[true, false, false, true]);
+        assert_eq!(m.occupancy().to_vec(), &[true, false, false, true]);
     }
 }

@@ -10,6 +10,7 @@ mod distance_field;
 mod image_file;
 mod input;
 mod movingai;
+mod occupancy;
 mod ros;
 pub mod scenario;
 pub mod speckle;
@@ -27,6 +28,7 @@ pub use input::{
     InputLimits, TextFormat, check_nesting, file_kind, read_input,
 };
 pub use movingai::movingai_map_from_bytes;
+pub use occupancy::Occupancy;
 pub use ros::ros_map_from_yaml;
 pub use scenario::{Epsilon, MapSource, Query, Scenario};
 
@@ -150,8 +152,8 @@ pub struct OccupancyMap {
     resolution: f64,
     origin: Point,
     /// Shared: a clone of the map (the exact pixel model keeps one) shares the pixels until it
-    /// is changed ([`OccupancyMap::with_polygons`]).
-    occupied: std::sync::Arc<Vec<bool>>,
+    /// is changed ([`OccupancyMap::with_polygons`]). One bit a pixel.
+    occupied: std::sync::Arc<Occupancy>,
 }
 
 impl OccupancyMap {
@@ -179,7 +181,7 @@ impl OccupancyMap {
             height,
             resolution,
             origin,
-            occupied: std::sync::Arc::new(occupied),
+            occupied: std::sync::Arc::new(Occupancy::from_bools(width, height, &occupied)),
         })
     }
 
@@ -239,8 +241,8 @@ impl OccupancyMap {
         )
     }
 
-    /// Row-major occupancy, row 0 at the top.
-    pub fn occupancy(&self) -> &[bool] {
+    /// The occupancy bits, row 0 at the top.
+    pub fn occupancy(&self) -> &Occupancy {
         &self.occupied
     }
 
@@ -251,11 +253,11 @@ impl OccupancyMap {
             && col >= 0
             && (row as usize) < self.height
             && (col as usize) < self.width
-            && self.occupied[row as usize * self.width + col as usize]
+            && self.occupied.get(row as usize, col as usize)
     }
 
     pub fn occupied_count(&self) -> usize {
-        self.occupied.iter().filter(|&&o| o).count()
+        self.occupied.count()
     }
 
     /// This map with `polygons` (world metres) drawn in as obstacles: every pixel whose square
@@ -299,7 +301,7 @@ impl OccupancyMap {
                                 .is_some_and(|(p, q)| inside((p + q) * 0.5))
                         });
                     if overlaps {
-                        occupied[row * self.width + col] = true;
+                        occupied.set(row, col);
                     }
                 }
             }
@@ -450,14 +452,7 @@ impl OccupancyMap {
                 floor_index(hi.x + gap_x + 1.0, self.width).min(c1),
             );
             let row = self.height - 1 - from_bottom;
-            let line = &self.occupied[row * self.width..(row + 1) * self.width];
-            for (col, _) in line
-                .iter()
-                .enumerate()
-                .take(last + 1)
-                .skip(first)
-                .filter(|(_, o)| **o)
-            {
+            for col in self.occupied.ones_in_row(row, first, last) {
                 *best = best.min(distance(Point::new(col as f64, from_bottom as f64)) * res);
                 if *best == 0.0 {
                     return false;
@@ -510,7 +505,7 @@ impl OccupancyMap {
             0 => Err(MapError::NoObstacles {
                 path: path.to_path_buf(),
             }),
-            n if n == self.occupied.len() => Err(MapError::NoFreeSpace {
+            n if n == self.width * self.height => Err(MapError::NoFreeSpace {
                 path: path.to_path_buf(),
             }),
             _ => Ok(()),
@@ -679,7 +674,7 @@ mod tests {
         for from_bottom in b0..=b1 {
             let row = m.height - 1 - from_bottom;
             for col in c0..=c1 {
-                if m.occupied[row * m.width + col] {
+                if m.occupied.get(row, col) {
                     let d = distance(Point::new(col as f64, from_bottom as f64));
                     best = best.min(d * m.resolution);
                 }

@@ -188,7 +188,10 @@ mod tests {
     fn crlf_map_without_final_newline() {
         let text = b"type octile\r\nheight 2\r\nwidth 3\r\nmap\r\n.@T\r\nGS.";
         let m = parse_movingai(Path::new("t.map"), text, 1.0).unwrap();
-        assert_eq!(m.occupancy(), &[false, true, true, false, false, false]);
+        assert_eq!(
+            m.occupancy().to_vec(),
+            &[false, true, true, false, false, false]
+        );
         assert_eq!(m.width_m(), 3.0);
     }
 

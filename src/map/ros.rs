@@ -202,11 +202,11 @@ mod tests {
         let p = write_map(dir.path(), yaml, Some(PGM));
         let m = load_ros_map(&p, UnknownCells::Obstacle, &InputLimits::default()).unwrap();
         // 0 → occupied, 205 → unknown (obstacle), 254 → free.
-        assert_eq!(&m.occupancy()[..3], &[true, true, false]);
+        assert_eq!(&m.occupancy().to_vec()[..3], &[true, true, false]);
         assert_eq!(m.origin(), Point::new(-1.0, 2.0));
         assert_eq!(m.resolution(), 0.05);
         let m = load_ros_map(&p, UnknownCells::Free, &InputLimits::default()).unwrap();
-        assert_eq!(&m.occupancy()[..3], &[true, false, false]);
+        assert_eq!(&m.occupancy().to_vec()[..3], &[true, false, false]);
     }
 
     #[test]
@@ -215,7 +215,7 @@ mod tests {
         let yaml = "image: m.pgm\nresolution: 0.1\norigin: [0, 0, 0]\nnegate: 1\n";
         let p = write_map(dir.path(), yaml, Some(PGM));
         let m = load_ros_map(&p, UnknownCells::Free, &InputLimits::default()).unwrap();
-        assert_eq!(&m.occupancy()[..3], &[false, true, true]);
+        assert_eq!(&m.occupancy().to_vec()[..3], &[false, true, true]);
     }
 
     #[test]

@@ -32,10 +32,10 @@ pub fn log_map(rec: &RecordingStream, map: &OccupancyMap) -> rerun::RecordingStr
             [res, -res, 1.0],
         ),
     )?;
-    let pixels: Vec<u8> = map
-        .occupancy()
-        .iter()
-        .map(|&occ| if occ { OBSTACLE_GREY } else { 255 })
+    let occ = map.occupancy();
+    let pixels: Vec<u8> = (0..map.height())
+        .flat_map(|r| (0..map.width()).map(move |c| occ.get(r, c)))
+        .map(|occ| if occ { OBSTACLE_GREY } else { 255 })
         .collect();
     rec.log_static(
         entity::MAP,

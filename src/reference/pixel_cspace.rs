@@ -46,25 +46,19 @@ impl PixelObstacles {
     pub fn new(map: &OccupancyMap, reach: f64) -> Self {
         let (w, h) = (map.width(), map.height());
         let occ = map.occupancy();
-        // The occupancy padded by one free pixel on every side: pixel (r, c) of the map is
-        // padded[(r + 1) * pw + c + 1]; no bounds checks below.
-        let pw = w + 2;
-        let mut padded = vec![false; pw * (h + 2)];
-        for r in 0..h {
-            padded[(r + 1) * pw + 1..(r + 1) * pw + 1 + w]
-                .copy_from_slice(&occ[r * w..(r + 1) * w]);
-        }
-        // Row line ry (0..=h) lies between padded rows ry and ry + 1; column line cx (0..=w)
-        // between padded columns cx and cx + 1.
+        // The map's rows one at a time, padded by one free pixel on every side: pixel (r, c)
+        // is `row[c + 1]`, and the rows above the top and below the bottom are free, so there
+        // are no bounds checks below. Row line ry (0..=h) lies between pixel rows ry − 1
+        // (`above`) and ry (`below`); column line cx (0..=w) between padded columns cx and
+        // cx + 1.
+        let (mut above, mut below) = (Vec::with_capacity(w + 2), Vec::with_capacity(w + 2));
         let mut edges = Vec::new();
         // Horizontal cracks on row line `ry`, and vertical ones on every column line, both
         // swept row by row (a run per column line for the vertical ones).
         let mut vertical_run: Vec<Option<usize>> = vec![None; w + 1];
         for ry in 0..=h {
-            let (above, below) = (
-                &padded[ry * pw..(ry + 1) * pw],
-                &padded[(ry + 1) * pw..(ry + 2) * pw],
-            );
+            occ.padded_row(ry as isize - 1, &mut above);
+            occ.padded_row(ry as isize, &mut below);
             let mut run: Option<usize> = None;
             for c in 0..=w {
                 let crack = c < w && above[c + 1] != below[c + 1];
@@ -92,10 +86,8 @@ impl PixelObstacles {
         }
         let mut corners = Vec::new();
         for ry in 0..=h {
-            let (above, below) = (
-                &padded[ry * pw..(ry + 1) * pw],
-                &padded[(ry + 1) * pw..(ry + 2) * pw],
-            );
+            occ.padded_row(ry as isize - 1, &mut above);
+            occ.padded_row(ry as isize, &mut below);
             for cx in 0..=w {
                 let (tl, tr, bl, br) = (above[cx], above[cx + 1], below[cx], below[cx + 1]);
                 if tl == tr && bl == br && tl == bl {

@@ -72,10 +72,7 @@ impl Raster {
                 } else {
                     let mut n = 0usize;
                     for row in r0..r1 {
-                        n += occ[row * mw + c0..row * mw + c1]
-                            .iter()
-                            .filter(|&&b| b)
-                            .count();
+                        n += occ.ones_in_row(row, c0, c1 - 1).count();
                     }
                     let frac = n as f64 / ((r1 - r0) * (c1 - c0)) as f64;
                     free[(r * w) as usize + c] = (1.0 - frac) as f32;

@@ -1,0 +1,175 @@
+//! The map's pixels as bits: one bit a pixel, each row starting on a 64-bit word. An
+//! 8000 × 8000 px map is 8 MB this way, not the 64 MB of a `Vec<bool>`, and a row's occupied
+//! pixels are found a word at a time (the exact clearance scans ask for little else).
+
+/// Row-major occupancy bits (row 0 at the top of the image).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Occupancy {
+    width: usize,
+    height: usize,
+    /// Words a row: the width rounded up to 64 bits.
+    stride: usize,
+    /// Bit `col % 64` of word `row * stride + col / 64`; the bits past the width are 0.
+    words: Vec<u64>,
+}
+
+impl Occupancy {
+    /// `width × height` pixels read row-major from `occupied` (which must hold that many).
+    pub fn from_bools(width: usize, height: usize, occupied: &[bool]) -> Self {
+        assert_eq!(occupied.len(), width * height, "occupancy size mismatch");
+        let stride = width.div_ceil(64);
+        let mut words = vec![0u64; stride * height];
+        if width > 0 {
+            for (row, pixels) in occupied.chunks_exact(width).enumerate() {
+                let line = &mut words[row * stride..(row + 1) * stride];
+                for (word, bits) in line.iter_mut().zip(pixels.chunks(64)) {
+                    *word = bits
+                        .iter()
+                        .enumerate()
+                        .fold(0, |w, (k, &o)| w | (u64::from(o) << k));
+                }
+            }
+        }
+        Self {
+            width,
+            height,
+            stride,
+            words,
+        }
+    }
+
+    pub fn width(&self) -> usize {
+        self.width
+    }
+    pub fn height(&self) -> usize {
+        self.height
+    }
+
+    /// Whether pixel (row, col) is occupied; both must be inside the map.
+    #[inline]
+    pub fn get(&self, row: usize, col: usize) -> bool {
+        debug_assert!(row < self.height && col < self.width);
+        self.words[row * self.stride + col / 64] >> (col % 64) & 1 == 1
+    }
+
+    /// Marks pixel (row, col) occupied.
+    pub fn set(&mut self, row: usize, col: usize) {
+        assert!(
+            row < self.height && col < self.width,
+            "pixel outside the map"
+        );
+        self.words[row * self.stride + col / 64] |= 1 << (col % 64);
+    }
+
+    /// The occupied pixels of the map.
+    pub fn count(&self) -> usize {
+        self.words.iter().map(|w| w.count_ones() as usize).sum()
+    }
+
+    /// The columns in `first..=last` of row `row` whose pixel is occupied, in increasing order
+    /// (none when `first > last`; `last` is capped at the width).
+    pub fn ones_in_row(
+        &self,
+        row: usize,
+        first: usize,
+        last: usize,
+    ) -> impl Iterator<Item = usize> + '_ {
+        let last = last.min(self.width.saturating_sub(1));
+        let line = &self.words[row * self.stride..(row + 1) * self.stride];
+        let (w0, w1) = (first / 64, last / 64);
+        let empty = first > last || self.width == 0;
+        (w0..=w1).filter(move |_| !empty).flat_map(move |k| {
+            let mut word = line[k];
+            if k == w0 {
+                word &= u64::MAX << (first % 64);
+            }
+            if k == w1 {
+                word &= u64::MAX >> (63 - last % 64);
+            }
+            std::iter::from_fn(move || {
+                (word != 0).then(|| {
+                    let bit = word.trailing_zeros() as usize;
+                    word &= word - 1;
+                    k * 64 + bit
+                })
+            })
+        })
+    }
+
+    /// Row `row` as booleans into `buf` with one free pixel on each side: pixel (row, c) is
+    /// `buf[c + 1]`. Rows outside the map (−1 and `height`) are all free.
+    pub fn padded_row(&self, row: isize, buf: &mut Vec<bool>) {
+        buf.clear();
+        buf.resize(self.width + 2, false);
+        if row >= 0 && (row as usize) < self.height {
+            for col in self.ones_in_row(row as usize, 0, self.width) {
+                buf[col + 1] = true;
+            }
+        }
+    }
+
+    /// Every pixel as a boolean, row-major (a copy: 8 times the memory of the bits).
+    pub fn to_vec(&self) -> Vec<bool> {
+        (0..self.height)
+            .flat_map(|r| (0..self.width).map(move |c| self.get(r, c)))
+            .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+
+    fn random(width: usize, height: usize, seed: u64) -> (Vec<bool>, Occupancy) {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        let bools: Vec<bool> = (0..width * height).map(|_| rng.random_bool(0.3)).collect();
+        let bits = Occupancy::from_bools(width, height, &bools);
+        (bools, bits)
+    }
+
+    #[test]
+    fn the_bits_read_back_as_the_booleans_they_were_built_from() {
+        for (w, h) in [(1, 1), (63, 3), (64, 2), (65, 5), (200, 7)] {
+            let (bools, bits) = random(w, h, w as u64);
+            assert_eq!(bits.to_vec(), bools, "{w} × {h}");
+            assert_eq!(bits.count(), bools.iter().filter(|&&o| o).count());
+            for r in 0..h {
+                for c in 0..w {
+                    assert_eq!(bits.get(r, c), bools[r * w + c]);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_row_scan_finds_exactly_the_occupied_columns_of_the_range() {
+        let (w, h) = (200, 4);
+        let (bools, bits) = random(w, h, 7);
+        for r in 0..h {
+            for (first, last) in [(0, 199), (0, 500), (3, 3), (60, 70), (64, 127), (130, 129)] {
+                let scan: Vec<usize> = bits.ones_in_row(r, first, last).collect();
+                let want: Vec<usize> = (first..=last.min(w - 1))
+                    .filter(|&c| bools[r * w + c])
+                    .collect();
+                assert_eq!(scan, want, "row {r}, {first}..={last}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_padded_row_has_a_free_pixel_on_each_side_and_free_rows_outside() {
+        let (w, h) = (70, 3);
+        let (bools, mut bits) = random(w, h, 3);
+        bits.set(1, 69);
+        let mut buf = Vec::new();
+        bits.padded_row(1, &mut buf);
+        assert_eq!(buf.len(), w + 2);
+        assert!(!buf[0] && !buf[w + 1] && buf[w]);
+        assert_eq!(&buf[1..w], &bools[w..2 * w - 1]);
+        for outside in [-1, h as isize] {
+            bits.padded_row(outside, &mut buf);
+            assert!(buf.iter().all(|&o| !o));
+        }
+    }
+}
