@@ -406,6 +406,10 @@ impl PlanReport {
         geometry: bool,
     ) -> Self {
         let cs = &prepared.cspace;
+        debug_assert!(
+            !geometry || prepared.approx.len() == prepared.totals.obstacles,
+            "the geometry of a lean preparation"
+        );
         // The c-space obstacle each mDP polygon merged into (the first that lists it), built
         // once: noisy maps have hundreds of thousands of both.
         let mut owners = vec![None; prepared.approx.len()];
@@ -444,15 +448,15 @@ impl PlanReport {
                 }
             })
             .collect();
-        let (mdp_vertices, ratio) = crate::approx::totals(&prepared.approx);
+        let t = &prepared.totals;
         let totals = TotalsReport {
-            obstacles: prepared.approx.len(),
-            contour_points: prepared.approx.iter().map(|a| a.contour_points).sum(),
-            dp_vertices: prepared.approx.iter().map(|a| a.dp_vertices()).sum(),
-            mdp_vertices,
-            cspace_obstacles: cs.obstacles.len(),
-            cspace_vertices: cs.obstacles.iter().map(|o| o.polygon.vertex_count()).sum(),
-            redundant_area_ratio: ratio,
+            obstacles: t.obstacles,
+            contour_points: t.contour_points,
+            dp_vertices: t.dp_vertices,
+            mdp_vertices: t.mdp_vertices,
+            cspace_obstacles: t.cspace_obstacles,
+            cspace_vertices: t.cspace_vertices,
+            redundant_area_ratio: t.redundant_area_ratio,
         };
         PlanReport {
             geometry,

@@ -27,6 +27,8 @@ fn run(paper: bool, q: Query) -> Result<f64, PlanError> {
     let options = PrepareOptions {
         paper,
         keep_free: vec![q.start, q.goal],
+        // The queries need none of the stages' polygons.
+        lean: true,
     };
     let prepared = prepare_with(&map, config.epsilon_m(), 0.5, &options).unwrap();
     let run = plan(&prepared, &map, q, &config, &mut NoObserver)?;

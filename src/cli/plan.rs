@@ -237,6 +237,12 @@ fn execute(
     let options = pipeline::PrepareOptions {
         paper: config.paper,
         keep_free: query.iter().flat_map(|q| [q.start, q.goal]).collect(),
+        // Only the JSON report's geometry, the recording, the figure and a replan's full
+        // rebuild read the stages' polygons.
+        lean: outputs.json.is_none()
+            && outputs.rrd.is_none()
+            && settings.figure.is_none()
+            && added.is_none(),
     };
     let spinner = super::progress::spinner("preparing the map");
     let prepared = pipeline::prepare_observed(&map, eps, r, &options, &mut |step| {

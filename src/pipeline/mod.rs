@@ -29,8 +29,8 @@ pub use plan::{
     smooth_certified,
 };
 pub use prepare::{
-    PrepareError, PrepareOptions, PrepareStep, PrepareTiming, Prepared, prepare, prepare_observed,
-    prepare_with,
+    PrepareError, PrepareOptions, PrepareStep, PrepareTiming, Prepared, StageTotals, prepare,
+    prepare_observed, prepare_with,
 };
 pub use replan::{ReplanError, ReplanRequest, ReplanTiming, Replanned, UpdatedMap, replan};
 

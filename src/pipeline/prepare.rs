@@ -16,12 +16,16 @@ use crate::map::{DistanceField, OccupancyMap, TracedObstacle};
 /// Everything computed from one map for one (ε, R).
 #[derive(Debug, Clone)]
 pub struct Prepared {
-    /// Stage 1: traced obstacles (pixel-corner contours).
+    /// Stage 1: traced obstacles (pixel-corner contours); empty with
+    /// [`PrepareOptions::lean`].
     pub obstacles: Vec<TracedObstacle>,
-    /// Stage 2: DP and mDP polygons per obstacle.
+    /// Stage 2: DP and mDP polygons per obstacle; empty with [`PrepareOptions::lean`].
     pub approx: Vec<ApproxObstacle>,
-    /// Stage 2: the mDP polygons grown by R and merged.
+    /// Stage 2: the mDP polygons grown by R and merged (`cspace.obstacles` is empty with
+    /// [`PrepareOptions::lean`]; the free space is always there).
     pub cspace: Cspace,
+    /// The counts of stages 1–2, kept also when their results are not.
+    pub totals: StageTotals,
     /// Stage 3: free Maklink lines, convex cells, midpoint graph.
     pub maklink: Maklink,
     /// The configuration space's free space as a segment index (stage 6's safety checks).
@@ -48,6 +52,27 @@ pub struct PrepareOptions {
     pub paper: bool,
     /// Points that must stay free when their clearance is ≥ R (the queries' starts and goals).
     pub keep_free: Vec<Point>,
+    /// Drop the traced contours and the DP/mDP polygons once the c-space is grown from them,
+    /// and the c-space obstacles once the free space is cut out (only [`Prepared::totals`]
+    /// stays of them): the queries never read them, only reports, recordings and figures
+    /// that show the stages do. On a noisy 8000 × 8000 px map they are about 200 MB, in
+    /// more than a million small allocations, held through every later step's peak.
+    pub lean: bool,
+}
+
+/// The counts of stages 1–2 (the report's `totals`), taken before [`PrepareOptions::lean`]
+/// drops what they count.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct StageTotals {
+    /// Traced obstacles (= DP/mDP polygons).
+    pub obstacles: usize,
+    pub contour_points: usize,
+    pub dp_vertices: usize,
+    pub mdp_vertices: usize,
+    /// (area(mDP polygons) − area(obstacles)) / area(obstacles) ([`crate::approx::totals`]).
+    pub redundant_area_ratio: f64,
+    pub cspace_obstacles: usize,
+    pub cspace_vertices: usize,
 }
 
 /// Per-map times, ms.
@@ -251,15 +276,42 @@ fn method_model<E: Send>(
         )?)
     };
     let t_refine = Instant::now();
+    let (mdp_vertices, redundant_area_ratio) = crate::approx::totals(&approx);
+    let mut totals = StageTotals {
+        obstacles: approx.len(),
+        contour_points: approx.iter().map(|a| a.contour_points).sum(),
+        dp_vertices: approx.iter().map(|a| a.dp_vertices()).sum(),
+        mdp_vertices,
+        redundant_area_ratio,
+        ..StageTotals::default()
+    };
     step(PrepareStep::Inflate);
     let t_inflate = Instant::now();
-    let mdp: Vec<_> = approx.iter().map(|a| a.mdp.clone()).collect();
+    let (obstacles, mdp): (Vec<TracedObstacle>, Vec<_>) = if options.lean {
+        drop(obstacles);
+        (
+            Vec::new(),
+            std::mem::take(&mut approx)
+                .into_iter()
+                .map(|a| a.mdp)
+                .collect(),
+        )
+    } else {
+        (obstacles, approx.iter().map(|a| a.mdp.clone()).collect())
+    };
     let fans = refinement
         .as_ref()
         .map(|r| r.fans.clone())
         .unwrap_or_default();
-    let cspace = crate::approx::inflate_joined(&mdp, &fans, map.bounds(), &params)?;
+    let mut cspace = crate::approx::inflate_joined(&mdp, &fans, map.bounds(), &params)?;
     drop((mdp, fans));
+    totals.cspace_obstacles = cspace.obstacles.len();
+    totals.cspace_vertices = (cspace.obstacles.iter())
+        .map(|o| o.polygon.vertex_count())
+        .sum();
+    if options.lean {
+        cspace.obstacles = Vec::new();
+    }
     let t3 = Instant::now();
     step(PrepareStep::Maklink);
     let t3b = Instant::now();
@@ -281,6 +333,7 @@ fn method_model<E: Send>(
         obstacles,
         approx,
         cspace,
+        totals,
         maklink,
         free,
         field,
@@ -341,6 +394,41 @@ mod tests {
         assert!(!steps.contains(&PrepareStep::Refine));
         assert_eq!(steps.len(), 6);
         assert!(observed.exact.is_some() && plain.exact.is_some());
+    }
+
+    #[test]
+    fn a_lean_preparation_keeps_the_same_model_and_counts_without_the_stages_polygons() {
+        let map = OccupancyMap::from_fn(120, 80, 0.1, |c, r| {
+            (30..50).contains(&c) && (20..40).contains(&r)
+                || (70..72).contains(&c) && (10..70).contains(&r)
+                || (c * 7 + r * 13) % 97 == 0
+        });
+        let full = prepare_with(&map, 0.2, 0.2, &PrepareOptions::default()).unwrap();
+        let lean = PrepareOptions {
+            lean: true,
+            ..Default::default()
+        };
+        let lean = prepare_with(&map, 0.2, 0.2, &lean).unwrap();
+        assert!(lean.obstacles.is_empty() && lean.approx.is_empty());
+        assert!(lean.cspace.obstacles.is_empty() && !full.cspace.obstacles.is_empty());
+        assert_eq!(lean.totals, full.totals);
+        assert_eq!(full.totals.obstacles, full.approx.len());
+        assert_eq!(full.totals.cspace_obstacles, full.cspace.obstacles.len());
+        assert!(full.totals.contour_points > full.totals.obstacles);
+        assert_eq!(lean.cspace.free, full.cspace.free);
+        assert_eq!(lean.maklink.lines, full.maklink.lines);
+        assert_eq!(lean.maklink.cells, full.maklink.cells);
+        // The first and the last pixel centre (row by row) with room for the robot.
+        let clear: Vec<Point> = (0..80 * 120)
+            .map(|k| Point::new((k % 120) as f64 * 0.1 + 0.05, (k / 120) as f64 * 0.1 + 0.05))
+            .filter(|&p| map.clearance(p, 1.0) > 0.25)
+            .collect();
+        let (a, b) = (clear[0], clear[clear.len() - 1]);
+        let (x, y) = (lean.exact.as_ref().unwrap(), full.exact.as_ref().unwrap());
+        assert_eq!(
+            x.query(a, b).unwrap().upper_m,
+            y.query(a, b).unwrap().upper_m
+        );
     }
 
     #[test]
