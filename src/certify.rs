@@ -264,6 +264,9 @@ mod tests {
     fn the_distance_field_gives_the_same_certificate() {
         let map = block();
         let field = DistanceField::new(&map);
+        // Capped to bytes (prepare does so on large maps): the same certificate too.
+        let mut capped = field.clone();
+        capped.cap_to_bytes();
         let paths: [&[Point]; 4] = [
             &[Point::new(2.0, 3.45), Point::new(8.0, 3.45)],
             &[
@@ -289,6 +292,11 @@ mod tests {
                 for r in [0.05, 0.3, 0.55, 0.9] {
                     let plain = certify(&t, &map, r);
                     let fast = certify_with_field(&t, &map, &field, r);
+                    let bytes = certify_with_field(&t, &map, &capped, r);
+                    assert_eq!(
+                        (bytes.min_clearance_m, bytes.violations, bytes.samples),
+                        (fast.min_clearance_m, fast.violations, fast.samples)
+                    );
                     assert_eq!(plain.min_clearance_m, fast.min_clearance_m, "{path:?} {r}");
                     assert_eq!(plain.violations, fast.violations, "{path:?} {r}");
                     assert_eq!(plain.violating_pieces, fast.violating_pieces);

@@ -24,13 +24,19 @@ pub struct DistanceField {
 
 /// The squared distances, in 2 bytes a pixel when every one fits (no pixel 256 px or more
 /// from the nearest occupied one: an 8000 × 8000 px speckled map is then 128 MB, not 256),
-/// else in 4. The values are the same either way.
+/// else in 4. The values are the same either way. [`DistanceField::cap_to_bytes`] keeps them
+/// in 1 byte, capped.
 #[derive(Debug, Clone, PartialEq)]
 enum Squared {
+    /// Capped at [`BYTE_CAP`] (which then means "at least that"); `u8::MAX` for [`NONE`].
+    Byte(Vec<u8>),
     /// `u16::MAX` for [`NONE`].
     Narrow(Vec<u16>),
     Wide(Vec<u32>),
 }
+
+/// The largest squared distance, px², a byte field keeps exactly; larger ones read as this.
+const BYTE_CAP: u8 = u8::MAX - 1;
 
 impl Squared {
     fn from_wide(wide: Vec<u32>) -> Self {
@@ -45,13 +51,27 @@ impl Squared {
         )
     }
 
+    /// The squared distance, or a lower bound of it where [`Self::capped`].
     fn get(&self, i: usize) -> u32 {
         match self {
+            Squared::Byte(v) => match v[i] {
+                u8::MAX => NONE,
+                d => u32::from(d),
+            },
             Squared::Narrow(v) => match v[i] {
                 u16::MAX => NONE,
                 d => u32::from(d),
             },
             Squared::Wide(v) => v[i],
+        }
+    }
+
+    /// Whether [`Self::get`] is only a lower bound at `i`.
+    fn capped(&self, i: usize) -> bool {
+        match self {
+            Squared::Byte(v) => v[i] == BYTE_CAP,
+            Squared::Narrow(_) => false,
+            Squared::Wide(v) => v[i] == SATURATED,
         }
     }
 }
@@ -166,8 +186,27 @@ impl DistanceField {
         }
     }
 
+    /// Keeps the field in 1 byte a pixel (a quarter of the 4-byte field, half the 2-byte
+    /// one), the squared distances capped at 254 px²: from then on a farther pixel reads as
+    /// 254 px² (a lower bound, so [`Self::lower_bound`] stays one, and [`Self::upper_bound`]
+    /// says ∞ there). For a field whose readers only need it near the obstacles: the
+    /// certifier and [`OccupancyMap::segment_is_clear`] for a robot of a few pixels, which
+    /// ask the exact model where the bound is below R plus a few pixels.
+    pub fn cap_to_bytes(&mut self) {
+        let n = self.width * self.height;
+        let bytes = (0..n)
+            .map(|i| match self.squared.get(i) {
+                NONE => u8::MAX,
+                d if self.squared.capped(i) || d >= u32::from(BYTE_CAP) => BYTE_CAP,
+                d => d as u8,
+            })
+            .collect();
+        self.squared = Squared::Byte(bytes);
+    }
+
     /// The squared distance from the centre of pixel (row, col) to the nearest occupied
-    /// centre, in pixels² (∞ when nothing is occupied).
+    /// centre, in pixels² (∞ when nothing is occupied; after [`Self::cap_to_bytes`], at most
+    /// 254 px²).
     pub fn squared_centre_distance(&self, row: usize, col: usize) -> f64 {
         match self.squared.get(row * self.width + col) {
             NONE => f64::INFINITY,
@@ -182,7 +221,7 @@ impl DistanceField {
         let range = row * self.width..(row + 1) * self.width;
         match &self.squared {
             Squared::Wide(v) => &v[range],
-            Squared::Narrow(_) => {
+            Squared::Narrow(_) | Squared::Byte(_) => {
                 buf.clear();
                 buf.extend(range.map(|i| self.squared.get(i)));
                 buf
@@ -218,7 +257,7 @@ impl DistanceField {
         let col = floor_index(q.x, self.width);
         let row = self.height - 1 - floor_index(q.y, self.height);
         let outside = (p - self.origin) / self.resolution - q;
-        if self.squared.get(row * self.width + col) == SATURATED {
+        if self.squared.capped(row * self.width + col) {
             return f64::INFINITY;
         }
         self.centre_distance(row, col) + self.resolution * (1.0 + outside.length())
@@ -299,6 +338,63 @@ mod tests {
                 assert!(field.upper_bound(p) >= exact - 1e-12, "{p} {exact}");
             }
         }
+    }
+
+    #[test]
+    fn a_field_capped_to_bytes_keeps_its_near_values_and_bounds_and_gives_the_same_verdicts() {
+        // Sparse speckle: many pixels are farther than the cap's 254 px² (15.9 px).
+        let map = OccupancyMap::from_fn(300, 200, 0.1, |c, r| {
+            (c.wrapping_mul(2654435761) ^ r.wrapping_mul(40503)) % 613 == 0
+        });
+        let full = DistanceField::new(&map);
+        let mut capped = full.clone();
+        capped.cap_to_bytes();
+        assert!(matches!(capped.squared, Squared::Byte(_)));
+        let mut far = 0;
+        for r in 0..200 {
+            for c in 0..300 {
+                let d = full.squared_centre_distance(r, c);
+                assert_eq!(
+                    capped.squared_centre_distance(r, c),
+                    d.min(254.0),
+                    "({r}, {c})"
+                );
+                far += usize::from(d >= 254.0);
+            }
+        }
+        assert!(far > 1000, "{far} pixels beyond the cap");
+        let mut x = 12345u64;
+        let mut next = || {
+            x = x
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (x >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut point = || Point::new(next() * 30.0, next() * 20.0);
+        let (mut clear, mut blocked) = (0, 0);
+        for _ in 0..3000 {
+            let (p, q) = (point(), point());
+            let exact = map.distance_to_occupied(p, 100.0);
+            assert!(capped.lower_bound(p) <= exact + 1e-12, "{p} {exact}");
+            assert!(capped.upper_bound(p) >= exact - 1e-12, "{p} {exact}");
+            let q = p + (q - p) * 0.1;
+            let need = 0.1 + 0.4 * (p.x / 30.0);
+            let verdict = map.segment_is_clear(&full, p, q, need);
+            assert_eq!(
+                map.segment_is_clear(&capped, p, q, need),
+                verdict,
+                "{p} → {q}, {need}"
+            );
+            if verdict {
+                clear += 1;
+            } else {
+                blocked += 1;
+            }
+        }
+        assert!(
+            clear > 100 && blocked > 100,
+            "{clear} clear, {blocked} blocked"
+        );
     }
 
     #[test]
