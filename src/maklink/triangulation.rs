@@ -173,36 +173,69 @@ pub fn triangulate_with(
         }
     }
     drop(queue);
-    // The free triangles, numbered in face order (below the face count: fits in u32).
-    let mut new_id = vec![FreeMesh::NONE; n];
-    let mut count = 0u32;
-    for (t, &p) in parity.iter().enumerate() {
-        if p == FREE {
-            new_id[t] = count;
-            count += 1;
-        }
-    }
+    let free_faces = FreeFaces::new(parity.iter().map(|&p| p == FREE));
     drop(parity);
     let free = || {
         cdt.fixed_inner_faces()
-            .filter(|&f| new_id[number(f)] != FreeMesh::NONE)
+            .filter(|&f| free_faces.id(number(f)) != FreeMesh::NONE)
     };
     let triangles: Vec<[u32; 3]> = free().map(|f| sides(f).map(|(v, _, _)| v)).collect();
     let neighbours: Vec<[u32; 3]> = free()
         .map(|f| {
             sides(f).map(|(_, across, is_constraint)| match across {
-                Some(g) if !is_constraint => new_id[number(g)],
+                Some(g) if !is_constraint => free_faces.id(number(g)),
                 _ => FreeMesh::NONE,
             })
         })
         .collect();
-    drop(new_id);
     drop(cdt);
     Ok(FreeMesh {
         points,
         triangles,
         neighbours,
     })
+}
+
+/// The free faces' numbers, in face order, as bits and a count per 64 faces (a rank index):
+/// 1.2 bits a face instead of a u32, beside the triangulation at its peak.
+struct FreeFaces {
+    /// Bit `t % 64` of word `t / 64`: whether face t is free.
+    bits: Vec<u64>,
+    /// The free faces before word k.
+    before: Vec<u32>,
+}
+
+impl FreeFaces {
+    fn new(free: impl Iterator<Item = bool>) -> Self {
+        let mut bits = Vec::new();
+        for (t, is_free) in free.enumerate() {
+            if t % 64 == 0 {
+                bits.push(0u64);
+            }
+            if let (true, Some(word)) = (is_free, bits.last_mut()) {
+                *word |= 1 << (t % 64);
+            }
+        }
+        let before = bits
+            .iter()
+            .scan(0u32, |count, w| {
+                let here = *count;
+                *count += w.count_ones();
+                Some(here)
+            })
+            .collect();
+        Self { bits, before }
+    }
+
+    /// Face t's number among the free faces, or [`FreeMesh::NONE`] when it is not free.
+    fn id(&self, t: usize) -> u32 {
+        let word = self.bits[t / 64];
+        if word >> (t % 64) & 1 == 0 {
+            return FreeMesh::NONE;
+        }
+        let below = word & ((1u64 << (t % 64)) - 1);
+        self.before[t / 64] + below.count_ones()
+    }
 }
 
 /// The feet of the free perpendicular drops to each wall, as coordinates along the wall, sorted:
@@ -314,4 +347,26 @@ fn with_wall_feet(ring: &[Point], feet: &[Vec<f64>; 4], ws: &Rect, wall_tol: f64
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn free_faces_are_numbered_in_face_order_and_blocked_ones_have_none() {
+        for n in [0usize, 1, 63, 64, 65, 200, 1000] {
+            let free: Vec<bool> = (0..n).map(|t| (t * 7919 + t / 3) % 5 < 2).collect();
+            let faces = FreeFaces::new(free.iter().copied());
+            let mut next = 0u32;
+            for (t, &is_free) in free.iter().enumerate() {
+                if is_free {
+                    assert_eq!(faces.id(t), next, "face {t} of {n}");
+                    next += 1;
+                } else {
+                    assert_eq!(faces.id(t), FreeMesh::NONE, "face {t} of {n}");
+                }
+            }
+        }
+    }
 }

@@ -227,12 +227,37 @@ pub fn prepare_observed(
         prepared.timing.index += ms;
     }
     prepared.timing.wall = start.elapsed().as_secs_f64() * 1e3;
+    release_free_memory();
     Ok(prepared)
+}
+
+/// Hands the allocator's free pages back to the system (glibc's `malloc_trim`; nothing
+/// elsewhere). The steps before the triangulation free hundreds of MB of small allocations
+/// on a noisy map, which glibc keeps; the triangulation's large arrays are mapped afresh
+/// beside them, so without this the kept pages add to its peak (8000 × 8000 px of speckle:
+/// 315 MB kept at 195 MB in use). Takes about a millisecond a hundred MB.
+fn release_free_memory() {
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    // SAFETY: malloc_trim only returns free memory to the system; it has no preconditions.
+    unsafe {
+        libc::malloc_trim(0);
+    }
 }
 
 /// From this many pixels on, the exact model is built only beside the steps after the
 /// triangulation (see [`prepare_observed`]).
 const EXACT_AFTER_TRIANGULATION_FROM: usize = 16 << 20;
+
+/// From this many pixels on, the distance field is kept in bytes once stage 2b is done
+/// ([`DistanceField::cap_to_bytes`]; 64 MB less at 8000 × 8000 px), for robots of at most
+/// [`BYTE_FIELD_MAX_RADIUS_PX`]. The capped field gives the same verdicts, but its bounds
+/// stop at 14.5 px, so on a map with wide open space the smoother's walks take more steps:
+/// it is kept for the maps whose field is the memory that matters.
+const BYTE_FIELD_FROM: usize = 16 << 20;
+
+/// The largest robot radius, px, for which the field is capped: the certifier and the
+/// smoother ask it up to R + 2√2 + 2 px ≈ 13 px, below the cap's 15.9 px.
+const BYTE_FIELD_MAX_RADIUS_PX: f64 = 8.0;
 
 /// Everything but the exact model, which `beside` builds on a second thread once the free
 /// space is triangulated; its result is returned beside the model.
@@ -276,6 +301,13 @@ fn method_model<E: Send>(
         )?)
     };
     let t_refine = Instant::now();
+    // Stage 2b was the field's last full-range reader.
+    let mut field = field;
+    if map.width() * map.height() >= BYTE_FIELD_FROM
+        && robot_radius <= BYTE_FIELD_MAX_RADIUS_PX * map.resolution()
+    {
+        field.cap_to_bytes();
+    }
     let (mdp_vertices, redundant_area_ratio) = crate::approx::totals(&approx);
     let mut totals = StageTotals {
         obstacles: approx.len(),
@@ -316,7 +348,9 @@ fn method_model<E: Send>(
     step(PrepareStep::Maklink);
     let t3b = Instant::now();
     let params = crate::maklink::MaklinkParams::default();
+    release_free_memory();
     let mesh = crate::maklink::triangulate_free(&cspace, &params)?;
+    release_free_memory();
     let ((maklink, t4, t4b, free, t4c), beside) = rayon::join(
         || {
             let maklink = crate::maklink::decompose_mesh(&cspace, mesh, &params);
