@@ -73,33 +73,42 @@ pub fn triangulate_with(
     params: &MaklinkParams,
 ) -> Result<FreeMesh, TriangulationError> {
     let feet = wall_feet(free, workspace, params);
-    let rings: Vec<Vec<Point>> = free
-        .iter()
-        .flat_map(|p| std::iter::once(&p.exterior).chain(&p.holes))
-        .map(|r| with_wall_feet(r, &feet, workspace, params.wall))
+    // The rings with their wall feet, one after another in one array (`ends[k]` is where
+    // ring k ends): not a vector per ring, whose hundreds of thousands of small
+    // allocations, freed, would stay with the allocator beside the triangulation's peak.
+    let rings = || {
+        free.iter()
+            .flat_map(|p| std::iter::once(&p.exterior).chain(&p.holes))
+    };
+    let mut corners = Vec::with_capacity(
+        rings().map(Vec::len).sum::<usize>() + feet.iter().map(Vec::len).sum::<usize>(),
+    );
+    let ends: Vec<usize> = rings()
+        .map(|r| {
+            with_wall_feet(r, &feet, workspace, params.wall, &mut corners);
+            corners.len()
+        })
         .collect();
     // Sized up front (a planar triangulation of n points has < 3n edges and < 2n faces):
     // growing by doubling would hold the old and the new arrays at once, on a noisy
     // 8000 × 8000 px map over a gigabyte.
-    let n_points: usize = rings.iter().map(Vec::len).sum();
+    let n_points = corners.len();
     let mut cdt = ConstrainedDelaunayTriangulation::<Point2<f64>>::with_capacity(
         n_points,
         3 * n_points,
         2 * n_points,
     );
-    let mut handles = Vec::with_capacity(rings.len());
-    for ring in &rings {
-        let mut hs = Vec::with_capacity(ring.len());
-        for p in ring {
-            let h = cdt
-                .insert(Point2::new(p.x, p.y))
-                .map_err(|e| TriangulationError::Insertion(format!("{e:?}")))?;
-            hs.push(h);
-        }
-        handles.push(hs);
+    let mut handles = Vec::with_capacity(n_points);
+    for p in &corners {
+        let h = cdt
+            .insert(Point2::new(p.x, p.y))
+            .map_err(|e| TriangulationError::Insertion(format!("{e:?}")))?;
+        handles.push(h);
     }
-    drop(rings);
-    for hs in &handles {
+    drop(corners);
+    let starts = std::iter::once(0).chain(ends.iter().copied());
+    for (start, &end) in starts.zip(&ends) {
+        let hs = &handles[start..end];
         for k in 0..hs.len() {
             let (a, b) = (hs[k], hs[(k + 1) % hs.len()]);
             if a == b {
@@ -112,7 +121,7 @@ pub fn triangulate_with(
             }
         }
     }
-    drop(handles);
+    drop((handles, ends));
 
     let points: Vec<Point> = cdt
         .vertices()
@@ -313,10 +322,15 @@ fn on_wall(p: Point, ws: &Rect, wall: f64) -> bool {
         || (p.y - ws.max.y).abs() < wall
 }
 
-/// The ring with the feet (see [`wall_feet`]) inserted into its edges that lie on a wall
-/// (within `wall_tol`).
-fn with_wall_feet(ring: &[Point], feet: &[Vec<f64>; 4], ws: &Rect, wall_tol: f64) -> Vec<Point> {
-    let mut out = Vec::with_capacity(ring.len());
+/// Appends the ring to `out` with the feet (see [`wall_feet`]) inserted into its edges that
+/// lie on a wall (within `wall_tol`).
+fn with_wall_feet(
+    ring: &[Point],
+    feet: &[Vec<f64>; 4],
+    ws: &Rect,
+    wall_tol: f64,
+    out: &mut Vec<Point>,
+) {
     for k in 0..ring.len() {
         let (a, b) = (ring[k], ring[(k + 1) % ring.len()]);
         out.push(a);
@@ -346,7 +360,6 @@ fn with_wall_feet(ring: &[Point], feet: &[Vec<f64>; 4], ws: &Rect, wall_tol: f64
             out.push(p);
         }
     }
-    out
 }
 
 #[cfg(test)]
