@@ -267,6 +267,7 @@ impl DistanceField {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use rand::{Rng, SeedableRng};
     use std::path::Path;
 
     fn random_map(seed: u64, w: usize, h: usize) -> OccupancyMap {
@@ -363,14 +364,8 @@ mod tests {
             }
         }
         assert!(far > 1000, "{far} pixels beyond the cap");
-        let mut x = 12345u64;
-        let mut next = || {
-            x = x
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (x >> 11) as f64 / (1u64 << 53) as f64
-        };
-        let mut point = || Point::new(next() * 30.0, next() * 20.0);
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(12345);
+        let mut point = || Point::new(rng.random::<f64>() * 30.0, rng.random::<f64>() * 20.0);
         let (mut clear, mut blocked) = (0, 0);
         for _ in 0..3000 {
             let (p, q) = (point(), point());
