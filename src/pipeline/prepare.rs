@@ -235,7 +235,7 @@ pub fn prepare_observed(
 /// elsewhere). The steps before the triangulation free hundreds of MB of small allocations
 /// on a noisy map, which glibc keeps; the triangulation's large arrays are mapped afresh
 /// beside them, so without this the kept pages add to its peak (8000 × 8000 px of speckle:
-/// 315 MB kept at 195 MB in use). Takes about a millisecond a hundred MB.
+/// 315 MB kept at 195 MB in use). Called before and after the triangulation and at the end.
 fn release_free_memory() {
     #[cfg(all(target_os = "linux", target_env = "gnu"))]
     // SAFETY: malloc_trim only returns free memory to the system; it has no preconditions.
