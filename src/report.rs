@@ -42,7 +42,7 @@ pub struct PlanReport {
     /// keep every passage the pixels leave open (absent with `--paper`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub refinement: Option<crate::approx::Refinement>,
-    pub totals: TotalsReport,
+    pub totals: crate::pipeline::StageTotals,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub maklink: Option<MaklinkReport>,
     /// The Dijkstra route (stage 4).
@@ -362,17 +362,6 @@ pub struct PolygonReport {
     pub holes: Vec<Vec<[f64; 2]>>,
 }
 
-#[derive(Debug, Serialize)]
-pub struct TotalsReport {
-    pub obstacles: usize,
-    pub contour_points: usize,
-    pub dp_vertices: usize,
-    pub mdp_vertices: usize,
-    pub cspace_obstacles: usize,
-    pub cspace_vertices: usize,
-    pub redundant_area_ratio: f64,
-}
-
 pub use crate::smooth::TRAJECTORY_SPACING;
 
 fn xy(p: &Point) -> [f64; 2] {
@@ -448,16 +437,6 @@ impl PlanReport {
                 }
             })
             .collect();
-        let t = &prepared.totals;
-        let totals = TotalsReport {
-            obstacles: t.obstacles,
-            contour_points: t.contour_points,
-            dp_vertices: t.dp_vertices,
-            mdp_vertices: t.mdp_vertices,
-            cspace_obstacles: t.cspace_obstacles,
-            cspace_vertices: t.cspace_vertices,
-            redundant_area_ratio: t.redundant_area_ratio,
-        };
         PlanReport {
             geometry,
             version: env!("CARGO_PKG_VERSION"),
@@ -494,7 +473,7 @@ impl PlanReport {
                     })
                     .collect(),
             },
-            totals,
+            totals: prepared.totals,
             refinement: prepared.refinement.clone(),
             maklink: None,
             route: None,

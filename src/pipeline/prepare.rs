@@ -60,19 +60,19 @@ pub struct PrepareOptions {
     pub lean: bool,
 }
 
-/// The counts of stages 1–2 (the report's `totals`), taken before [`PrepareOptions::lean`]
-/// drops what they count.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
+/// The counts of stages 1–2, taken before [`PrepareOptions::lean`] drops what they count;
+/// the JSON report's `totals` as they are (design.md's field order).
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
 pub struct StageTotals {
     /// Traced obstacles (= DP/mDP polygons).
     pub obstacles: usize,
     pub contour_points: usize,
     pub dp_vertices: usize,
     pub mdp_vertices: usize,
-    /// (area(mDP polygons) − area(obstacles)) / area(obstacles) ([`crate::approx::totals`]).
-    pub redundant_area_ratio: f64,
     pub cspace_obstacles: usize,
     pub cspace_vertices: usize,
+    /// (area(mDP polygons) − area(obstacles)) / area(obstacles) ([`crate::approx::totals`]).
+    pub redundant_area_ratio: f64,
 }
 
 /// Per-map times, ms.

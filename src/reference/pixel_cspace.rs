@@ -52,13 +52,21 @@ impl PixelObstacles {
         // (`above`) and ry (`below`); column line cx (0..=w) between padded columns cx and
         // cx + 1.
         let (mut above, mut below) = (Vec::with_capacity(w + 2), Vec::with_capacity(w + 2));
+        // Row line ry's two rows: the one below the last line is the one above this one.
+        let rows_of_line = |ry: usize, above: &mut Vec<bool>, below: &mut Vec<bool>| {
+            if ry == 0 {
+                occ.padded_row(-1, above);
+            } else {
+                std::mem::swap(above, below);
+            }
+            occ.padded_row(ry as isize, below);
+        };
         let mut edges = Vec::new();
         // Horizontal cracks on row line `ry`, and vertical ones on every column line, both
         // swept row by row (a run per column line for the vertical ones).
         let mut vertical_run: Vec<Option<usize>> = vec![None; w + 1];
         for ry in 0..=h {
-            occ.padded_row(ry as isize - 1, &mut above);
-            occ.padded_row(ry as isize, &mut below);
+            rows_of_line(ry, &mut above, &mut below);
             let mut run: Option<usize> = None;
             for c in 0..=w {
                 let crack = c < w && above[c + 1] != below[c + 1];
@@ -86,8 +94,7 @@ impl PixelObstacles {
         }
         let mut corners = Vec::new();
         for ry in 0..=h {
-            occ.padded_row(ry as isize - 1, &mut above);
-            occ.padded_row(ry as isize, &mut below);
+            rows_of_line(ry, &mut above, &mut below);
             for cx in 0..=w {
                 let (tl, tr, bl, br) = (above[cx], above[cx + 1], below[cx], below[cx + 1]);
                 if tl == tr && bl == br && tl == bl {
