@@ -235,16 +235,22 @@ impl DistanceField {
     }
 
     /// A lower bound of the distance from `p` (inside the map) to the nearest occupied pixel
-    /// square, m: the centre distance of p's pixel less √2·res (half a diagonal from p to its
-    /// centre, half a diagonal from the nearest centre to its square). 0 outside the map.
+    /// square, m: the centre distance of p's pixel less the way from p to that centre (the
+    /// distance is 1-Lipschitz) and less half a diagonal (from the nearest centre to its
+    /// square). At most √2·res below the true distance, about 1.1·res on average. 0 outside
+    /// the map.
     pub fn lower_bound(&self, p: Point) -> f64 {
         let q = (p - self.origin) / self.resolution;
         if !(q.x >= 0.0 && q.y >= 0.0 && q.x <= self.width as f64 && q.y <= self.height as f64) {
             return 0.0;
         }
         let col = floor_index(q.x, self.width);
-        let row = self.height - 1 - floor_index(q.y, self.height);
-        (self.centre_distance(row, col) - std::f64::consts::SQRT_2 * self.resolution).max(0.0)
+        let from_bottom = floor_index(q.y, self.height);
+        let row = self.height - 1 - from_bottom;
+        // p's offset from its pixel's centre, pixels (≤ √2/2).
+        let off = q - Point::new(col as f64 + 0.5, from_bottom as f64 + 0.5);
+        let slack = off.length() + std::f64::consts::FRAC_1_SQRT_2;
+        ((self.squared_centre_distance(row, col).sqrt() - slack) * self.resolution).max(0.0)
     }
 
     /// An upper bound of the same distance, m: the centre distance plus the way from p to its
@@ -327,17 +333,44 @@ mod tests {
                     );
                 }
             }
-            // The lower bound never exceeds the exact distance to the squares.
-            for i in 0..400 {
-                let p = map.origin()
-                    + Point::new(
-                        (i % 20) as f64 / 20.0 * map.width_m(),
-                        (i / 20) as f64 / 20.0 * map.height_m(),
-                    );
+            // The lower bound never exceeds the exact distance to the squares, and it is never
+            // looser than the centre distance less √2·res (a whole diagonal): on a grid of
+            // points and at random ones.
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+            let (mut slack, mut n) = (0.0, 0);
+            for i in 0..800 {
+                let (fx, fy) = if i < 400 {
+                    ((i % 20) as f64 / 20.0, (i / 20) as f64 / 20.0)
+                } else {
+                    (rng.random::<f64>(), rng.random::<f64>())
+                };
+                let p = map.origin() + Point::new(fx * map.width_m(), fy * map.height_m());
                 let exact = map.distance_to_occupied(p, 100.0);
-                assert!(field.lower_bound(p) <= exact + 1e-12, "{p} {exact}");
+                let lower = field.lower_bound(p);
+                assert!(lower <= exact + 1e-12, "{p} {exact}");
                 assert!(field.upper_bound(p) >= exact - 1e-12, "{p} {exact}");
+                let q = (p - map.origin()) / 0.1;
+                let (c, r) = (
+                    q.x.floor().min(w as f64 - 1.0),
+                    q.y.floor().min(h as f64 - 1.0),
+                );
+                let centre = field.centre_distance(h - 1 - r as usize, c as usize);
+                let whole_diagonal = (centre - std::f64::consts::SQRT_2 * 0.1).max(0.0);
+                assert!(
+                    lower >= whole_diagonal - 1e-12,
+                    "{p}: {lower} < {whole_diagonal}"
+                );
+                if exact > 0.0 {
+                    slack += exact - lower;
+                    n += 1;
+                }
             }
+            // On average well inside the whole diagonal (0.141 m here).
+            assert!(
+                slack / f64::from(n) < 0.12,
+                "mean slack {}",
+                slack / f64::from(n)
+            );
         }
     }
 

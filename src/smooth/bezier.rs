@@ -3,6 +3,9 @@
 
 use crate::geometry::{Point, cross};
 
+/// Samples checked together by [`CubicBezier::curvature_within`] before it may stop.
+const BLOCK: usize = 8;
+
 /// A cubic Bezier curve by its four control points T0 … T3.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CubicBezier {
@@ -53,9 +56,44 @@ impl CubicBezier {
             .fold(0.0, f64::max)
     }
 
-    /// Whether `max_curvature(n) <= kappa`, stopping at the first sample over `kappa`.
+    /// Whether `max_curvature(n) <= kappa` (to rounding), stopping at the first block of samples
+    /// with one over `kappa`.
+    ///
+    /// The smoother asks this for every arm length it tries, so it is computed without a square
+    /// root or a division: in the power basis B'(t) = v0 + v1·t + v2·t² and
+    /// B'(t) × B''(t) = k0 + k1·t + k2·t², and κ(t) > κ_max ⇔ (B' × B'')² > κ_max²·|B'|⁶. The
+    /// samples go in blocks of [`BLOCK`] with no exit inside a block, so that they vectorise.
     pub fn curvature_within(&self, n: usize, kappa: f64) -> bool {
-        kappa >= 0.0 && !(0..=n).any(|i| self.curvature(i as f64 / n as f64) > kappa)
+        if !(kappa >= 0.0) {
+            return false;
+        }
+        let [a, b, c, d] = self.control;
+        let (p0, p1, p2) = ((b - a) * 3.0, (c - b) * 3.0, (d - c) * 3.0);
+        let (v0, v1, v2) = (p0, (p1 - p0) * 2.0, p0 - p1 * 2.0 + p2);
+        let (k0, k1, k2) = (cross(v0, v1), 2.0 * cross(v0, v2), cross(v1, v2));
+        let kappa2 = kappa * kappa;
+        // Where the curve stops, κ is ∞: over any finite bound (as [`Self::curvature`] says).
+        let stopped_is_over = kappa.is_finite();
+        let over = |i: usize| {
+            let t = i as f64 / n as f64;
+            let v = v0 + (v1 + v2 * t) * t;
+            let k = k0 + (k1 + k2 * t) * t;
+            let s2 = v.length_squared();
+            if s2 < 1e-24 {
+                stopped_is_over
+            } else {
+                k * k > kappa2 * (s2 * s2 * s2)
+            }
+        };
+        let mut i = 0;
+        while i <= n {
+            let end = (i + BLOCK).min(n + 1);
+            if (i..end).fold(false, |any, j| any | over(j)) {
+                return false;
+            }
+            i = end;
+        }
+        true
     }
 
     /// Points along the curve at most `spacing` apart, from T0 to T3: t ∈ [0, 1] is cut into 8
@@ -152,6 +190,30 @@ mod tests {
         assert!(b.point(0.5).distance(Point::new(11.0 / 8.0, 5.0 / 8.0)) < 1e-15);
         // κ(0) = (2/3)·|(T1 − T0) × (T2 − T1)| / |T1 − T0|³ = 2/3.
         assert!((b.curvature(0.0) - 2.0 / 3.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_fast_curvature_check_gives_the_sampled_maximums_verdict() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(14);
+        let mut point = || Point::new(rng.random_range(-20.0..20.0), rng.random_range(-20.0..20.0));
+        for _ in 0..2000 {
+            let b = CubicBezier::new(point(), point(), point(), point());
+            let max = b.max_curvature(256);
+            // Away from the maximum by more than rounding: the same verdict as the maximum's.
+            for kappa in [0.0, max * 0.999, max * 1.001, max * 10.0, f64::INFINITY] {
+                assert_eq!(
+                    b.curvature_within(256, kappa),
+                    max <= kappa,
+                    "{b:?} {kappa}"
+                );
+            }
+            assert!(!b.curvature_within(256, -1.0) && !b.curvature_within(256, f64::NAN));
+        }
+        // A curve that stops (T0 = T1 = T2): κ is ∞ there, over every finite bound.
+        let stops = CubicBezier::new(Point::ZERO, Point::ZERO, Point::ZERO, Point::new(1.0, 1.0));
+        assert!(!stops.curvature_within(16, 1e9));
+        assert!(stops.curvature_within(16, f64::INFINITY));
     }
 
     #[test]

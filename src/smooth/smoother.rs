@@ -281,15 +281,39 @@ fn estimate_within(c: &CubicBezier, n: usize, kappa: f64) -> bool {
     if n < 2 {
         return true;
     }
-    let (mut p0, mut p1) = (point(0), point(1));
-    for i in 2..=n {
-        let p2 = point(i);
-        if three_point_curvature(p0, p1, p2) > kappa {
+    // Blocks of `BLOCK` triples with no exit inside a block, so that the points and the
+    // tests vectorise; each block starts with the last two points of the one before.
+    const BLOCK: usize = 8;
+    let mut pts = [Point::ZERO; BLOCK + 2];
+    (pts[0], pts[1]) = (point(0), point(1));
+    let mut i = 2;
+    while i <= n {
+        let m = (n + 1 - i).min(BLOCK);
+        for j in 0..m {
+            pts[j + 2] = point(i + j);
+        }
+        if (0..m).fold(false, |any, j| {
+            any | three_point_over(pts[j], pts[j + 1], pts[j + 2], kappa)
+        }) {
             return false;
         }
-        (p0, p1) = (p1, p2);
+        (pts[0], pts[1]) = (pts[m], pts[m + 1]);
+        i += m;
     }
     true
+}
+
+/// `three_point_curvature(a1, a2, a3) > kappa` (to rounding) without its square root and
+/// division: 2·|G × Z| / |D| > κ ⇔ 4·(G × Z)² > κ²·|D|² (the rare tiny |D| asks the function).
+fn three_point_over(a1: Point, a2: Point, a3: Point, kappa: f64) -> bool {
+    let (g, z) = (a1 - a2, a3 - a2);
+    let (ug, uz) = (g.length_squared(), z.length_squared());
+    let d2 = Point::new(ug * z.x - uz * g.x, ug * z.y - uz * g.y).length_squared();
+    if d2 < 1e-300 {
+        return three_point_curvature(a1, a2, a3) > kappa;
+    }
+    let c = cross(g, z);
+    4.0 * c * c > kappa * kappa * d2
 }
 
 fn piece(
@@ -370,6 +394,28 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn the_squared_three_point_test_gives_the_estimates_verdict() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(12);
+        let mut point = || Point::new(rng.random_range(-2.0..2.0), rng.random_range(-2.0..2.0));
+        for _ in 0..5000 {
+            let (a, b, c) = (point(), point(), point());
+            let k = three_point_curvature(a, b, c);
+            for kappa in [0.0, k * 0.999, k * 1.001, f64::INFINITY] {
+                assert_eq!(
+                    three_point_over(a, b, c, kappa),
+                    k > kappa,
+                    "{a} {b} {c} {kappa}"
+                );
+            }
+        }
+        // Collinear and repeated points: curvature 0, over no bound.
+        let p = Point::new(1.0, 2.0);
+        assert!(!three_point_over(p, p, p, 0.0));
+        assert!(!three_point_over(Point::ZERO, p, p * 2.0, 0.0));
     }
 
     #[test]
