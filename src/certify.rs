@@ -203,11 +203,24 @@ pub fn certify_with_field(
     let mut tally = Tally::new(trajectory.pieces.len());
     for &(_, i) in &order {
         // Nothing further along the order can be below the minimum or below R.
-        if lower[i] > tally.min.max(robot_radius) {
+        let threshold = tally.min.max(robot_radius);
+        if lower[i] > threshold {
             break;
         }
         let (p, k) = samples[i];
-        tally.add(i, k, exact(p), robot_radius);
+        // Only a clearance up to the threshold counts (a new minimum, a tie, a violation), so
+        // the scan is capped just above it; a capped answer (the true value is above the
+        // threshold) is left out. A smaller cap is a smaller disc of pixels to scan.
+        let cap = threshold.next_up();
+        let upper = field.upper_bound(p).min(map.width_m() + map.height_m());
+        if upper < cap {
+            tally.add(i, k, map.clearance(p, upper), robot_radius);
+        } else {
+            let d = map.clearance(p, cap);
+            if d < cap {
+                tally.add(i, k, d, robot_radius);
+            }
+        }
     }
     tally.certificate(&samples, max_gap, robot_radius)
 }
