@@ -182,25 +182,29 @@ fn follow_ring(
 /// pixels as solid; repeats until no such block is left. Returns which pixels were closed.
 fn close_saddles(solid: &mut [bool], w: usize, h: usize) -> Vec<bool> {
     let mut closed = vec![false; solid.len()];
-    let mut changed = true;
+    let mut changed = w > 0;
     while changed {
         changed = false;
         for r in 0..h.saturating_sub(1) {
+            // The block's top row is row r (the only one a fill changes), its bottom row r + 1;
+            // its left column is carried over from the block before.
+            let (top, bottom) = solid[r * w..(r + 2) * w].split_at_mut(w);
+            let (mut tl, mut bl) = (top[0], bottom[0]);
             for c in 0..w.saturating_sub(1) {
-                let (tl, tr) = (r * w + c, r * w + c + 1);
-                let (bl, br) = (tl + w, tr + w);
-                let fill = if solid[tl] && solid[br] && !solid[tr] && !solid[bl] {
-                    Some(tr)
-                } else if solid[tr] && solid[bl] && !solid[tl] && !solid[br] {
-                    Some(tl)
+                let (tr, br) = (top[c + 1], bottom[c + 1]);
+                let fill = if tl && br && !tr && !bl {
+                    Some(c + 1)
+                } else if tr && bl && !tl && !br {
+                    Some(c)
                 } else {
                     None
                 };
                 if let Some(i) = fill {
-                    solid[i] = true;
-                    closed[i] = true;
+                    top[i] = true;
+                    closed[r * w + i] = true;
                     changed = true;
                 }
+                (tl, bl) = (top[c + 1], br);
             }
         }
     }
@@ -251,6 +255,67 @@ mod tests {
     use super::*;
     use crate::geometry::ring_is_simple;
     use std::path::Path;
+
+    /// The saddle closing as first written (every block's four pixels read afresh): the
+    /// reference for the one that carries the left column over.
+    fn close_saddles_reference(solid: &mut [bool], w: usize, h: usize) -> Vec<bool> {
+        let mut closed = vec![false; solid.len()];
+        let mut changed = true;
+        while changed {
+            changed = false;
+            for r in 0..h.saturating_sub(1) {
+                for c in 0..w.saturating_sub(1) {
+                    let (tl, tr) = (r * w + c, r * w + c + 1);
+                    let (bl, br) = (tl + w, tr + w);
+                    let fill = if solid[tl] && solid[br] && !solid[tr] && !solid[bl] {
+                        Some(tr)
+                    } else if solid[tr] && solid[bl] && !solid[tl] && !solid[br] {
+                        Some(tl)
+                    } else {
+                        None
+                    };
+                    if let Some(i) = fill {
+                        solid[i] = true;
+                        closed[i] = true;
+                        changed = true;
+                    }
+                }
+            }
+        }
+        closed
+    }
+
+    #[test]
+    fn saddles_close_as_the_reference_closes_them() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(21);
+        let mut fills = 0;
+        for (w, h) in [
+            (0, 4),
+            (4, 0),
+            (1, 5),
+            (5, 1),
+            (2, 2),
+            (17, 13),
+            (64, 40),
+            (130, 9),
+        ] {
+            for density in [0.2, 0.5, 0.8] {
+                let grid: Vec<bool> = (0..w * h).map(|_| rng.random_bool(density)).collect();
+                let (mut fast, mut slow) = (grid.clone(), grid);
+                let closed = close_saddles(&mut fast, w, h);
+                assert_eq!(
+                    closed,
+                    close_saddles_reference(&mut slow, w, h),
+                    "{w} × {h}"
+                );
+                assert_eq!(fast, slow, "{w} × {h}");
+                fills += closed.iter().filter(|&&c| c).count();
+            }
+        }
+        // Random grids are full of diagonal pairs: the comparison saw fills.
+        assert!(fills > 100, "{fills}");
+    }
 
     /// A map from rows of `#` (obstacle) and `.` (free), resolution 1.
     pub(crate) fn ascii_map(rows: &[&str]) -> OccupancyMap {

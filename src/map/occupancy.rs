@@ -110,9 +110,21 @@ impl Occupancy {
 
     /// Every pixel as a boolean, row-major (a copy: 8 times the memory of the bits).
     pub fn to_vec(&self) -> Vec<bool> {
-        (0..self.height)
-            .flat_map(|r| (0..self.width).map(move |c| self.get(r, c)))
-            .collect()
+        let mut out = vec![false; self.width * self.height];
+        if self.width == 0 {
+            return out;
+        }
+        for (line, words) in out
+            .chunks_exact_mut(self.width)
+            .zip(self.words.chunks_exact(self.stride))
+        {
+            for (pixels, &word) in line.chunks_mut(64).zip(words) {
+                for (k, pixel) in pixels.iter_mut().enumerate() {
+                    *pixel = word >> k & 1 == 1;
+                }
+            }
+        }
+        out
     }
 }
 
@@ -130,7 +142,7 @@ mod tests {
 
     #[test]
     fn the_bits_read_back_as_the_booleans_they_were_built_from() {
-        for (w, h) in [(1, 1), (63, 3), (64, 2), (65, 5), (200, 7)] {
+        for (w, h) in [(0, 3), (3, 0), (1, 1), (63, 3), (64, 2), (65, 5), (200, 7)] {
             let (bools, bits) = random(w, h, w as u64);
             assert_eq!(bits.to_vec(), bools, "{w} × {h}");
             assert_eq!(bits.count(), bools.iter().filter(|&&o| o).count());

@@ -213,10 +213,10 @@ pub fn homotopy_routes(
             break;
         }
         let from = g.position(node);
-        for (next, cost) in g.successors(&node) {
+        g.for_each_successor(node, |next, cost| {
             let rest = to_goal.of(next);
             if rest == u64::MAX {
-                continue;
+                return;
             }
             let mut next_sig = sig;
             add_hashed_crossings(reps, &keys, from, g.position(next), &mut next_sig);
@@ -238,7 +238,7 @@ pub fn homotopy_routes(
                     heap.push(Reverse((nd + rest, t)));
                 }
             }
-        }
+        });
     }
     // The search finds the Dijkstra route's class first; when its budget ran out before
     // that, the route is the one the distances to the goal give.

@@ -120,28 +120,38 @@ impl<'a> QueryGraph<'a> {
     }
 
     fn successors(&self, n: &Node) -> Vec<(Node, u64)> {
-        let from = self.position(*n);
-        let mut out: Vec<Node> = match *n {
+        let mut out = Vec::new();
+        self.for_each_successor(*n, |m, c| out.push((m, c)));
+        out
+    }
+
+    /// Calls `f(next, cost)` for each successor of `n`: the lines of its cell (or of the
+    /// start's cells), then T where T is in reach; a node listed twice in a row counts once.
+    /// Without collecting them, for the class search's many expansions.
+    fn for_each_successor(&self, n: Node, mut f: impl FnMut(Node, u64)) {
+        let from = self.position(n);
+        let mut last = None;
+        let mut emit = |m: Node| {
+            if last != Some(m) {
+                last = Some(m);
+                f(m, cost(from.distance(self.position(m))));
+            }
+        };
+        match n {
             Node::Start => {
-                let mut v: Vec<Node> = self.start_lines.iter().map(|&i| Node::Line(i)).collect();
+                self.start_lines.iter().for_each(|&i| emit(Node::Line(i)));
                 if self.direct {
-                    v.push(Node::Goal);
+                    emit(Node::Goal);
                 }
-                v
             }
             Node::Line(i) => {
-                let mut v: Vec<Node> = self.adjacent(i).map(Node::Line).collect();
+                self.adjacent(i).for_each(|j| emit(Node::Line(j)));
                 if self.goal_lines.contains(&i) {
-                    v.push(Node::Goal);
+                    emit(Node::Goal);
                 }
-                v
             }
-            Node::Goal => Vec::new(),
-        };
-        out.dedup();
-        out.into_iter()
-            .map(|m| (m, cost(from.distance(self.position(m)))))
-            .collect()
+            Node::Goal => {}
+        }
     }
 
     fn corridor(&self, nodes: &[Node]) -> Corridor {
