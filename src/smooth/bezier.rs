@@ -64,7 +64,8 @@ impl CubicBezier {
     /// B'(t) × B''(t) = k0 + k1·t + k2·t², and κ(t) > κ_max ⇔ (B' × B'')² > κ_max²·|B'|⁶. The
     /// samples go in blocks of [`BLOCK`] with no exit inside a block, so that they vectorise.
     pub fn curvature_within(&self, n: usize, kappa: f64) -> bool {
-        if !(kappa >= 0.0) {
+        // A negative or NaN bound holds nowhere.
+        if kappa.is_nan() || kappa < 0.0 {
             return false;
         }
         let [a, b, c, d] = self.control;
