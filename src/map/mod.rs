@@ -400,7 +400,8 @@ impl OccupancyMap {
         while t < length {
             let p = a.lerp(b, t / length);
             let step = field.lower_bound(p) - need;
-            if step >= chunk {
+            // A bound that clears a chunk, or all that is left of the segment, is a step.
+            if step >= chunk.min(length - t) {
                 t += step;
                 continue;
             }
