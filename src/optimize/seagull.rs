@@ -19,6 +19,8 @@
 //! outside [0, 1]. [`BoundHandling`] says how they are brought back and [`Spiral`] whether the
 //! factor is first divided by its peak, so that it lies in [−1, 1].
 
+use std::sync::{Arc, Mutex};
+
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 
@@ -174,6 +176,10 @@ pub struct SpiralTable {
     samples: Vec<f64>,
 }
 
+/// How many (u, v) tables [`SpiralTable::shared`] keeps (32 KiB each); a parameter sweep past
+/// that builds the others afresh.
+pub const SHARED_TABLES: usize = 16;
+
 /// Intervals of [`SpiralTable`] over [0, 2π] (32 KiB of samples: the table stays in cache).
 pub const SPIRAL_STEPS: usize = 4096;
 
@@ -183,6 +189,25 @@ impl SpiralTable {
             .map(|i| spiral(u, v, std::f64::consts::TAU * i as f64 / SPIRAL_STEPS as f64))
             .collect();
         Self { samples }
+    }
+
+    /// The table of (u, v), built once per process for the first [`SHARED_TABLES`] pairs asked
+    /// (its 4,097 exp and sin cost about a tenth of one corridor's iSOA run) and shared; the
+    /// same samples as [`Self::new`].
+    pub fn shared(u: f64, v: f64) -> Arc<SpiralTable> {
+        static TABLES: Mutex<Vec<((u64, u64), Arc<SpiralTable>)>> = Mutex::new(Vec::new());
+        let key = (u.to_bits(), v.to_bits());
+        // A poisoned lock only means another thread panicked while pushing: the tables in it
+        // are whole (each is built before the push).
+        let mut tables = TABLES.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some((_, t)) = tables.iter().find(|(k, _)| *k == key) {
+            return Arc::clone(t);
+        }
+        let table = Arc::new(SpiralTable::new(u, v));
+        if tables.len() < SHARED_TABLES {
+            tables.push((key, Arc::clone(&table)));
+        }
+        table
     }
 
     /// x'·y'·z' at k = 2π·`r`.
@@ -287,7 +312,7 @@ pub fn minimize_with(
     rng: &mut ChaCha8Rng,
     mut observer: impl FnMut(&Iteration),
 ) -> Optimum {
-    let table = SpiralTable::new(params.spiral_u, params.spiral_v);
+    let table = SpiralTable::shared(params.spiral_u, params.spiral_v);
     let spiral_max = match params.spiral {
         Spiral::Literal => 1.0,
         Spiral::Normalized => table.peak(),
@@ -413,6 +438,17 @@ mod tests {
             // The peak: the 2π end's e^{6πv}·2π·sin(4π) is 0; the largest is inside.
             assert!(peak > spiral(u, v, 6.0).abs() * 0.99);
         }
+    }
+
+    #[test]
+    fn shared_tables_are_the_tables_and_built_once() {
+        let (a, b) = (SpiralTable::shared(0.7, 0.3), SpiralTable::shared(0.7, 0.3));
+        assert!(Arc::ptr_eq(&a, &b));
+        assert_eq!(a.samples, SpiralTable::new(0.7, 0.3).samples);
+        assert_eq!(
+            SpiralTable::shared(0.7, 0.31).samples,
+            SpiralTable::new(0.7, 0.31).samples
+        );
     }
 
     #[test]
