@@ -6,6 +6,53 @@ use crate::geometry::{Point, cross};
 /// Samples checked together by [`CubicBezier::curvature_within`] before it may stop.
 const BLOCK: usize = 8;
 
+/// |B'|² below this is a stop (|B'| < 10⁻¹², where [`CubicBezier::curvature`] says ∞).
+const STOPPED: f64 = 1e-24;
+
+/// How far below the screened maximum [`CubicBezier::max_curvature`] still evaluates the
+/// analytic formula (relative, on κ²). The power basis differs from the Bernstein form by a few
+/// units in the 16th digit where the speed is not tiny against the control polygon (the
+/// smoother's arms are at least 10⁻⁴ of their segment), so 10⁻⁶ leaves orders to spare.
+const SCREEN_MARGIN: f64 = 1e-6;
+
+/// B'(t) and B'(t) × B''(t) in the power basis: B' = v0 + v1·t + v2·t², B' × B'' = k0 + k1·t
+/// + k2·t² (the cubic term cancels), for evaluating the curvature at many t cheaply.
+struct PowerTerms {
+    v: [Point; 3],
+    k: [f64; 3],
+}
+
+impl PowerTerms {
+    fn new(c: &CubicBezier) -> Self {
+        let [a, b, c, d] = c.control;
+        let (p0, p1, p2) = ((b - a) * 3.0, (c - b) * 3.0, (d - c) * 3.0);
+        let (v0, v1, v2) = (p0, (p1 - p0) * 2.0, p0 - p1 * 2.0 + p2);
+        Self {
+            v: [v0, v1, v2],
+            k: [cross(v0, v1), 2.0 * cross(v0, v2), cross(v1, v2)],
+        }
+    }
+
+    /// (B' × B'', |B'|²) at t.
+    #[inline]
+    fn at(&self, t: f64) -> (f64, f64) {
+        let [v0, v1, v2] = self.v;
+        let [k0, k1, k2] = self.k;
+        let v = v0 + (v1 + v2 * t) * t;
+        (k0 + (k1 + k2 * t) * t, v.length_squared())
+    }
+
+    /// κ(t)² (∞ where the curve stops).
+    fn squared_curvature(&self, t: f64) -> f64 {
+        let (k, s2) = self.at(t);
+        if s2 < STOPPED {
+            f64::INFINITY
+        } else {
+            k * k / (s2 * s2 * s2)
+        }
+    }
+}
+
 /// A cubic Bezier curve by its four control points T0 … T3.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CubicBezier {
@@ -50,7 +97,28 @@ impl CubicBezier {
     }
 
     /// The largest analytic curvature over `n` + 1 evenly spaced values of t.
+    ///
+    /// The samples are screened with the squared curvature in the power basis (see
+    /// [`Self::curvature_within`]; no root), and [`Self::curvature`] is evaluated only at those
+    /// within [`SCREEN_MARGIN`] of the screened maximum: the same value as evaluating it at
+    /// every sample, as the two agree far closer than the margin.
     pub fn max_curvature(&self, n: usize) -> f64 {
+        let terms = PowerTerms::new(self);
+        let screened = |i: usize| terms.squared_curvature(i as f64 / n as f64);
+        let top = (0..=n).map(screened).fold(0.0, f64::max);
+        if !top.is_finite() || (0..=n).any(|i| screened(i).is_nan()) {
+            // A stop (κ = ∞) or a NaN somewhere: every sample, as written.
+            return self.max_curvature_everywhere(n);
+        }
+        let floor = top * (1.0 - SCREEN_MARGIN);
+        (0..=n)
+            .filter(|&i| screened(i) >= floor)
+            .map(|i| self.curvature(i as f64 / n as f64))
+            .fold(0.0, f64::max)
+    }
+
+    /// [`Self::max_curvature`] by evaluating [`Self::curvature`] at every sample.
+    fn max_curvature_everywhere(&self, n: usize) -> f64 {
         (0..=n)
             .map(|i| self.curvature(i as f64 / n as f64))
             .fold(0.0, f64::max)
@@ -68,19 +136,13 @@ impl CubicBezier {
         if kappa.is_nan() || kappa < 0.0 {
             return false;
         }
-        let [a, b, c, d] = self.control;
-        let (p0, p1, p2) = ((b - a) * 3.0, (c - b) * 3.0, (d - c) * 3.0);
-        let (v0, v1, v2) = (p0, (p1 - p0) * 2.0, p0 - p1 * 2.0 + p2);
-        let (k0, k1, k2) = (cross(v0, v1), 2.0 * cross(v0, v2), cross(v1, v2));
+        let terms = PowerTerms::new(self);
         let kappa2 = kappa * kappa;
         // Where the curve stops, κ is ∞: over any finite bound (as [`Self::curvature`] says).
         let stopped_is_over = kappa.is_finite();
         let over = |i: usize| {
-            let t = i as f64 / n as f64;
-            let v = v0 + (v1 + v2 * t) * t;
-            let k = k0 + (k1 + k2 * t) * t;
-            let s2 = v.length_squared();
-            if s2 < 1e-24 {
+            let (k, s2) = terms.at(i as f64 / n as f64);
+            if s2 < STOPPED {
                 stopped_is_over
             } else {
                 k * k > kappa2 * (s2 * s2 * s2)
@@ -215,6 +277,38 @@ mod tests {
         let stops = CubicBezier::new(Point::ZERO, Point::ZERO, Point::ZERO, Point::new(1.0, 1.0));
         assert!(!stops.curvature_within(16, 1e9));
         assert!(stops.curvature_within(16, f64::INFINITY));
+    }
+
+    #[test]
+    fn the_screened_maximum_is_the_maximum_of_every_sample() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(15);
+        for i in 0..3000 {
+            // Random curves, and the smoother's: short arms (down to 10⁻⁴ of the segment).
+            let b = if i % 2 == 0 {
+                let mut p =
+                    || Point::new(rng.random_range(-50.0..50.0), rng.random_range(-50.0..50.0));
+                CubicBezier::new(p(), p(), p(), p())
+            } else {
+                let (a, e) = (Point::ZERO, Point::new(rng.random_range(0.1..30.0), 0.0));
+                let turn = |r: f64| Point::new(r.cos(), r.sin());
+                let s = 10f64.powf(rng.random_range(-4.0..-0.3)) * e.x;
+                let (ta, tb) = (
+                    turn(rng.random_range(-1.5..1.5)),
+                    turn(rng.random_range(-1.5..1.5)),
+                );
+                CubicBezier::new(a, a + ta * s, e - tb * s, e)
+            };
+            for n in [8, 64, 256] {
+                assert_eq!(
+                    b.max_curvature(n),
+                    b.max_curvature_everywhere(n),
+                    "{b:?} {n}"
+                );
+            }
+        }
+        let stops = CubicBezier::new(Point::ZERO, Point::ZERO, Point::ZERO, Point::new(1.0, 1.0));
+        assert_eq!(stops.max_curvature(16), f64::INFINITY);
     }
 
     #[test]
