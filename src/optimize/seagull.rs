@@ -176,6 +176,9 @@ pub struct SpiralTable {
     samples: Vec<f64>,
 }
 
+/// The tables [`SpiralTable::shared`] keeps, by the bits of (u, v).
+type SharedTables = Vec<((u64, u64), Arc<SpiralTable>)>;
+
 /// How many (u, v) tables [`SpiralTable::shared`] keeps (32 KiB each); a parameter sweep past
 /// that builds the others afresh.
 pub const SHARED_TABLES: usize = 16;
@@ -195,7 +198,7 @@ impl SpiralTable {
     /// (its 4,097 exp and sin cost about a tenth of one corridor's iSOA run) and shared; the
     /// same samples as [`Self::new`].
     pub fn shared(u: f64, v: f64) -> Arc<SpiralTable> {
-        static TABLES: Mutex<Vec<((u64, u64), Arc<SpiralTable>)>> = Mutex::new(Vec::new());
+        static TABLES: Mutex<SharedTables> = Mutex::new(Vec::new());
         let key = (u.to_bits(), v.to_bits());
         // A poisoned lock only means another thread panicked while pushing: the tables in it
         // are whole (each is built before the push).
