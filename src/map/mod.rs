@@ -39,7 +39,8 @@ pub const DEFAULT_IMAGE_RESOLUTION: f64 = 0.1;
 /// Resolution of a Moving AI `.map` cell unless given, m.
 pub const DEFAULT_MOVINGAI_RESOLUTION: f64 = 1.0;
 /// [`OccupancyMap::segment_is_clear`]'s stretch for the exact test, in pixels: where the
-/// distance field's bound cannot step this far, this much is tested pixel by pixel.
+/// distance field's bound cannot step this far (nor to the segment's end), this much is
+/// tested pixel by pixel.
 const CLEAR_STEP_PX: f64 = 2.0;
 
 /// Why a map could not be loaded. Every message names the file and the problem.
@@ -387,7 +388,8 @@ impl OccupancyMap {
     /// It walks the segment with `field` (the distance to occupied squares is 1-Lipschitz, so a
     /// point whose lower bound is ℓ > need clears every point within ℓ − need of it) and asks
     /// the exact pixel test only on the short stretches where that bound is too weak to take a
-    /// step of [`CLEAR_STEP_PX`] pixels. `field` must be this map's.
+    /// step of [`CLEAR_STEP_PX`] pixels or to reach the segment's end. `field` must be this
+    /// map's.
     pub fn segment_is_clear(&self, field: &DistanceField, a: Point, b: Point, need: f64) -> bool {
         let bounds = self.bounds();
         if bounds.inner_distance(a) < need || bounds.inner_distance(b) < need {
