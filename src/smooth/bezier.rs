@@ -105,10 +105,14 @@ impl CubicBezier {
     pub fn max_curvature(&self, n: usize) -> f64 {
         let terms = PowerTerms::new(self);
         let screened = |i: usize| terms.squared_curvature(i as f64 / n as f64);
-        let top = (0..=n).map(screened).fold(0.0, f64::max);
-        if !top.is_finite() || (0..=n).any(|i| screened(i).is_nan()) {
-            // A stop (κ = ∞) or a NaN somewhere: every sample, as written.
-            return self.max_curvature_everywhere(n);
+        let mut top = 0.0f64;
+        for i in 0..=n {
+            let s = screened(i);
+            if !s.is_finite() {
+                // A stop (κ = ∞) or a NaN: every sample, as written.
+                return self.max_curvature_everywhere(n);
+            }
+            top = top.max(s);
         }
         let floor = top * (1.0 - SCREEN_MARGIN);
         (0..=n)
