@@ -33,10 +33,14 @@ const FIRST_REACH: f64 = 1.0;
 /// The robot centre's samples along every piece, at most `spacing` apart, each with its
 /// piece; and the largest gap between consecutive samples.
 fn sample_pieces(trajectory: &Trajectory, spacing: f64) -> (Vec<(Point, usize)>, f64) {
-    let mut samples = Vec::new();
+    let per_piece: Vec<Vec<Point>> = trajectory
+        .pieces
+        .iter()
+        .map(|piece| piece.curve.sample(spacing))
+        .collect();
+    let mut samples = Vec::with_capacity(per_piece.iter().map(Vec::len).sum());
     let mut max_gap = 0.0f64;
-    for (k, piece) in trajectory.pieces.iter().enumerate() {
-        let pts = piece.curve.sample(spacing);
+    for (k, pts) in per_piece.into_iter().enumerate() {
         max_gap = pts
             .windows(2)
             .map(|w| w[0].distance(w[1]))
@@ -44,6 +48,23 @@ fn sample_pieces(trajectory: &Trajectory, spacing: f64) -> (Vec<(Point, usize)>,
         samples.extend(pts.into_iter().map(|p| (p, k)));
     }
     (samples, max_gap)
+}
+
+/// Consecutive samples bounded together in [`certify_with_field`]'s first pass.
+const BLOCK: usize = 16;
+
+/// A lower bound of the clearance of every point of `points` (not empty), given a lower bound
+/// `lower_at` of the clearance at one point: `lower_at` at the centre of their bounding box
+/// less half its diagonal, as the clearance is 1-Lipschitz; the diagonal is taken a hair
+/// longer, so that rounding cannot make the bound too high.
+fn box_lower_bound(points: impl Iterator<Item = Point>, lower_at: impl Fn(Point) -> f64) -> f64 {
+    let (lo, hi) = points.fold(
+        (Point::splat(f64::INFINITY), Point::splat(f64::NEG_INFINITY)),
+        |(lo, hi), p| (lo.min(p), hi.max(p)),
+    );
+    let centre = (lo + hi) * 0.5;
+    let scale = 1.0 + centre.x.abs().max(centre.y.abs());
+    lower_at(centre) - ((hi - lo).length() * 0.5 * (1.0 + 1e-9) + 1e-12 * scale)
 }
 
 /// The running verdict over the samples: the exact minimum and where, and the violations.
@@ -170,7 +191,7 @@ pub fn certify_point(p: Point, map: &OccupancyMap, robot_radius: f64) -> Certifi
 
 /// [`certify`] with a precomputed [`DistanceField`] of the map (build it once per map): the
 /// same certificate, but the exact distance is computed only for the samples whose lower bound
-/// could still be the minimum or a violation, nearest first.
+/// could still be the minimum or a violation (first bounded a block of samples at a time).
 pub fn certify_with_field(
     trajectory: &Trajectory,
     map: &OccupancyMap,
@@ -182,43 +203,49 @@ pub fn certify_with_field(
     }
     let (samples, max_gap) = sample_pieces(trajectory, map.resolution() / 4.0);
     let bounds = map.bounds();
-    let lower: Vec<f64> = samples
-        .iter()
-        .map(|&(p, _)| field.lower_bound(p).min(bounds.inner_distance(p).max(0.0)))
-        .collect();
+    let lower = |p: Point| field.lower_bound(p).min(bounds.inner_distance(p).max(0.0));
     let exact =
         |p: Point| map.clearance(p, field.upper_bound(p).min(map.width_m() + map.height_m()));
-    // The sample of the smallest lower bound is the first one the loop below measures, and
-    // its clearance bounds the minimum: only the samples whose lower bound is within it (or
-    // within R) can be measured at all, so only they are sorted.
-    let first = (0..samples.len()).min_by(|&a, &b| lower[a].total_cmp(&lower[b]));
-    let reach = first
-        .map_or(f64::INFINITY, |i| exact(samples[i].0))
-        .max(robot_radius);
-    let mut order: Vec<(f64, usize)> = (0..samples.len())
-        .filter(|&i| lower[i] <= reach)
-        .map(|i| (lower[i], i))
+    // First one bound per block of samples: most blocks are far from every obstacle, and
+    // their samples need no bound of their own.
+    let block = |b: usize| b * BLOCK..((b + 1) * BLOCK).min(samples.len());
+    let block_lower: Vec<f64> = (0..samples.len().div_ceil(BLOCK))
+        .map(|b| box_lower_bound(samples[block(b)].iter().map(|s| s.0), lower))
         .collect();
-    order.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    // The clearance of any sample bounds the minimum; the one of the smallest lower bound in
+    // the block of the smallest bound is a close one.
+    let first = (0..block_lower.len())
+        .min_by(|&a, &b| block_lower[a].total_cmp(&block_lower[b]))
+        .and_then(|b| {
+            block(b).min_by(|&i, &j| lower(samples[i].0).total_cmp(&lower(samples[j].0)))
+        });
+    let reach = first.map_or(f64::INFINITY, |i| exact(samples[i].0));
     let mut tally = Tally::new(trajectory.pieces.len());
-    for &(_, i) in &order {
-        // Nothing further along the order can be below the minimum or below R.
-        let threshold = tally.min.max(robot_radius);
-        if lower[i] > threshold {
-            break;
+    for (b, &block_bound) in block_lower.iter().enumerate() {
+        // Only a clearance up to the threshold counts (a new minimum, a tie, a violation):
+        // a block or a sample whose lower bound is above it is skipped. The threshold only
+        // falls, so every sample at the final minimum (or below R) is measured exactly.
+        let threshold = |tally: &Tally| tally.min.min(reach).max(robot_radius);
+        if block_bound > threshold(&tally) {
+            continue;
         }
-        let (p, k) = samples[i];
-        // Only a clearance up to the threshold counts (a new minimum, a tie, a violation), so
-        // the scan is capped just above it; a capped answer (the true value is above the
-        // threshold) is left out. A smaller cap is a smaller disc of pixels to scan.
-        let cap = threshold.next_up();
-        let upper = field.upper_bound(p).min(map.width_m() + map.height_m());
-        if upper < cap {
-            tally.add(i, k, map.clearance(p, upper), robot_radius);
-        } else {
-            let d = map.clearance(p, cap);
-            if d < cap {
-                tally.add(i, k, d, robot_radius);
+        for i in block(b) {
+            let (p, k) = samples[i];
+            let threshold = threshold(&tally);
+            if lower(p) > threshold {
+                continue;
+            }
+            // The scan is capped just above the threshold, and a capped answer (the true
+            // value is above it) is left out. A smaller cap is a smaller disc of pixels.
+            let cap = threshold.next_up();
+            let upper = field.upper_bound(p).min(map.width_m() + map.height_m());
+            if upper < cap {
+                tally.add(i, k, map.clearance(p, upper), robot_radius);
+            } else {
+                let d = map.clearance(p, cap);
+                if d < cap {
+                    tally.add(i, k, d, robot_radius);
+                }
             }
         }
     }
@@ -320,5 +347,40 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn the_field_gives_the_plain_certificate_on_random_maps_and_trajectories() {
+        use rand::{Rng, SeedableRng};
+        // Solid blocks and speckle, 6 m × 6 m at 0.05 m/px; curved and straight trajectories
+        // through them, radii from grazing to violating: every field of the certificate is the
+        // plain certifier's (the block bounds and the skipped samples change nothing).
+        let blocks = OccupancyMap::from_fn(120, 120, 0.05, |c, r| {
+            (c / 13 + r / 17) % 3 == 0 && (c % 13 > 2 || r % 17 > 4)
+        });
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(21);
+        let (mut certified, mut violated) = (0, 0);
+        for map in [blocks, crate::map::speckle::speckle(120, 0.05, 0.01, 4)] {
+            let field = DistanceField::new(&map);
+            for _ in 0..60 {
+                let n = rng.random_range(2..6);
+                let path: Vec<Point> = (0..n)
+                    .map(|_| Point::new(rng.random_range(0.1..5.9), rng.random_range(0.1..5.9)))
+                    .collect();
+                let t = if rng.random_bool(0.5) {
+                    smooth(&path, &SmoothParams::new(3.0), |_, _| true)
+                } else {
+                    Trajectory::polyline(&path)
+                };
+                for r in [0.0, 0.02, 0.05, 0.1, 0.2] {
+                    let plain = certify(&t, &map, r);
+                    let fast = certify_with_field(&t, &map, &field, r);
+                    assert_eq!(plain, fast, "{path:?} {r}");
+                    certified += usize::from(fast.certified);
+                    violated += usize::from(fast.violations > 0);
+                }
+            }
+        }
+        assert!(certified > 20 && violated > 200, "{certified} {violated}");
     }
 }

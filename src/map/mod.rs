@@ -688,7 +688,16 @@ mod tests {
 
     #[test]
     fn the_pruned_scan_gives_the_full_scans_minimum_bit_for_bit() {
-        let map = speckle::speckle(120, 0.05, 0.02, 5);
+        // Speckle, and solid blocks (rows of many occupied pixels).
+        let blocks = OccupancyMap::from_fn(120, 120, 0.05, |c, r| {
+            (c / 13 + r / 17) % 3 == 0 && (c % 13 > 2 || r % 17 > 4)
+        });
+        for map in [speckle::speckle(120, 0.05, 0.02, 5), blocks] {
+            pruned_scan_matches_the_full_scan(&map);
+        }
+    }
+
+    fn pruned_scan_matches_the_full_scan(map: &OccupancyMap) {
         let mut x = 987654321u64;
         let mut next = || {
             x = x
@@ -715,7 +724,7 @@ mod tests {
             let fast = map.nearest_square(lo, hi, max, seg);
             assert_eq!(
                 fast,
-                nearest_square_full(&map, lo, hi, max, seg),
+                nearest_square_full(map, lo, hi, max, seg),
                 "{a:?} {b:?} {max}"
             );
             zero += usize::from(fast == 0.0);
@@ -729,14 +738,14 @@ mod tests {
                 };
                 assert_eq!(
                     d,
-                    nearest_square_full(&map, qa, qa, max, point),
+                    nearest_square_full(map, qa, qa, max, point),
                     "{a:?} {max}"
                 );
             }
         }
         assert!(
             zero > 50 && zero < 3000,
-            "{zero} of the segments touch a pixel"
+            "{zero} of the segments and points touch a pixel"
         );
     }
 

@@ -175,14 +175,21 @@ impl CubicBezier {
         let blossom = |u: f64, v: f64| {
             p0 * ((1.0 - u) * (1.0 - v)) + p1 * ((1.0 - u) * v + u * (1.0 - v)) + p2 * (u * v)
         };
-        let mut out = vec![a];
-        for k in 0..PARTS {
-            let (t0, t1) = (k as f64 / PARTS as f64, (k + 1) as f64 / PARTS as f64);
+        let part = |k: usize| (k as f64 / PARTS as f64, (k + 1) as f64 / PARTS as f64);
+        let counts: [usize; PARTS] = std::array::from_fn(|k| {
+            let (t0, t1) = part(k);
             let bound = blossom(t0, t0)
                 .length()
                 .max(blossom(t0, t1).length())
                 .max(blossom(t1, t1).length());
-            let n = ((bound * (t1 - t0) / spacing).ceil() as usize).max(1);
+            ((bound * (t1 - t0) / spacing).ceil() as usize).max(1)
+        });
+        // Reserved once (a hint only: capped, and saturating for a degenerate spacing).
+        let total = counts.iter().fold(1usize, |sum, &n| sum.saturating_add(n));
+        let mut out = Vec::with_capacity(total.min(1 << 20));
+        out.push(a);
+        for (k, &n) in counts.iter().enumerate() {
+            let (t0, t1) = part(k);
             out.extend((1..=n).map(|i| self.point(t0 + (t1 - t0) * i as f64 / n as f64)));
         }
         if let Some(last) = out.last_mut() {
