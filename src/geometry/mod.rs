@@ -147,15 +147,18 @@ impl Polygon {
     }
 }
 
-/// The length of a polyline, m (the sum of its segments, in order).
 /// ⌊x⌋ as an index below `len` (≥ 1): 0 for x < 1 or NaN, `len` − 1 from x ≥ `len` − 1 on.
 /// It equals `x.floor().clamp(0.0, (len - 1) as f64) as usize` for every x, without the libm
-/// call `floor` is on baseline x86-64: the cast truncates (floor for x ≥ 0) and saturates.
+/// call `floor` is on baseline x86-64: x is clamped first (`max` takes NaN to 0), so that the
+/// cast only truncates (floor for x ≥ 0) and a signed conversion is enough.
 #[inline]
 pub fn floor_index(x: f64, len: usize) -> usize {
-    (x as usize).min(len.saturating_sub(1))
+    let top = len.saturating_sub(1);
+    // The last `min`: `top as f64` may round up past `top` for len > 2^53.
+    (x.max(0.0).min(top as f64) as i64 as usize).min(top)
 }
 
+/// The length of a polyline, m (the sum of its segments, in order).
 pub fn polyline_length(points: &[Point]) -> f64 {
     // `+ 0.0`: an empty sum is −0.
     points.windows(2).map(|w| w[0].distance(w[1])).sum::<f64>() + 0.0

@@ -417,6 +417,59 @@ impl OccupancyMap {
         length > 0.0 || self.segment_clearance(a, b, need) >= need
     }
 
+    /// Whether every segment of the polyline `points` keeps clearance ≥ `need`: the verdict of
+    /// [`OccupancyMap::segment_is_clear`] on each, at once. A run of consecutive segments
+    /// within [`CLEAR_STEP_PX`] pixels is bounded together with `field` (the bound at its box's
+    /// centre less half the box's diagonal) and, when that is too weak, tested in one pixel
+    /// scan for all of them: the smoother's dense polylines have segments of a fraction of a
+    /// pixel, whose scans would cover the same pixels again and again. `field` must be this
+    /// map's.
+    pub fn polyline_is_clear(&self, field: &DistanceField, points: &[Point], need: f64) -> bool {
+        /// Segments tested together at most (a bound on one scan's work).
+        const MAX_RUN: usize = 64;
+        let bounds = self.bounds();
+        // The wall's distance along a segment is smallest at an end (the box is convex).
+        if points.len() < 2 || points.iter().any(|&p| bounds.inner_distance(p) < need) {
+            return points.len() < 2;
+        }
+        let res = self.resolution;
+        let chunk = CLEAR_STEP_PX * res;
+        let pixel = |p: Point| (p - self.origin) / res;
+        let mut first = 0;
+        while first + 1 < points.len() {
+            // The run: segments first → first + 1, … while the box stays within a chunk.
+            let (mut lo, mut hi) = (
+                points[first].min(points[first + 1]),
+                points[first].max(points[first + 1]),
+            );
+            let mut end = first + 1;
+            while end + 1 < points.len() && end - first < MAX_RUN {
+                let (l, h) = (lo.min(points[end + 1]), hi.max(points[end + 1]));
+                if (h - l).length() > chunk {
+                    break;
+                }
+                (lo, hi, end) = (l, h, end + 1);
+            }
+            let run = &points[first..=end];
+            first = end;
+            let centre = (lo + hi) * 0.5;
+            let slack = (hi - lo).length() * 0.5 * (1.0 + 1e-9)
+                + 1e-12 * (1.0 + centre.x.abs().max(centre.y.abs()));
+            if field.lower_bound(centre) - slack >= need {
+                continue;
+            }
+            let nearest = self.nearest_square(pixel(lo), pixel(hi), need, |sq| {
+                run.windows(2)
+                    .map(|w| segment_square_distance(pixel(w[0]), pixel(w[1]), sq, sq + Point::ONE))
+                    .fold(f64::INFINITY, f64::min)
+            });
+            if nearest < need {
+                return false;
+            }
+        }
+        true
+    }
+
     /// The smallest `distance(lower-left corner)` (in pixels, × resolution for metres) over the
     /// occupied pixels within `max` of the pixel-space box [lo, hi], capped at `max`.
     ///
@@ -782,6 +835,50 @@ mod tests {
             if exact { clear += 1 } else { blocked += 1 }
         }
         // Both verdicts occur often enough for the comparison to mean something.
+        assert!(
+            clear > 300 && blocked > 300,
+            "{clear} clear, {blocked} blocked"
+        );
+    }
+
+    #[test]
+    fn a_polyline_is_clear_exactly_when_each_of_its_segments_is() {
+        // Speckle and solid blocks at 0.05 m/px; wiggly polylines of 2–200 steps of 0.1 to
+        // 1.5 px (the smoother's dense polylines) and a few long ones, anywhere in and around
+        // the map, needed clearances from 0 to 0.3 m.
+        use rand::{Rng, SeedableRng};
+        let blocks = OccupancyMap::from_fn(200, 160, 0.05, |c, r| {
+            (c / 13 + r / 17) % 3 == 0 && (c % 13 > 2 || r % 17 > 4)
+        });
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(31);
+        let (mut clear, mut blocked) = (0, 0);
+        for map in [speckle::speckle(200, 0.05, 0.01, 3), blocks] {
+            let field = DistanceField::new(&map);
+            for i in 0..1500 {
+                let n = rng.random_range(2..200);
+                let step = if i % 10 == 0 {
+                    1.0
+                } else {
+                    map.resolution() * rng.random_range(0.1..1.5)
+                };
+                let mut p = Point::new(rng.random_range(-0.5..10.5), rng.random_range(-0.5..8.5));
+                let mut heading: f64 = rng.random_range(0.0..std::f64::consts::TAU);
+                let mut points = vec![p];
+                for _ in 1..n {
+                    heading += rng.random_range(-0.3..0.3);
+                    p += Point::new(heading.cos(), heading.sin()) * step;
+                    points.push(p);
+                }
+                let need = [0.0, 0.05, 0.1, 0.3][i % 4] * rng.random_range(0.5..1.0);
+                let each = points
+                    .windows(2)
+                    .all(|w| map.segment_is_clear(&field, w[0], w[1], need));
+                assert_eq!(map.polyline_is_clear(&field, &points, need), each, "{i}");
+                if each { clear += 1 } else { blocked += 1 }
+            }
+            assert!(map.polyline_is_clear(&field, &[Point::new(5.0, 4.0)], 0.1));
+            assert!(map.polyline_is_clear(&field, &[], 0.1));
+        }
         assert!(
             clear > 300 && blocked > 300,
             "{clear} clear, {blocked} blocked"

@@ -25,7 +25,7 @@ pub use evaluate::{
 };
 pub use observer::{NoObserver, Observer, Stage, StageEvent};
 pub use plan::{
-    MethodRun, PlanError, QueryTiming, Smoothed, certify_polyline, corridors, plan,
+    MethodRun, PixelFreeSpace, PlanError, QueryTiming, Smoothed, certify_polyline, corridors, plan,
     smooth_certified,
 };
 pub use prepare::{

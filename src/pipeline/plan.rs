@@ -9,7 +9,7 @@ use crate::geometry::Point;
 use crate::map::{DistanceField, OccupancyMap, Query};
 use crate::optimize::Optimized;
 use crate::route::{Corridor, RouteError};
-use crate::smooth::{SmoothParams, Trajectory};
+use crate::smooth::{FreeSpace, SmoothParams, Trajectory};
 
 use super::{ConfigError, MethodConfig, Observer, Prepared, Stage, StageEvent};
 
@@ -18,6 +18,36 @@ use super::{ConfigError, MethodConfig, Observer, Prepared, Stage, StageEvent};
 pub struct Smoothed {
     pub trajectory: Trajectory,
     pub certificate: Certificate,
+}
+
+/// The free space of a tightened path (which leaves the method's configuration space): the
+/// segments keeping `need` from the pixels themselves, tested with the map's distance field.
+#[derive(Debug, Clone, Copy)]
+pub struct PixelFreeSpace<'a> {
+    pub map: &'a OccupancyMap,
+    pub field: &'a DistanceField,
+    pub need: f64,
+}
+
+impl<'a> PixelFreeSpace<'a> {
+    /// A robot of radius `r`, kept a hair more than r away ([`crate::geometry::tol::SAME_POINT`]).
+    pub fn new(map: &'a OccupancyMap, field: &'a DistanceField, r: f64) -> Self {
+        Self {
+            map,
+            field,
+            need: r + crate::geometry::tol::SAME_POINT,
+        }
+    }
+}
+
+impl FreeSpace for PixelFreeSpace<'_> {
+    fn segment_is_free(&self, a: Point, b: Point) -> bool {
+        self.map.segment_is_clear(self.field, a, b, self.need)
+    }
+
+    fn polyline_is_free(&self, points: &[Point]) -> bool {
+        self.map.polyline_is_clear(self.field, points, self.need)
+    }
 }
 
 /// Per-query times of the method, ms.
@@ -157,9 +187,14 @@ pub fn plan(
     let field = Some(&prepared.field);
     observer.starting(Stage::Trajectory);
     let (smoothed, smooth, certify) = match &tightened {
-        Some(tt) => smooth_certified(map, field, r, &tt.points, &config.smooth, |a, b| {
-            map.segment_is_clear(&prepared.field, a, b, r + crate::geometry::tol::SAME_POINT)
-        }),
+        Some(tt) => smooth_certified(
+            map,
+            field,
+            r,
+            &tt.points,
+            &config.smooth,
+            PixelFreeSpace::new(map, &prepared.field, r),
+        ),
         None => smooth_certified(map, field, r, &best.points, &config.smooth, |a, b| {
             prepared.free.segment_is_free(a, b)
         }),
@@ -219,9 +254,9 @@ pub fn corridors(
     Ok(found)
 }
 
-/// Stage 6: smooths `path` with the free-space test `is_free(a, b)` for the smoother's safety
-/// checks, certifies the result against `map` for robot radius `r` (with the map's distance
-/// field when there is one: same verdict, faster), and replaces every piece the certifier
+/// Stage 6: smooths `path` with the free-space test `free` for the smoother's safety checks,
+/// certifies the result against `map` for robot radius `r` (with the map's distance field
+/// when there is one: same verdict, faster), and replaces every piece the certifier
 /// rejects by its straight segment (then certifies again). Returns the smoothing and the
 /// certification times, ms.
 pub fn smooth_certified(
@@ -230,10 +265,10 @@ pub fn smooth_certified(
     r: f64,
     path: &[Point],
     params: &SmoothParams,
-    is_free: impl Fn(Point, Point) -> bool,
+    free: impl FreeSpace,
 ) -> (Smoothed, f64, f64) {
     let t0 = Instant::now();
-    let mut trajectory = crate::smooth::smooth(path, params, is_free);
+    let mut trajectory = crate::smooth::smooth(path, params, free);
     let smooth = ms(t0);
     let t1 = Instant::now();
     let check = |t: &Trajectory| match field {

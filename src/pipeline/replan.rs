@@ -186,10 +186,7 @@ pub fn replan(
                 r,
                 &t.points,
                 &config.smooth,
-                |a, b| {
-                    let need = r + crate::geometry::tol::SAME_POINT;
-                    updated.map.segment_is_clear(updated.field, a, b, need)
-                },
+                super::PixelFreeSpace::new(updated.map, updated.field, r),
             ),
             None => smooth_certified(
                 updated.map,

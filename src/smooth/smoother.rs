@@ -14,12 +14,13 @@
 //!   estimated as the paper does, by three-point circles on the sampled curve (Eq. 12), and
 //!   verified with the analytic curvature; both must stay ≤ κ_max.
 //! - Safety: the piece's bounding polyline (Algorithm 3) and a dense polyline along the curve
-//!   must stay in the free space (`is_free`, the configuration space: R already included).
+//!   must stay in the free space (`free`, the configuration space: R already included).
 //! - A piece with no such curve (too sharp a turn for κ_max over too short a segment, a
 //!   reversal, or no safe curve) keeps its straight segment — a *fallback*, reported.
 
 use super::bezier::{CubicBezier, three_point_curvature};
 use super::bounding_polyline::bounding_polyline;
+use super::free_space::FreeSpace;
 use super::golden::smallest_feasible;
 use crate::geometry::{Point, cross};
 
@@ -150,8 +151,8 @@ const ESTIMATE_SAMPLES: usize = 64;
 /// Arm factors tried before the golden-section search, largest first.
 const ARM_GRID: [f64; 10] = [0.5, 0.45, 0.4, 0.35, 0.3, 0.25, 0.2, 0.15, 0.1, 0.05];
 
-/// Smooths `path` (start to goal); `is_free(a, b)` tells whether a segment stays in the free
-/// configuration space.
+/// Smooths `path` (start to goal); `free` tells whether a segment (or a polyline) stays in
+/// the free configuration space.
 ///
 /// ```
 /// use gullpath::geometry::Point;
@@ -167,12 +168,8 @@ const ARM_GRID: [f64; 10] = [0.5, 0.45, 0.4, 0.35, 0.3, 0.25, 0.2, 0.15, 0.1, 0.
 /// assert!(t.max_curvature() <= 2.5 + 1e-9);
 /// assert!(t.length() > 10.0 && t.length() < 10.5, "{}", t.length());
 /// ```
-pub fn smooth(
-    path: &[Point],
-    params: &SmoothParams,
-    is_free: impl Fn(Point, Point) -> bool,
-) -> Trajectory {
-    let waypoints = simplify(path, &is_free);
+pub fn smooth(path: &[Point], params: &SmoothParams, free: impl FreeSpace) -> Trajectory {
+    let waypoints = simplify(path, &free);
     let n = waypoints.len();
     if n < 2 {
         return Trajectory {
@@ -202,7 +199,7 @@ pub fn smooth(
         .map(|k| {
             let (a, b) = (waypoints[k], waypoints[k + 1]);
             match (tangents[k], tangents[k + 1]) {
-                (Some(ta), Some(tb)) => piece(a, b, ta, tb, params, &is_free),
+                (Some(ta), Some(tb)) => piece(a, b, ta, tb, params, &free),
                 _ => straight(a, b, Some(FallbackReason::Reversal)),
             }
         })
@@ -218,13 +215,13 @@ const STRAIGHT_TURN: f64 = 1e-3;
 /// The path without repeated points and without the waypoints where it goes (almost) straight
 /// on — the optimiser leaves one on every Maklink line it crosses — so that pieces are not
 /// split needlessly; a waypoint is only dropped when the segment replacing it is free.
-fn simplify(path: &[Point], is_free: &impl Fn(Point, Point) -> bool) -> Vec<Point> {
+fn simplify(path: &[Point], free: &impl FreeSpace) -> Vec<Point> {
     let mut out = dedup_keeping_ends(path);
     let mut k = 1;
     while k + 1 < out.len() {
         let (a, b, c) = (out[k - 1], out[k], out[k + 1]);
         let turn = cross(b - a, c - b).atan2((b - a).dot(c - b)).abs();
-        if turn < STRAIGHT_TURN && is_free(a, c) {
+        if turn < STRAIGHT_TURN && free.segment_is_free(a, c) {
             out.remove(k);
         } else {
             k += 1;
@@ -322,7 +319,7 @@ fn piece(
     ta: Point,
     tb: Point,
     params: &SmoothParams,
-    is_free: &impl Fn(Point, Point) -> bool,
+    free: &impl FreeSpace,
 ) -> Piece {
     let u = (b - a).normalize();
     // Both ends along the segment: it is straight.
@@ -349,8 +346,8 @@ fn piece(
     let c = curve(a, b, ta, tb, s);
     let bounds = bounding_polyline(&c);
     let dense = c.sample(params.check_spacing);
-    let safe = bounds.windows(2).all(|w| is_free(w[0], w[1]))
-        && dense.windows(2).all(|w| is_free(w[0], w[1]));
+    let safe = bounds.windows(2).all(|w| free.segment_is_free(w[0], w[1]))
+        && free.polyline_is_free(&dense);
     if !safe {
         return straight(a, b, Some(FallbackReason::Collision));
     }
