@@ -67,6 +67,25 @@ pub struct ArcNodes {
     pub wall: f64,
 }
 
+/// A segment direction's normal as [`ArcNodes::tangent`] tests it: `n` = d turned by +90°,
+/// and the round-off margin `t` = 10⁻⁹·|n|.
+#[derive(Debug, Clone, Copy)]
+pub struct Normal {
+    n: Point,
+    t: f64,
+}
+
+impl Normal {
+    #[inline]
+    pub fn of(d: Point) -> Self {
+        let n = Point::new(-d.y, d.x);
+        Self {
+            n,
+            t: 1e-9 * n.length(),
+        }
+    }
+}
+
 fn unit(angle: f64) -> Point {
     Point::new(angle.cos(), angle.sin())
 }
@@ -181,9 +200,14 @@ impl ArcNodes {
     /// Whether a segment through point `k` with direction `d` touches the approximation there
     /// without entering it (a normal of the segment lies in the cone, to a round-off margin).
     pub fn tangent(&self, k: usize, d: Point) -> bool {
+        self.tangent_normal(k, Normal::of(d))
+    }
+
+    /// [`ArcNodes::tangent`] for a precomputed [`Normal`] (one segment tested at both ends).
+    #[inline]
+    pub fn tangent_normal(&self, k: usize, normal: Normal) -> bool {
         let (c0, c1) = self.cone(k);
-        let n = Point::new(-d.y, d.x);
-        let t = 1e-9 * n.length();
+        let Normal { n, t } = normal;
         let (s0, s1, mid) = (cross(c0, n), cross(n, c1), n.dot(c0 + c1));
         (s0 >= -t && s1 >= -t && mid > 0.0) || (s0 <= t && s1 <= t && mid < 0.0)
     }

@@ -14,7 +14,7 @@
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
-use super::arcs::{ArcNodes, Side};
+use super::arcs::{ArcNodes, Normal, Side};
 use super::pixel_cspace::PixelObstacles;
 use crate::baselines::Budget;
 use crate::geometry::Point;
@@ -233,7 +233,8 @@ fn search(
             }
             let q = nodes.points[v];
             let d = q - p;
-            if nodes.tangent(v, d) && (u == s || nodes.tangent(u, d)) {
+            let normal = Normal::of(d);
+            if nodes.tangent_normal(v, normal) && (u == s || nodes.tangent_normal(u, normal)) {
                 push(v, q);
             }
         };
