@@ -13,6 +13,40 @@ pub struct Occupancy {
     words: Vec<u64>,
 }
 
+/// The occupied columns of a row range, in increasing order ([`Occupancy::ones_in_row`]):
+/// word by word, the current word's bits lowest first.
+#[derive(Debug, Clone)]
+pub struct OnesInRow<'a> {
+    line: &'a [u64],
+    /// The current word and what is left of its bits.
+    k: usize,
+    word: u64,
+    /// The last word and the mask of its columns in the range.
+    w1: usize,
+    last_mask: u64,
+}
+
+impl Iterator for OnesInRow<'_> {
+    type Item = usize;
+
+    #[inline]
+    fn next(&mut self) -> Option<usize> {
+        while self.word == 0 {
+            if self.k >= self.w1 {
+                return None;
+            }
+            self.k += 1;
+            self.word = self.line[self.k];
+            if self.k == self.w1 {
+                self.word &= self.last_mask;
+            }
+        }
+        let bit = self.word.trailing_zeros() as usize;
+        self.word &= self.word - 1;
+        Some(self.k * 64 + bit)
+    }
+}
+
 impl Occupancy {
     /// `width × height` pixels read row-major from `occupied` (which must hold that many).
     pub fn from_bools(width: usize, height: usize, occupied: &[bool]) -> Self {
@@ -73,27 +107,31 @@ impl Occupancy {
         row: usize,
         first: usize,
         last: usize,
-    ) -> impl Iterator<Item = usize> + '_ {
+    ) -> OnesInRow<'_> {
         let last = last.min(self.width.saturating_sub(1));
         let line = &self.words[row * self.stride..(row + 1) * self.stride];
+        if first > last || self.width == 0 {
+            return OnesInRow {
+                line,
+                k: 0,
+                w1: 0,
+                last_mask: 0,
+                word: 0,
+            };
+        }
         let (w0, w1) = (first / 64, last / 64);
-        let empty = first > last || self.width == 0;
-        (w0..=w1).filter(move |_| !empty).flat_map(move |k| {
-            let mut word = line[k];
-            if k == w0 {
-                word &= u64::MAX << (first % 64);
-            }
-            if k == w1 {
-                word &= u64::MAX >> (63 - last % 64);
-            }
-            std::iter::from_fn(move || {
-                (word != 0).then(|| {
-                    let bit = word.trailing_zeros() as usize;
-                    word &= word - 1;
-                    k * 64 + bit
-                })
-            })
-        })
+        let last_mask = u64::MAX >> (63 - last % 64);
+        let mut word = line[w0] & (u64::MAX << (first % 64));
+        if w0 == w1 {
+            word &= last_mask;
+        }
+        OnesInRow {
+            line,
+            k: w0,
+            w1,
+            last_mask,
+            word,
+        }
     }
 
     /// Row `row` as booleans into `buf` with one free pixel on each side: pixel (row, c) is
