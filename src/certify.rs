@@ -364,9 +364,24 @@ mod tests {
             let field = DistanceField::new(&map);
             for _ in 0..60 {
                 let n = rng.random_range(2..6);
-                let path: Vec<Point> = (0..n)
+                // A third on the half-pixel lattice, axis-parallel like a grid planner's path
+                // (its samples then sit at exact half-pixel distances from squares).
+                let lattice = rng.random_bool(1.0 / 3.0);
+                let mut path: Vec<Point> = (0..n)
                     .map(|_| Point::new(rng.random_range(0.1..5.9), rng.random_range(0.1..5.9)))
                     .collect();
+                if lattice {
+                    let snap = |v: f64| (v / 0.025).round() * 0.025;
+                    for k in 1..path.len() {
+                        let prev = path[k - 1];
+                        path[k] = if k % 2 == 0 {
+                            Point::new(snap(prev.x), snap(path[k].y))
+                        } else {
+                            Point::new(snap(path[k].x), snap(prev.y))
+                        };
+                    }
+                    path[0] = Point::new(snap(path[0].x), snap(path[0].y));
+                }
                 let t = if rng.random_bool(0.5) {
                     smooth(&path, &SmoothParams::new(3.0), |_, _| true)
                 } else {

@@ -488,7 +488,12 @@ impl OccupancyMap {
     ) -> f64 {
         let mut best = max;
         let res = self.resolution;
-        let reach = max / res;
+        // The best distance in pixels, widened by the margin, that a gap must stay below.
+        let limit = |best: f64| best / res * (1.0 + 1e-9) + 1e-9;
+        // The box's reach is widened by the same margin: `lo − max/res` can round up onto a
+        // pixel edge (611.5 − 5.500000000000002 is 606.0), and the square just below it, at a
+        // distance under `max`, would be left out.
+        let reach = limit(max);
         let (w, h) = (self.width as f64, self.height as f64);
         if hi.x + reach < 0.0 || hi.y + reach < 0.0 || lo.x - reach > w || lo.y - reach > h {
             return best;
@@ -497,8 +502,6 @@ impl OccupancyMap {
         let c1 = floor_index(hi.x + reach, self.width);
         let b0 = floor_index(lo.y - reach, self.height);
         let b1 = floor_index(hi.y + reach, self.height);
-        // The best distance in pixels, widened by the margin, that a gap must stay below.
-        let limit = |best: f64| best / res * (1.0 + 1e-9) + 1e-9;
         // Scans row `from_bottom` (its gap to the box `gap_y`); false once the best is 0.
         let scan_row = |from_bottom: usize, gap_y: f64, best: &mut f64| -> bool {
             let l = limit(*best);
@@ -709,27 +712,13 @@ mod tests {
         OccupancyMap::new(Path::new("t"), 3, 2, 0.5, Point::new(1.0, 2.0), occ).unwrap()
     }
 
-    /// The scan of every occupied pixel within `max` of the box, as `nearest_square` was.
-    fn nearest_square_full(
-        m: &OccupancyMap,
-        lo: Point,
-        hi: Point,
-        max: f64,
-        distance: impl Fn(Point) -> f64,
-    ) -> f64 {
+    /// The minimum over every occupied pixel of the map, capped at `max`: what the pruned
+    /// scan must give.
+    fn nearest_square_full(m: &OccupancyMap, max: f64, distance: impl Fn(Point) -> f64) -> f64 {
         let mut best = max;
-        let reach = max / m.resolution;
-        let (w, h) = (m.width as f64, m.height as f64);
-        if hi.x + reach < 0.0 || hi.y + reach < 0.0 || lo.x - reach > w || lo.y - reach > h {
-            return best;
-        }
-        let c0 = (lo.x - reach).floor().clamp(0.0, w - 1.0) as usize;
-        let c1 = (hi.x + reach).floor().clamp(0.0, w - 1.0) as usize;
-        let b0 = (lo.y - reach).floor().clamp(0.0, h - 1.0) as usize;
-        let b1 = (hi.y + reach).floor().clamp(0.0, h - 1.0) as usize;
-        for from_bottom in b0..=b1 {
+        for from_bottom in 0..m.height {
             let row = m.height - 1 - from_bottom;
-            for col in c0..=c1 {
+            for col in 0..m.width {
                 if m.occupied.get(row, col) {
                     let d = distance(Point::new(col as f64, from_bottom as f64));
                     best = best.min(d * m.resolution);
@@ -777,7 +766,7 @@ mod tests {
             let fast = map.nearest_square(lo, hi, max, seg);
             assert_eq!(
                 fast,
-                nearest_square_full(map, lo, hi, max, seg),
+                nearest_square_full(map, max, seg),
                 "{a:?} {b:?} {max}"
             );
             zero += usize::from(fast == 0.0);
@@ -789,17 +778,37 @@ mod tests {
                         .max(Point::ZERO)
                         .length()
                 };
-                assert_eq!(
-                    d,
-                    nearest_square_full(map, qa, qa, max, point),
-                    "{a:?} {max}"
-                );
+                assert_eq!(d, nearest_square_full(map, max, point), "{a:?} {max}");
             }
         }
         assert!(
             zero > 50 && zero < 3000,
             "{zero} of the segments and points touch a pixel"
         );
+    }
+
+    #[test]
+    fn a_scan_capped_just_above_the_distance_finds_it() {
+        // Points on the half-pixel lattice sit at a whole or half number of pixels from many
+        // squares: `lo − max/res` then rounds onto a pixel edge. Capped one step above the
+        // exact distance, the scan must still return it (the certifier caps its scans so).
+        let blocks = OccupancyMap::from_fn(120, 120, 0.1, |c, r| {
+            (c / 13 + r / 17) % 3 == 0 && (c % 13 > 2 || r % 17 > 4)
+        });
+        for map in [blocks, speckle::speckle(120, 0.1, 0.02, 6)] {
+            let mut found = 0;
+            for i in 0..120 {
+                for j in 0..120 {
+                    let p = Point::new(i as f64 * 0.1 + 0.05 * (j % 2) as f64, j as f64 * 0.1);
+                    let d = map.distance_to_occupied(p, 100.0);
+                    if d > 0.0 && d < 100.0 {
+                        assert_eq!(map.distance_to_occupied(p, d.next_up()), d, "{p:?}");
+                        found += 1;
+                    }
+                }
+            }
+            assert!(found > 5000, "{found}");
+        }
     }
 
     #[test]

@@ -102,12 +102,7 @@ impl Occupancy {
 
     /// The columns in `first..=last` of row `row` whose pixel is occupied, in increasing order
     /// (none when `first > last`; `last` is capped at the width).
-    pub fn ones_in_row(
-        &self,
-        row: usize,
-        first: usize,
-        last: usize,
-    ) -> OnesInRow<'_> {
+    pub fn ones_in_row(&self, row: usize, first: usize, last: usize) -> OnesInRow<'_> {
         let last = last.min(self.width.saturating_sub(1));
         let line = &self.words[row * self.stride..(row + 1) * self.stride];
         if first > last || self.width == 0 {
