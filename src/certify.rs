@@ -355,9 +355,7 @@ mod tests {
         // Solid blocks and speckle, 6 m × 6 m at 0.05 m/px; curved and straight trajectories
         // through them, radii from grazing to violating: every field of the certificate is the
         // plain certifier's (the block bounds and the skipped samples change nothing).
-        let blocks = OccupancyMap::from_fn(120, 120, 0.05, |c, r| {
-            (c / 13 + r / 17) % 3 == 0 && (c % 13 > 2 || r % 17 > 4)
-        });
+        let blocks = crate::map::speckle::block_pattern(120, 120, 0.05);
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(21);
         let (mut certified, mut violated) = (0, 0);
         for map in [blocks, crate::map::speckle::speckle(120, 0.05, 0.01, 4)] {

@@ -731,9 +731,7 @@ mod tests {
     #[test]
     fn the_pruned_scan_gives_the_full_scans_minimum_bit_for_bit() {
         // Speckle, and solid blocks (rows of many occupied pixels).
-        let blocks = OccupancyMap::from_fn(120, 120, 0.05, |c, r| {
-            (c / 13 + r / 17) % 3 == 0 && (c % 13 > 2 || r % 17 > 4)
-        });
+        let blocks = speckle::block_pattern(120, 120, 0.05);
         for map in [speckle::speckle(120, 0.05, 0.02, 5), blocks] {
             pruned_scan_matches_the_full_scan(&map);
         }
@@ -792,9 +790,7 @@ mod tests {
         // Points on the half-pixel lattice sit at a whole or half number of pixels from many
         // squares: `lo − max/res` then rounds onto a pixel edge. Capped one step above the
         // exact distance, the scan must still return it (the certifier caps its scans so).
-        let blocks = OccupancyMap::from_fn(120, 120, 0.1, |c, r| {
-            (c / 13 + r / 17) % 3 == 0 && (c % 13 > 2 || r % 17 > 4)
-        });
+        let blocks = speckle::block_pattern(120, 120, 0.1);
         for map in [blocks, speckle::speckle(120, 0.1, 0.02, 6)] {
             let mut found = 0;
             for i in 0..120 {
@@ -856,9 +852,7 @@ mod tests {
         // 1.5 px (the smoother's dense polylines) and a few long ones, anywhere in and around
         // the map, needed clearances from 0 to 0.3 m.
         use rand::{Rng, SeedableRng};
-        let blocks = OccupancyMap::from_fn(200, 160, 0.05, |c, r| {
-            (c / 13 + r / 17) % 3 == 0 && (c % 13 > 2 || r % 17 > 4)
-        });
+        let blocks = speckle::block_pattern(200, 160, 0.05);
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(31);
         let (mut clear, mut blocked) = (0, 0);
         for map in [speckle::speckle(200, 0.05, 0.01, 3), blocks] {

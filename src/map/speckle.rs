@@ -18,6 +18,19 @@ pub fn speckle(size: usize, resolution: f64, density: f64, seed: u64) -> Occupan
     OccupancyMap::from_fn(size, size, resolution, |c, r| occupied[r * size + c])
 }
 
+/// A `width` × `height` px map at `resolution` m/px of solid blocks in a diagonal pattern
+/// (13 × 17 px cells, one in three occupied, each with a notch): long runs of occupied
+/// pixels in every row and column, half-pixel lattices of equal distances, and narrow gaps.
+/// The tests of the exact pixel scans use it beside speckle.
+///
+/// # Panics
+/// As [`OccupancyMap::from_fn`].
+pub fn block_pattern(width: usize, height: usize, resolution: f64) -> OccupancyMap {
+    OccupancyMap::from_fn(width, height, resolution, |c, r| {
+        (c / 13 + r / 17) % 3 == 0 && (c % 13 > 2 || r % 17 > 4)
+    })
+}
+
 /// A `width` × `height` px map at `resolution` m/px with `count` random solid obstacles —
 /// axis-aligned rectangles and discs, 0.5–4 m across, placed uniformly (they may overlap and
 /// merge) — drawn from `seed`. Issue 14's large-map query measurements use it.
