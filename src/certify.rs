@@ -5,7 +5,7 @@
 //! examined, so a sample far from everything costs little and the minimum stays exact.
 //! A trajectory is certified when no sample comes closer than the robot radius.
 
-use crate::geometry::Point;
+use crate::geometry::{Point, bounding_box};
 use crate::map::{DistanceField, OccupancyMap};
 use crate::smooth::Trajectory;
 
@@ -52,20 +52,6 @@ fn sample_pieces(trajectory: &Trajectory, spacing: f64) -> (Vec<(Point, usize)>,
 
 /// Consecutive samples bounded together in [`certify_with_field`]'s first pass.
 const BLOCK: usize = 16;
-
-/// A lower bound of the clearance of every point of `points` (not empty), given a lower bound
-/// `lower_at` of the clearance at one point: `lower_at` at the centre of their bounding box
-/// less half its diagonal, as the clearance is 1-Lipschitz; the diagonal is taken a hair
-/// longer, so that rounding cannot make the bound too high.
-fn box_lower_bound(points: impl Iterator<Item = Point>, lower_at: impl Fn(Point) -> f64) -> f64 {
-    let (lo, hi) = points.fold(
-        (Point::splat(f64::INFINITY), Point::splat(f64::NEG_INFINITY)),
-        |(lo, hi), p| (lo.min(p), hi.max(p)),
-    );
-    let centre = (lo + hi) * 0.5;
-    let scale = 1.0 + centre.x.abs().max(centre.y.abs());
-    lower_at(centre) - ((hi - lo).length() * 0.5 * (1.0 + 1e-9) + 1e-12 * scale)
-}
 
 /// The running verdict over the samples: the exact minimum and where, and the violations.
 struct Tally {
@@ -210,7 +196,16 @@ pub fn certify_with_field(
     // their samples need no bound of their own.
     let block = |b: usize| b * BLOCK..((b + 1) * BLOCK).min(samples.len());
     let block_lower: Vec<f64> = (0..samples.len().div_ceil(BLOCK))
-        .map(|b| box_lower_bound(samples[block(b)].iter().map(|s| s.0), lower))
+        .map(|b| {
+            // (Blocks are never empty.) The wall's distance over a box inside the map is
+            // smallest at a corner.
+            bounding_box(samples[block(b)].iter().map(|s| &s.0)).map_or(f64::NEG_INFINITY, |b| {
+                let wall = bounds
+                    .inner_distance(b.min)
+                    .min(bounds.inner_distance(b.max));
+                field.box_lower_bound(&b).min(wall)
+            })
+        })
         .collect();
     // The clearance of any sample bounds the minimum; the one of the smallest lower bound in
     // the block of the smallest bound is a close one.
@@ -220,12 +215,12 @@ pub fn certify_with_field(
             block(b).min_by(|&i, &j| lower(samples[i].0).total_cmp(&lower(samples[j].0)))
         });
     let reach = first.map_or(f64::INFINITY, |i| exact(samples[i].0));
+    // Only a clearance up to the threshold counts (a new minimum, a tie, a violation): a block
+    // or a sample whose lower bound is above it is skipped. The threshold only falls, so every
+    // sample at the final minimum (or below R) is measured exactly.
+    let threshold = |tally: &Tally| tally.min.min(reach).max(robot_radius);
     let mut tally = Tally::new(trajectory.pieces.len());
     for (b, &block_bound) in block_lower.iter().enumerate() {
-        // Only a clearance up to the threshold counts (a new minimum, a tie, a violation):
-        // a block or a sample whose lower bound is above it is skipped. The threshold only
-        // falls, so every sample at the final minimum (or below R) is measured exactly.
-        let threshold = |tally: &Tally| tally.min.min(reach).max(robot_radius);
         if block_bound > threshold(&tally) {
             continue;
         }

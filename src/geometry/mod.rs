@@ -171,11 +171,10 @@ pub fn ring_edges(ring: &[Point]) -> impl Iterator<Item = (Point, Point)> + '_ {
 }
 
 /// Axis-aligned bounding box of a point set; `None` when empty.
-pub fn bounding_box(points: &[Point]) -> Option<Rect> {
-    let first = *points.first()?;
-    let (min, max) = points
-        .iter()
-        .fold((first, first), |(lo, hi), &p| (lo.min(p), hi.max(p)));
+pub fn bounding_box<'a>(points: impl IntoIterator<Item = &'a Point>) -> Option<Rect> {
+    let mut points = points.into_iter();
+    let first = *points.next()?;
+    let (min, max) = points.fold((first, first), |(lo, hi), &p| (lo.min(p), hi.max(p)));
     Some(Rect::new(min, max))
 }
 

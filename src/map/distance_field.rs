@@ -7,7 +7,7 @@
 //! this to skip the exact computation where it cannot matter.
 
 use super::OccupancyMap;
-use crate::geometry::{Point, floor_index};
+use crate::geometry::{Point, Rect, floor_index};
 
 /// Squared distances, in pixels², from each pixel centre to the nearest occupied centre: whole
 /// numbers (dx² + dy²), kept as `u32` (4 bytes a pixel; half the memory and bandwidth of f64).
@@ -251,6 +251,15 @@ impl DistanceField {
         let off = q - Point::new(col as f64 + 0.5, from_bottom as f64 + 0.5);
         let slack = off.length() + std::f64::consts::FRAC_1_SQRT_2;
         ((self.squared_centre_distance(row, col).sqrt() - slack) * self.resolution).max(0.0)
+    }
+
+    /// A lower bound of the same distance for every point of the box `b`, m: the bound at its
+    /// centre less half its diagonal (the distance is 1-Lipschitz), the diagonal taken a hair
+    /// longer so that rounding cannot make the bound too high.
+    pub fn box_lower_bound(&self, b: &Rect) -> f64 {
+        let centre = (b.min + b.max) * 0.5;
+        let scale = 1.0 + centre.x.abs().max(centre.y.abs());
+        self.lower_bound(centre) - ((b.max - b.min).length() * 0.5 * (1.0 + 1e-9) + 1e-12 * scale)
     }
 
     /// An upper bound of the same distance, m: the centre distance plus the way from p to its

@@ -452,10 +452,7 @@ impl OccupancyMap {
             }
             let run = &points[first..=end];
             first = end;
-            let centre = (lo + hi) * 0.5;
-            let slack = (hi - lo).length() * 0.5 * (1.0 + 1e-9)
-                + 1e-12 * (1.0 + centre.x.abs().max(centre.y.abs()));
-            if field.lower_bound(centre) - slack >= need {
+            if field.box_lower_bound(&Rect::new(lo, hi)) >= need {
                 continue;
             }
             let nearest = self.nearest_square(pixel(lo), pixel(hi), need, |sq| {
