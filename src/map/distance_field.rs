@@ -39,9 +39,9 @@ enum Squared {
 const BYTE_CAP: u8 = u8::MAX - 1;
 
 impl Squared {
-    fn from_wide(wide: Vec<u32>) -> Self {
-        let fits = wide.iter().all(|&d| d == NONE || d < u32::from(u16::MAX));
-        if !fits {
+    /// `wide` in 2 bytes a pixel if `max`, its largest finite value, fits.
+    fn from_wide(wide: Vec<u32>, max: u32) -> Self {
+        if max >= u32::from(u16::MAX) {
             return Squared::Wide(wide);
         }
         Squared::Narrow(
@@ -81,100 +81,160 @@ const NONE: u32 = u32::MAX;
 /// The largest squared distance kept; larger ones are stored as this (a lower bound).
 const SATURATED: u32 = u32::MAX - 1;
 
-/// The 1D squared distance transform of `f` (0 at occupied samples, ∞ elsewhere) into `out`.
-fn transform_1d(f: &[f64], out: &mut [f64], v: &mut [usize], z: &mut [f64]) {
-    let n = f.len();
-    let mut k = 0usize;
-    let first = match f.iter().position(|x| x.is_finite()) {
-        Some(i) => i,
-        None => {
-            out.fill(f64::INFINITY);
-            return;
+/// One parabola of a row's lower envelope ([`Envelope`]): column `col`'s (x − col)² + g²,
+/// kept as `g2` = g² and `h` = col² + g², the lowest from x = `start_num / start_den` on (a
+/// fraction, `start_den` > 0, so that every comparison is exact in integers; −∞ for the
+/// envelope's first, never read).
+#[derive(Debug, Clone, Copy, Default)]
+struct Parabola {
+    col: i64,
+    g2: i64,
+    h: i64,
+    start_num: i64,
+    start_den: i64,
+}
+
+/// A row's lower envelope of parabolas (Felzenszwalb & Huttenlocher), built left to right:
+/// its first `len` slots, one slot a column, allocated once for the whole field.
+#[derive(Debug, Default)]
+struct Envelope {
+    len: usize,
+    slots: Vec<Parabola>,
+}
+
+impl Envelope {
+    fn with_capacity(n: usize) -> Self {
+        Self {
+            len: 0,
+            slots: vec![Parabola::default(); n],
         }
-    };
-    v[0] = first;
-    z[0] = f64::NEG_INFINITY;
-    z[1] = f64::INFINITY;
-    for q in first + 1..n {
-        if !f[q].is_finite() {
-            continue;
-        }
-        // Drop the parabolas the new one hides (z[0] = −∞ keeps k ≥ 0).
-        let s = loop {
-            let p = v[k];
-            let s = ((f[q] + (q * q) as f64) - (f[p] + (p * p) as f64)) / (2.0 * (q - p) as f64);
-            if s <= z[k] {
-                k -= 1;
-            } else {
-                break s;
-            }
-        };
-        k += 1;
-        v[k] = q;
-        z[k] = s;
-        z[k + 1] = f64::INFINITY;
     }
-    let mut k = 0usize;
-    for (q, o) in out.iter_mut().enumerate() {
-        while z[k + 1] < q as f64 {
-            k += 1;
+
+    /// Only column `col` at height 0 (an occupied pixel).
+    fn reset_to(&mut self, col: usize) {
+        let col = col as i64;
+        self.slots[0] = Parabola {
+            col,
+            h: col * col,
+            ..Parabola::default()
+        };
+        self.len = 1;
+    }
+
+    /// Adds column `col`'s parabola at height `g` (right of every one so far), dropping those
+    /// it hides: the new one meets the top one at x = (h − top.h) / 2(col − top.col), and the
+    /// top is hidden when that is no later than where the top starts.
+    #[inline]
+    fn push(&mut self, col: usize, g: u32) {
+        let (col, g2) = (col as i64, i64::from(g) * i64::from(g));
+        let mut new = Parabola {
+            col,
+            g2,
+            h: col * col + g2,
+            start_num: 0,
+            start_den: 1,
+        };
+        let mut len = self.len;
+        while let Some(top) = len.checked_sub(1).map(|t| self.slots[t]) {
+            (new.start_num, new.start_den) = (new.h - top.h, 2 * (col - top.col));
+            if len > 1 && new.start_num * top.start_den <= top.start_num * new.start_den {
+                len -= 1;
+            } else {
+                break;
+            }
         }
-        let p = v[k];
-        let d = q as f64 - p as f64;
-        *o = d * d + f[p];
+        self.slots[len] = new;
+        self.len = len + 1;
+    }
+
+    /// Writes the envelope's value at every x of `xs` (increasing) into `row`, px² (at most
+    /// [`SATURATED`]); returns the largest.
+    fn write(&self, row: &mut [u32], xs: std::ops::Range<usize>) -> u32 {
+        let slots = &self.slots[..self.len];
+        let (mut k, mut max) = (0usize, 0u32);
+        let mut p = slots[0];
+        for (x, out) in row[xs.clone()].iter_mut().enumerate() {
+            let x = (x + xs.start) as i64;
+            while let Some(next) = slots.get(k + 1) {
+                if next.start_num <= x * next.start_den {
+                    (k, p) = (k + 1, *next);
+                } else {
+                    break;
+                }
+            }
+            let d = x - p.col;
+            let squared = (d * d + p.g2).min(i64::from(SATURATED)) as u32;
+            max = max.max(squared);
+            *out = squared;
+        }
+        max
     }
 }
 
+/// Phase 2 of the transform on one row, in place: `row[x]` holds the vertical distance g(x)
+/// of column x, px ([`NONE`] where the column has no occupied pixel), and becomes
+/// min over columns u of (x − u)² + g(u)², px² ([`NONE`] when every g is). Exact: the
+/// envelope compares fractions by cross-multiplying. An occupied pixel u (g = 0) hides every
+/// parabola left of it at x ≥ u and every one right of it at x ≤ u, so the envelope so far
+/// is final up to u and starts afresh from u: runs of occupied pixels cost next to nothing.
+/// Returns the largest finite value written.
+fn lower_envelope(row: &mut [u32], envelope: &mut Envelope) -> u32 {
+    envelope.len = 0;
+    // Every x < `done` is written (the g it held already read).
+    let (mut done, mut max) = (0usize, 0u32);
+    for u in 0..row.len() {
+        match row[u] {
+            NONE => {}
+            0 => {
+                if done < u {
+                    envelope.push(u, 0);
+                    max = max.max(envelope.write(row, done..u));
+                }
+                done = u + 1;
+                envelope.reset_to(u);
+            }
+            g => envelope.push(u, g),
+        }
+    }
+    if envelope.len == 0 {
+        row.fill(NONE);
+        return 0;
+    }
+    max.max(envelope.write(row, done..row.len()))
+}
+
 impl DistanceField {
-    /// The field of `map` (about 10 ns per pixel).
+    /// The field of `map` (a few ns per pixel).
     pub fn new(map: &OccupancyMap) -> DistanceField {
         let (w, h) = (map.width(), map.height());
         let occ = map.occupancy();
-        let n = w.max(h);
-        let (mut v, mut z) = (vec![0usize; n], vec![0.0f64; n + 1]);
-        let (mut f, mut out) = (vec![0.0f64; n], vec![0.0f64; n]);
         // Phase 1 (Meijster et al. 2000): the vertical distance to the nearest occupied pixel
-        // of each column, by a downward and an upward sweep over whole rows (cache-friendly).
-        // In whole pixels, u32 like the result; `NONE` where the column has no occupied pixel.
-        let mut vertical = vec![NONE; w * h];
+        // of each column, px, by a downward and an upward sweep over whole rows (each row a
+        // plain loop over the row above or below, then its occupied pixels set to 0).
+        let mut squared = vec![NONE; w * h];
         for r in 0..h {
-            for c in 0..w {
-                vertical[r * w + c] = if occ.get(r, c) {
-                    0
-                } else if r > 0 {
-                    vertical[(r - 1) * w + c].saturating_add(1)
-                } else {
-                    NONE
-                };
+            if r > 0 {
+                let (done, rest) = squared.split_at_mut(r * w);
+                for (d, &above) in rest[..w].iter_mut().zip(&done[(r - 1) * w..]) {
+                    *d = above.saturating_add(1);
+                }
+            }
+            for c in occ.ones_in_row(r, 0, w) {
+                squared[r * w + c] = 0;
             }
         }
         for r in (0..h.saturating_sub(1)).rev() {
-            for c in 0..w {
-                let below = vertical[(r + 1) * w + c].saturating_add(1);
-                if below < vertical[r * w + c] {
-                    vertical[r * w + c] = below;
-                }
+            let (upper, lower) = squared.split_at_mut((r + 1) * w);
+            for (d, &below) in upper[r * w..].iter_mut().zip(&lower[..w]) {
+                *d = (*d).min(below.saturating_add(1));
             }
         }
-        // Phase 2: along each row, the lower envelope of the parabolas (c − c')² + vertical²,
-        // written over the row's vertical distances (one w × h array, not two).
-        let mut squared = vertical;
-        for r in 0..h {
-            let row = &squared[r * w..(r + 1) * w];
-            for (x, &y) in f[..w].iter_mut().zip(row.iter()) {
-                *x = if y == NONE {
-                    f64::INFINITY
-                } else {
-                    f64::from(y) * f64::from(y)
-                };
-            }
-            transform_1d(&f[..w], &mut out[..w], &mut v, &mut z);
-            for (s, &d) in squared[r * w..(r + 1) * w].iter_mut().zip(&out[..w]) {
-                *s = if d.is_finite() {
-                    d.min(f64::from(SATURATED)) as u32
-                } else {
-                    NONE
-                };
+        // Phase 2: each row's lower envelope of parabolas, in place.
+        let mut envelope = Envelope::with_capacity(w);
+        let mut max = 0;
+        if w > 0 {
+            for row in squared.chunks_exact_mut(w) {
+                max = max.max(lower_envelope(row, &mut envelope));
             }
         }
         DistanceField {
@@ -182,7 +242,7 @@ impl DistanceField {
             height: h,
             resolution: map.resolution(),
             origin: map.origin(),
-            squared: Squared::from_wide(squared),
+            squared: Squared::from_wide(squared, max),
         }
     }
 
@@ -298,6 +358,45 @@ mod tests {
         OccupancyMap::new(Path::new("t"), w, h, 0.1, Point::new(-1.0, 2.0), occ).unwrap()
     }
 
+    /// Phase 2 against its definition, min over u of (x − u)² + g(u)², on random rows: sparse
+    /// and dense occupied pixels (g = 0), columns with nothing occupied, large heights.
+    #[test]
+    fn a_rows_lower_envelope_is_the_minimum_over_its_columns() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        let mut envelope = Envelope::with_capacity(300);
+        for case in 0..3000 {
+            let n = rng.random_range(1..300usize);
+            let (p_none, p_zero) = (rng.random::<f64>(), rng.random::<f64>() * 0.3);
+            let scale = [3u32, 40, 1000, 70_000][case % 4];
+            let g: Vec<u32> = (0..n)
+                .map(|_| {
+                    if rng.random::<f64>() < p_none {
+                        NONE
+                    } else if rng.random::<f64>() < p_zero {
+                        0
+                    } else {
+                        rng.random_range(0..scale)
+                    }
+                })
+                .collect();
+            let brute: Vec<u32> = (0..n as i64)
+                .map(|x| {
+                    g.iter()
+                        .enumerate()
+                        .filter(|&(_, &v)| v != NONE)
+                        .map(|(u, &v)| (x - u as i64).pow(2) + i64::from(v).pow(2))
+                        .min()
+                        .map_or(NONE, |d| d.min(i64::from(SATURATED)) as u32)
+                })
+                .collect();
+            let mut row = g.clone();
+            let max = lower_envelope(&mut row, &mut envelope);
+            assert_eq!(row, brute, "case {case}: {g:?}");
+            let finite_max = brute.iter().filter(|&&d| d != NONE).max().copied();
+            assert_eq!(max, finite_max.unwrap_or(0), "case {case}");
+        }
+    }
+
     #[test]
     fn far_pixels_keep_four_bytes_and_near_ones_two_with_the_same_values() {
         for width in [200usize, 300] {
@@ -319,7 +418,7 @@ mod tests {
     #[test]
     fn matches_brute_force_and_bounds_the_square_distance() {
         for seed in 0..6 {
-            let (w, h) = (23 + seed as usize, 17);
+            let (w, h) = (23 + 13 * seed as usize, 17 + 5 * seed as usize);
             let map = random_map(seed, w, h);
             let field = DistanceField::new(&map);
             let occupied: Vec<(usize, usize)> = (0..h)
