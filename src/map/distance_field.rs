@@ -8,6 +8,7 @@
 
 use super::OccupancyMap;
 use crate::geometry::{Point, Rect, floor_index};
+use rayon::prelude::*;
 
 /// Squared distances, in pixels², from each pixel centre to the nearest occupied centre: whole
 /// numbers (dx² + dy²), kept as `u32` (4 bytes a pixel; half the memory and bandwidth of f64).
@@ -229,14 +230,21 @@ impl DistanceField {
                 *d = (*d).min(below.saturating_add(1));
             }
         }
-        // Phase 2: each row's lower envelope of parabolas, in place.
-        let mut envelope = Envelope::with_capacity(w);
-        let mut max = 0;
-        if w > 0 {
-            for row in squared.chunks_exact_mut(w) {
-                max = max.max(lower_envelope(row, &mut envelope));
-            }
-        }
+        // Phase 2: each row's lower envelope of parabolas, in place; the rows are independent,
+        // so they are shared out between rayon's threads (a few dozen rows a job).
+        let max = if w == 0 {
+            0
+        } else {
+            squared
+                .par_chunks_exact_mut(w)
+                .with_min_len(32)
+                .map_init(
+                    || Envelope::with_capacity(w),
+                    |envelope, row| lower_envelope(row, envelope),
+                )
+                .max()
+                .unwrap_or(0)
+        };
         DistanceField {
             width: w,
             height: h,
