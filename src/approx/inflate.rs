@@ -15,6 +15,7 @@
 //! bit. The free space is assembled the same way, one border difference and one small one per
 //! obstacle.
 
+use crate::geometry::SegmentGrid;
 use crate::geometry::geo_bridge::{from_geo, ring_to_geo, to_geo};
 use crate::geometry::{
     Containment, EPS, Point, Polygon, Rect, RingStripes, bounding_box, cross, overlapping_pairs,
@@ -124,19 +125,68 @@ pub fn inflate(
 }
 
 /// Where corner fans are finer than the inflation's `max_join_angle`: at the vertices within
-/// `reach` of one of a polygon's `points` (stage 2b's refined stretches), so the corners near a
-/// passage exceed the disc-swept set by less, and every other corner keeps its few vertices;
-/// finer still near a [`FanSpot`] (a passage less than a pixel wider than 2R).
+/// `reach` of one of a polygon's fine points (stage 2b's refined stretches), so the corners
+/// near a passage exceed the disc-swept set by less, and every other corner keeps its few
+/// vertices; finer still near a [`FanSpot`] (a passage less than a pixel wider than 2R).
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct FineFans {
     /// The finer join angle, rad.
     pub join_angle: f64,
     /// How far from a point a vertex gets it, m.
-    pub reach: f64,
-    /// Per polygon, the points near which its fans are fine (empty: none).
-    pub points: Vec<Vec<Point>>,
+    reach: f64,
+    /// Per polygon, the points near which its fans are fine (none: empty).
+    points: Vec<FinePoints>,
     /// Single points near which every polygon's fans are finer still.
     pub spots: Vec<FanSpot>,
+}
+
+/// One polygon's fine points, bucketed when there are many: [`FineFans::at`] asks for every
+/// vertex of the polygon, many times over in stage 2b, and a long refined stretch has
+/// thousands of points (2,584 on one obstacle of the Willow Garage map).
+#[derive(Debug, Clone, Default)]
+struct FinePoints {
+    points: Vec<Point>,
+    /// Each point's box, grown by the reach (and a hair, for rounding), on a grid; `None`
+    /// when the points are few enough to test one by one.
+    grid: Option<SegmentGrid>,
+}
+
+impl PartialEq for FinePoints {
+    /// The same points (the grid follows from them).
+    fn eq(&self, other: &Self) -> bool {
+        self.points == other.points
+    }
+}
+
+impl FinePoints {
+    /// Below this many points, testing each is cheaper than the grid.
+    const SCANNED: usize = 32;
+
+    fn new(points: Vec<Point>, reach: f64) -> Self {
+        let pad = Point::splat(reach * (1.0 + 1e-9) + 1e-12);
+        let grid = (points.len() > Self::SCANNED)
+            .then(|| bounding_box(&points))
+            .flatten()
+            .map(|b| {
+                let area = Rect::new(b.min - pad, b.max + pad);
+                SegmentGrid::buckets_only(
+                    points.len(),
+                    |k| (points[k] - pad, points[k] + pad),
+                    &area,
+                )
+            });
+        Self { points, grid }
+    }
+
+    /// Whether a point is within `reach` of `v` (`r2` = reach²): the points in `v`'s cell of
+    /// the grid are a superset of those, and the same test picks them out.
+    fn any_within(&self, v: Point, r2: f64) -> bool {
+        let near = |q: &Point| q.distance_squared(v) <= r2;
+        match &self.grid {
+            Some(grid) => grid.any_near(v, v, |k| near(&self.points[k])),
+            None => self.points.iter().any(near),
+        }
+    }
 }
 
 /// A point near which the corner fans of every polygon take at most `join_angle` per tangent
@@ -149,6 +199,32 @@ pub struct FanSpot {
 }
 
 impl FineFans {
+    /// No fine fans yet for `polygons` polygons: fine within `reach` of the points given later
+    /// ([`Self::set_points`]), at `join_angle`.
+    pub fn new(join_angle: f64, reach: f64, polygons: usize) -> Self {
+        Self {
+            join_angle,
+            reach,
+            points: vec![FinePoints::default(); polygons],
+            spots: Vec::new(),
+        }
+    }
+
+    /// How far from a fine point a vertex gets the fine join angle, m.
+    pub fn reach(&self) -> f64 {
+        self.reach
+    }
+
+    /// Makes `points` polygon `polygon`'s fine points (replacing any it had).
+    pub fn set_points(&mut self, polygon: usize, points: Vec<Point>) {
+        self.points[polygon] = FinePoints::new(points, self.reach);
+    }
+
+    /// Every polygon's fine points, polygon by polygon.
+    pub fn points(&self) -> impl Iterator<Item = &Point> {
+        self.points.iter().flat_map(|p| &p.points)
+    }
+
     /// The fine join angle at vertex `v` of polygon `polygon`, if it has one (the finest of
     /// the stretches' and the spots' that reach it).
     pub fn at(&self, polygon: usize, v: Point) -> Option<f64> {
@@ -156,7 +232,7 @@ impl FineFans {
         let stretch = self
             .points
             .get(polygon)
-            .is_some_and(|points| points.iter().any(|q| q.distance_squared(v) <= r2))
+            .is_some_and(|points| points.any_within(v, r2))
             .then_some(self.join_angle);
         self.spots
             .iter()
@@ -587,6 +663,49 @@ fn corner_fan(v: Point, t0: Point, t1: Point, r: f64, max_join_angle: f64) -> Ve
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The bucketed fine points answer as testing every point does: random vertices, and
+    /// vertices exactly `reach` from a point along either axis (where rounding decides).
+    #[test]
+    fn fine_fans_find_the_points_that_testing_each_finds() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        for (n, reach) in [(10usize, 0.3), (200, 0.15), (3000, 0.05), (3000, 1.7)] {
+            let points: Vec<Point> = (0..n)
+                .map(|_| Point::new(rng.random::<f64>() * 20.0, rng.random::<f64>() * 9.0))
+                .collect();
+            let mut fans = FineFans::new(0.1, reach, 2);
+            fans.set_points(1, points.clone());
+            assert_eq!(fans.points[1].grid.is_some(), n > FinePoints::SCANNED);
+            let r2 = reach * reach;
+            let mut queries: Vec<Point> = (0..4000)
+                .map(|_| {
+                    Point::new(
+                        rng.random::<f64>() * 22.0 - 1.0,
+                        rng.random::<f64>() * 11.0 - 1.0,
+                    )
+                })
+                .collect();
+            for q in points.iter().take(300) {
+                for d in [
+                    Point::new(reach, 0.0),
+                    Point::new(0.0, -reach),
+                    Point::splat(reach / 2f64.sqrt()),
+                ] {
+                    queries.extend([*q + d, *q - d]);
+                }
+            }
+            let mut hits = 0;
+            for v in queries {
+                let scanned = points.iter().any(|q| q.distance_squared(v) <= r2);
+                let expect = scanned.then_some(0.1);
+                assert_eq!(fans.at(1, v), expect, "{n} points, reach {reach}, at {v}");
+                assert_eq!(fans.at(0, v), None);
+                hits += usize::from(scanned);
+            }
+            assert!(hits > 50, "{hits}");
+        }
+    }
     use crate::geometry::distance_point_segment;
 
     fn square(x: f64, y: f64, s: f64) -> Polygon {

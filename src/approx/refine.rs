@@ -139,12 +139,7 @@ pub fn refine(
     let fine_excess = params.corner_excess_at(fine_join);
     // Fine fans at the vertices near a fine contour point: the stretch's own vertices and the
     // ones where it meets the coarse outline (an mDP vertex is within ε of its contour).
-    let mut fans = FineFans {
-        join_angle: fine_join,
-        reach: epsilon + res,
-        points: vec![Vec::new(); approx.len()],
-        spots: Vec::new(),
-    };
+    let mut fans = FineFans::new(fine_join, epsilon + res, approx.len());
     let threshold = r + fine + fine_excess + 1e-6;
     // Each mDP polygon's box grown by the growth's reach: a point outside is not covered.
     let reach = params.grow() / (params.max_join_angle / 2.0).cos() + 1e-6;
@@ -306,11 +301,14 @@ pub fn refine(
                 // Finer fans near the new fine points: the cover may change around each of
                 // the polygon's vertices there.
                 let o = &obstacles[m];
-                fans.points[m] = std::iter::once((&o.outer, &tol.outer))
-                    .chain(o.holes.iter().zip(&tol.holes))
-                    .flat_map(|(ring, t)| ring.iter().zip(t).filter(|(_, e)| **e <= fine))
-                    .map(|(q, _)| *q)
-                    .collect();
+                fans.set_points(
+                    m,
+                    std::iter::once((&o.outer, &tol.outer))
+                        .chain(o.holes.iter().zip(&tol.holes))
+                        .flat_map(|(ring, t)| ring.iter().zip(t).filter(|(_, e)| **e <= fine))
+                        .map(|(q, _)| *q)
+                        .collect(),
+                );
                 let pad = Point::splat(reach + res);
                 let rings = std::iter::once(&before.mdp.exterior).chain(&before.mdp.holes);
                 moved.extend(

@@ -97,7 +97,7 @@ pub fn log_polygons(
     if let Some(r) = &prepared.refinement {
         rec.log(
             entity::REFINED,
-            &rerun::Points2D::new(r.fans.points.iter().flatten().map(|&p| xy32(p)))
+            &rerun::Points2D::new(r.fans.points().map(|&p| xy32(p)))
                 .with_colors([color(REFINED)])
                 .with_radii([rerun::Radius::new_ui_points(2.0)]),
         )?;
