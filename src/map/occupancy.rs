@@ -95,6 +95,24 @@ impl Occupancy {
         self.words[row * self.stride + col / 64] |= 1 << (col % 64);
     }
 
+    /// Row `row`'s words: bit `c % 64` of word `c / 64` is column `c`; the bits past the width
+    /// are 0.
+    #[inline]
+    pub fn row_words(&self, row: usize) -> &[u64] {
+        &self.words[row * self.stride..(row + 1) * self.stride]
+    }
+
+    /// Marks occupied the pixels of row `row` whose bits are set in `bits`, word `k` of the row
+    /// ([`Occupancy::row_words`]); `bits` must have none past the width.
+    #[inline]
+    pub fn or_word(&mut self, row: usize, k: usize, bits: u64) {
+        debug_assert!(
+            k * 64 + (64 - bits.leading_zeros() as usize) <= self.width,
+            "bits past the width"
+        );
+        self.words[row * self.stride + k] |= bits;
+    }
+
     /// The occupied pixels of the map.
     pub fn count(&self) -> usize {
         self.words.iter().map(|w| w.count_ones() as usize).sum()
@@ -104,7 +122,7 @@ impl Occupancy {
     /// (none when `first > last`; `last` is capped at the width).
     pub fn ones_in_row(&self, row: usize, first: usize, last: usize) -> OnesInRow<'_> {
         let last = last.min(self.width.saturating_sub(1));
-        let line = &self.words[row * self.stride..(row + 1) * self.stride];
+        let line = self.row_words(row);
         if first > last || self.width == 0 {
             return OnesInRow {
                 line,
