@@ -136,13 +136,13 @@ impl Envelope {
             start_den: 1,
         };
         let mut len = self.len;
-        while let Some(top) = len.checked_sub(1).map(|t| self.slots[t]) {
+        while len > 0 {
+            let top = self.slots[len - 1];
             (new.start_num, new.start_den) = (new.h - top.h, 2 * (col - top.col));
-            if len > 1 && new.start_num * top.start_den <= top.start_num * new.start_den {
-                len -= 1;
-            } else {
+            if len == 1 || new.start_num * top.start_den > top.start_num * new.start_den {
                 break;
             }
+            len -= 1;
         }
         self.slots[len] = new;
         self.len = len + 1;
