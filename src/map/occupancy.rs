@@ -161,6 +161,21 @@ impl Occupancy {
     }
 }
 
+/// Whole words of a row, for scans that work on many pixels at once (the exact model's crack
+/// edges and corners, `reference::pixel_cspace`).
+impl Occupancy {
+    /// Words a row takes (the width rounded up to 64 bits).
+    pub fn stride(&self) -> usize {
+        self.stride
+    }
+
+    /// Row `row`'s words: bit `col % 64` of word `col / 64` is pixel (row, col); the bits past
+    /// the width are 0.
+    pub fn row_words(&self, row: usize) -> &[u64] {
+        &self.words[row * self.stride..(row + 1) * self.stride]
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -215,6 +230,21 @@ mod tests {
         for outside in [-1, h as isize] {
             bits.padded_row(outside, &mut buf);
             assert!(buf.iter().all(|&o| !o));
+        }
+    }
+
+    #[test]
+    fn row_words_hold_the_row_and_nothing_past_the_width() {
+        let (w, h) = (130, 3);
+        let (bools, bits) = random(w, h, 5);
+        assert_eq!(bits.stride(), 3);
+        for r in 0..h {
+            let words = bits.row_words(r);
+            assert_eq!(words.len(), 3);
+            for c in 0..192 {
+                let bit = words[c / 64] >> (c % 64) & 1 == 1;
+                assert_eq!(bit, c < w && bools[r * w + c], "row {r} col {c}");
+            }
         }
     }
 }

@@ -135,7 +135,7 @@ impl ArcNodes {
             for (k, d) in dirs.iter().enumerate() {
                 let (off, _, _) = d[c.quadrant as usize];
                 let p = c.p + off;
-                if obstacles.inside_walls(p, wall) && obstacles.point_clearance(p) >= accept {
+                if obstacles.inside_walls(p, wall) && obstacles.clearance_at_least(p, accept) {
                     by_class[(c.quadrant as usize * m + k) % (2 * m)].push(id(points.len()));
                     points.push(p);
                     kind.push(id(c.quadrant as usize * dirs.len() + k));

@@ -15,7 +15,7 @@
 //! step corner and nothing at the inner ones.
 
 use crate::geometry::{Point, Rect, SegmentGrid, distance_point_segment, segments_cross};
-use crate::map::OccupancyMap;
+use crate::map::{Occupancy, OccupancyMap};
 
 /// A convex corner of the obstacle set: its outward normals run counter-clockwise from the
 /// axis direction `quadrant · π/2` through a quarter turn (0: east to north, the top-right
@@ -37,6 +37,9 @@ pub struct PixelObstacles {
     grid: SegmentGrid,
     /// Clearances up to this are exact; larger ones are reported as "at least `reach`".
     reach: f64,
+    /// A length far above the round-off of coordinates and distances on this map, far below
+    /// any clearance margin that matters ([`PixelObstacles::clearance_at_least`]).
+    slack: f64,
     corners: Vec<ConvexCorner>,
 }
 
@@ -44,76 +47,8 @@ impl PixelObstacles {
     /// Extracts the crack edges and convex corners of `map` and indexes the edges so that
     /// clearance queries up to `reach` metres are exact.
     pub fn new(map: &OccupancyMap, reach: f64) -> Self {
-        let (w, h) = (map.width(), map.height());
-        let occ = map.occupancy();
-        // The map's rows one at a time, padded by one free pixel on every side: pixel (r, c)
-        // is `row[c + 1]`, and the rows above the top and below the bottom are free, so there
-        // are no bounds checks below. Row line ry (0..=h) lies between pixel rows ry − 1
-        // (`above`) and ry (`below`); column line cx (0..=w) between padded columns cx and
-        // cx + 1.
-        let (mut above, mut below) = (Vec::with_capacity(w + 2), Vec::with_capacity(w + 2));
-        // Row line ry's two rows: the one below the last line is the one above this one.
-        let rows_of_line = |ry: usize, above: &mut Vec<bool>, below: &mut Vec<bool>| {
-            if ry == 0 {
-                occ.padded_row(-1, above);
-            } else {
-                std::mem::swap(above, below);
-            }
-            occ.padded_row(ry as isize, below);
-        };
-        let mut edges = Vec::new();
-        // Horizontal cracks on row line `ry`, and vertical ones on every column line, both
-        // swept row by row (a run per column line for the vertical ones).
-        let mut vertical_run: Vec<Option<usize>> = vec![None; w + 1];
-        for ry in 0..=h {
-            rows_of_line(ry, &mut above, &mut below);
-            let mut run: Option<usize> = None;
-            for c in 0..=w {
-                let crack = c < w && above[c + 1] != below[c + 1];
-                match (crack, run) {
-                    (true, None) => run = Some(c),
-                    (false, Some(c0)) => {
-                        edges.push((map.corner(c0, ry), map.corner(c, ry)));
-                        run = None;
-                    }
-                    _ => {}
-                }
-            }
-            // Pixel row ry (below the row line), if any: its vertical cracks.
-            for (cx, slot) in vertical_run.iter_mut().enumerate() {
-                let crack = ry < h && below[cx] != below[cx + 1];
-                match (crack, *slot) {
-                    (true, None) => *slot = Some(ry),
-                    (false, Some(r0)) => {
-                        edges.push((map.corner(cx, r0), map.corner(cx, ry)));
-                        *slot = None;
-                    }
-                    _ => {}
-                }
-            }
-        }
-        let mut corners = Vec::new();
-        for ry in 0..=h {
-            rows_of_line(ry, &mut above, &mut below);
-            for cx in 0..=w {
-                let (tl, tr, bl, br) = (above[cx], above[cx + 1], below[cx], below[cx + 1]);
-                if tl == tr && bl == br && tl == bl {
-                    continue;
-                }
-                let p = map.corner(cx, ry);
-                // A pixel's corner is convex when both pixels beside it at that corner are free.
-                for (own, side_a, side_b, quadrant) in [
-                    (bl, tl, br, 0u8),
-                    (br, tr, bl, 1),
-                    (tr, tl, br, 2),
-                    (tl, tr, bl, 3),
-                ] {
-                    if own && !side_a && !side_b {
-                        corners.push(ConvexCorner { p, quadrant });
-                    }
-                }
-            }
-        }
+        let (mut edges, mut corners) =
+            cracks_and_corners(map.occupancy(), |col, row_line| map.corner(col, row_line));
         // Kept for the model's lifetime: no slack from growing (millions at 8000²).
         edges.shrink_to_fit();
         corners.shrink_to_fit();
@@ -134,11 +69,13 @@ impl PixelObstacles {
             },
             &area,
         );
+        let size = bounds.min.abs().max(bounds.max.abs()).max_element();
         Self {
             map: map.clone(),
             grid,
             edges,
             reach,
+            slack: 1e-9 * (1.0 + size + reach),
             corners,
         }
     }
@@ -170,6 +107,101 @@ impl PixelObstacles {
             false
         });
         best
+    }
+
+    /// Whether `point_clearance(p) >= d`, the same answer, but mostly from the pixels around
+    /// `p` instead of the edge index (the candidate corners of [`super::arcs::ArcNodes`] are
+    /// tested this way).
+    ///
+    /// `point_clearance` is 0 in an occupied pixel, else its edges' smallest distance capped at
+    /// `reach`; the edges make up the boundary of the union of occupied squares. So when every
+    /// square is farther than d + `slack`, p's own pixel is free and every edge is farther than
+    /// d, also as `distance_point_segment` computes it; when one square is nearer than
+    /// d − `slack`, either p's pixel is occupied or an edge is nearer than d, and its grown box
+    /// holds p, so `point_clearance` finds it. The round-off of both (≪ `slack`) cannot turn
+    /// either answer. In between, the exact test: as in `point_clearance`, whose minimum is ≥ d
+    /// iff `reach` and every distance are.
+    pub fn clearance_at_least(&self, p: Point, d: f64) -> bool {
+        if d.is_nan() || d > self.reach {
+            return false;
+        }
+        match self.squares_near(p, d) {
+            Some(Near::None) => true,
+            Some(Near::Within) => false,
+            Some(Near::Unsure) | None => {
+                if let Some((row, col)) = self.map.pixel_at(p)
+                    && self.map.is_occupied(row as isize, col as isize)
+                {
+                    return 0.0 >= d;
+                }
+                !self.grid.any_near(p, p, |k| {
+                    let (a, b) = self.edges[k];
+                    distance_point_segment(p, a, b) < d
+                })
+            }
+        }
+    }
+
+    /// Whether an occupied pixel square comes within d − `slack` of `p`, none within
+    /// d + `slack`, or neither, row by row in pixel units; `None` when the disc spans too many
+    /// rows for this to beat the edge index.
+    fn squares_near(&self, p: Point, d: f64) -> Option<Near> {
+        /// Above this many rows the edge index is cheaper.
+        const MAX_ROWS: f64 = 32.0;
+        let map = &self.map;
+        let res = map.resolution();
+        let (outer, inner) = ((d + self.slack) / res, (d - self.slack) / res);
+        if 2.0 * outer > MAX_ROWS {
+            return None;
+        }
+        let q = (p - map.origin()) / res;
+        let (w, h) = (map.width() as f64, map.height() as f64);
+        if q.x + outer < 0.0 || q.y + outer < 0.0 {
+            return Some(Near::None);
+        }
+        // The columns whose squares in a row `gap` away from p come within `radius` of it
+        // (none when the row is farther, or the range is off the map). Casts to i64 of values
+        // ≥ 0 round down; they are cheaper than `floor` and casts to usize.
+        let columns = |radius: f64, gap: f64| {
+            if gap > radius {
+                return None;
+            }
+            let half = (radius * radius - gap * gap).sqrt();
+            let (lo, hi) = (q.x - half, q.x + half);
+            (hi >= 0.0 && lo < w)
+                .then(|| (lo.max(0.0) as i64 as usize, hi.min(w - 1.0) as i64 as usize))
+        };
+        // The columns of the disc's bounding box: a row with none of them occupied needs none
+        // of the disc's arithmetic.
+        let Some((box_first, box_last)) = columns(outer, 0.0) else {
+            return Some(Near::None);
+        };
+        // Rows counted from the bottom: row j spans j ≤ y ≤ j + 1 (pixel row h − 1 − j).
+        let (j_lo, j_hi) = (
+            (q.y - outer).max(0.0) as i64,
+            (q.y + outer).min(h - 1.0) as i64,
+        );
+        let occ = map.occupancy();
+        let mut unsure = false;
+        for j in j_lo..=j_hi {
+            let line = occ.row_words(map.height() - 1 - j as usize);
+            if !any_in_row(line, box_first, box_last) {
+                continue;
+            }
+            let y = j as f64;
+            let gap = (y - q.y).max(q.y - (y + 1.0)).max(0.0);
+            if let Some((first, last)) = columns(outer, gap)
+                && any_in_row(line, first, last)
+            {
+                if let Some((first, last)) = columns(inner, gap)
+                    && any_in_row(line, first, last)
+                {
+                    return Some(Near::Within);
+                }
+                unsure = true;
+            }
+        }
+        Some(if unsure { Near::Unsure } else { Near::None })
     }
 
     /// Whether `p` keeps at least `r` from the border wall.
@@ -236,10 +268,213 @@ fn segment_distance(a: Point, b: Point, p: Point, q: Point) -> f64 {
         .min(distance_point_segment(q, a, b))
 }
 
+/// What the pixels say about a distance d from a point to the occupied squares
+/// ([`PixelObstacles::squares_near`]).
+enum Near {
+    /// None within d + slack.
+    None,
+    /// One within d − slack.
+    Within,
+    /// Neither.
+    Unsure,
+}
+
+/// Whether any bit in `first..=last` of the row `line` is set (`first ≤ last`).
+#[inline]
+fn any_in_row(line: &[u64], first: usize, last: usize) -> bool {
+    let (w0, w1) = (first / 64, last / 64);
+    let (head, tail) = (u64::MAX << (first % 64), u64::MAX >> (63 - last % 64));
+    if w0 == w1 {
+        line[w0] & head & tail != 0
+    } else {
+        line[w0] & head != 0 || line[w0 + 1..w1].iter().any(|&x| x != 0) || line[w1] & tail != 0
+    }
+}
+
+/// The maximal crack edges and the convex corners of the pixels `occ`, with the point of
+/// column line `col` on row line `row_line` at `corner(col, row_line)`
+/// ([`OccupancyMap::corner`]), swept row line by row line
+/// (0..=h) a word of 64 column lines at a time. The order is that of a sweep pixel by pixel:
+/// per row line, its horizontal edges by column, then the vertical edges ending on it by
+/// column; the corners by row line, column and quadrant. The downstream indices and searches
+/// keep this order, so their ties are broken as before.
+///
+/// Row line ry lies between pixel rows ry − 1 (`above`) and ry (`below`), the rows outside the
+/// map free. Bit cx of a row's words stands for column line cx (0..=w): for `above` and
+/// `below` the pixel right of it (column cx), for `above_left` and `below_left` the pixel left
+/// of it (column cx − 1); so a pixel row's vertical cracks are `below ^ below_left`, a row
+/// line's horizontal ones `above ^ below`, and a corner's 2 × 2 pixels are the four words' bits.
+fn cracks_and_corners(
+    occ: &Occupancy,
+    corner: impl Fn(usize, usize) -> Point,
+) -> (Vec<(Point, Point)>, Vec<ConvexCorner>) {
+    let (w, h) = (occ.width(), occ.height());
+    // w + 1 column lines: a word more than a row's when the width is a multiple of 64.
+    let n = (w + 1).div_ceil(64);
+    let zeros = || vec![0u64; n];
+    let (mut above, mut above_left, mut below, mut below_left) =
+        (zeros(), zeros(), zeros(), zeros());
+    // The vertical cracks of the previous pixel row and of this one, and where the run on each
+    // column line started (meaningful while its bit is set in `vertical_prev`).
+    let (mut vertical_prev, mut vertical) = (zeros(), zeros());
+    let mut run_start = vec![0usize; w + 1];
+    let mut edges = Vec::new();
+    let mut corners = Vec::new();
+    for ry in 0..=h {
+        std::mem::swap(&mut above, &mut below);
+        std::mem::swap(&mut above_left, &mut below_left);
+        below.fill(0);
+        if ry < h {
+            below[..occ.stride()].copy_from_slice(occ.row_words(ry));
+        }
+        // Shifted by one column (the top bit of the last word is past the width: no carry out).
+        let mut carry = 0;
+        for (left, &word) in below_left.iter_mut().zip(&below) {
+            *left = word << 1 | carry;
+            carry = word >> 63;
+        }
+        // Horizontal cracks: a run of set bits of `above ^ below` from c0 to c − 1 is the edge
+        // from column line c0 to c; its ends are where the bit differs from the one before.
+        let (mut open, mut carry) = (None, 0);
+        for (k, (&a, &b)) in above.iter().zip(&below).enumerate() {
+            let crack = a ^ b;
+            let mut toggles = crack ^ (crack << 1 | carry);
+            carry = crack >> 63;
+            while toggles != 0 {
+                let c = k * 64 + toggles.trailing_zeros() as usize;
+                toggles &= toggles - 1;
+                match open.take() {
+                    None => open = Some(c),
+                    Some(c0) => edges.push((corner(c0, ry), corner(c, ry))),
+                }
+            }
+        }
+        // Vertical cracks of pixel row ry (none below the map): a column line's run ends on
+        // this row line where the previous row had a crack and this one has none.
+        for (k, (vert, &prev)) in vertical.iter_mut().zip(&vertical_prev).enumerate() {
+            *vert = below[k] ^ below_left[k];
+            let (mut ends, mut starts) = (prev & !*vert, *vert & !prev);
+            while ends != 0 {
+                let cx = k * 64 + ends.trailing_zeros() as usize;
+                ends &= ends - 1;
+                edges.push((corner(cx, run_start[cx]), corner(cx, ry)));
+            }
+            while starts != 0 {
+                let cx = k * 64 + starts.trailing_zeros() as usize;
+                starts &= starts - 1;
+                run_start[cx] = ry;
+            }
+        }
+        std::mem::swap(&mut vertical, &mut vertical_prev);
+        // A pixel's corner is convex when both pixels beside it at that corner are free; the
+        // quadrants as in `ConvexCorner` (0: the corner's bottom-left pixel, 1: bottom-right,
+        // 2: top-right, 3: top-left).
+        for k in 0..n {
+            let (tl, tr, bl, br) = (above_left[k], above[k], below_left[k], below[k]);
+            let convex = [
+                bl & !tl & !br,
+                br & !tr & !bl,
+                tr & !tl & !br,
+                tl & !tr & !bl,
+            ];
+            let mut any = convex[0] | convex[1] | convex[2] | convex[3];
+            while any != 0 {
+                let bit = any.trailing_zeros();
+                any &= any - 1;
+                let p = corner(k * 64 + bit as usize, ry);
+                for (quadrant, bits) in (0u8..).zip(convex) {
+                    if bits >> bit & 1 == 1 {
+                        corners.push(ConvexCorner { p, quadrant });
+                    }
+                }
+            }
+        }
+    }
+    (edges, corners)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use std::path::Path;
+
+    /// The sweep pixel by pixel over boolean rows that `cracks_and_corners` replaced, kept
+    /// as its reference.
+    fn cracks_and_corners_per_pixel(
+        occ: &Occupancy,
+        corner: impl Fn(usize, usize) -> Point,
+    ) -> (Vec<(Point, Point)>, Vec<ConvexCorner>) {
+        let (w, h) = (occ.width(), occ.height());
+        // The map's rows one at a time, padded by one free pixel on every side: pixel (r, c)
+        // is `row[c + 1]`, and the rows above the top and below the bottom are free, so there
+        // are no bounds checks below. Row line ry (0..=h) lies between pixel rows ry − 1
+        // (`above`) and ry (`below`); column line cx (0..=w) between padded columns cx and
+        // cx + 1.
+        let (mut above, mut below) = (Vec::with_capacity(w + 2), Vec::with_capacity(w + 2));
+        // Row line ry's two rows: the one below the last line is the one above this one.
+        let rows_of_line = |ry: usize, above: &mut Vec<bool>, below: &mut Vec<bool>| {
+            if ry == 0 {
+                occ.padded_row(-1, above);
+            } else {
+                std::mem::swap(above, below);
+            }
+            occ.padded_row(ry as isize, below);
+        };
+        let mut edges = Vec::new();
+        // Horizontal cracks on row line `ry`, and vertical ones on every column line, both
+        // swept row by row (a run per column line for the vertical ones).
+        let mut vertical_run: Vec<Option<usize>> = vec![None; w + 1];
+        for ry in 0..=h {
+            rows_of_line(ry, &mut above, &mut below);
+            let mut run: Option<usize> = None;
+            for c in 0..=w {
+                let crack = c < w && above[c + 1] != below[c + 1];
+                match (crack, run) {
+                    (true, None) => run = Some(c),
+                    (false, Some(c0)) => {
+                        edges.push((corner(c0, ry), corner(c, ry)));
+                        run = None;
+                    }
+                    _ => {}
+                }
+            }
+            // Pixel row ry (below the row line), if any: its vertical cracks.
+            for (cx, slot) in vertical_run.iter_mut().enumerate() {
+                let crack = ry < h && below[cx] != below[cx + 1];
+                match (crack, *slot) {
+                    (true, None) => *slot = Some(ry),
+                    (false, Some(r0)) => {
+                        edges.push((corner(cx, r0), corner(cx, ry)));
+                        *slot = None;
+                    }
+                    _ => {}
+                }
+            }
+        }
+        let mut corners = Vec::new();
+        for ry in 0..=h {
+            rows_of_line(ry, &mut above, &mut below);
+            for cx in 0..=w {
+                let (tl, tr, bl, br) = (above[cx], above[cx + 1], below[cx], below[cx + 1]);
+                if tl == tr && bl == br && tl == bl {
+                    continue;
+                }
+                let p = corner(cx, ry);
+                // A pixel's corner is convex when both pixels beside it at that corner are free.
+                for (own, side_a, side_b, quadrant) in [
+                    (bl, tl, br, 0u8),
+                    (br, tr, bl, 1),
+                    (tr, tl, br, 2),
+                    (tl, tr, bl, 3),
+                ] {
+                    if own && !side_a && !side_b {
+                        corners.push(ConvexCorner { p, quadrant });
+                    }
+                }
+            }
+        }
+        (edges, corners)
+    }
 
     /// Rows of `#` (obstacle) and `.`, resolution 1, origin 0.
     pub(crate) fn ascii(rows: &[&str]) -> OccupancyMap {
@@ -299,5 +534,145 @@ mod tests {
         assert!(!o.segment_clear(Point::new(3.0, 4.5), Point::new(3.0, 0.5), 0.1, 0.1));
         // The wall counts.
         assert!(!o.segment_clear(Point::new(0.4, 4.5), Point::new(1.0, 4.5), 0.5, 0.5));
+    }
+
+    /// The word sweep gives the per-pixel sweep's edges and corners, in the same order, on
+    /// seeded random maps: speckle of several densities, solid rectangles (some over the
+    /// border), the block pattern, full and empty maps, widths around multiples of 64 and
+    /// single rows and columns.
+    #[test]
+    fn the_word_sweep_finds_the_per_pixel_sweeps_edges_and_corners_in_order() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        let sizes = [
+            (1, 1),
+            (1, 9),
+            (9, 1),
+            (1, 200),
+            (200, 1),
+            (2, 2),
+            (63, 5),
+            (64, 7),
+            (65, 9),
+            (127, 3),
+            (128, 4),
+            (129, 40),
+            (191, 17),
+            (200, 130),
+        ];
+        let mut checked = 0;
+        for (w, h) in sizes {
+            let mut maps: Vec<Vec<bool>> = vec![vec![false; w * h], vec![true; w * h]];
+            for density in [0.02, 0.3, 0.5, 0.8, 0.97] {
+                maps.push((0..w * h).map(|_| rng.random_bool(density)).collect());
+            }
+            for rects in [1, 4, 20] {
+                let mut cells = vec![false; w * h];
+                for _ in 0..rects {
+                    // Anywhere, often over the border.
+                    let (c0, r0) = (rng.random_range(0..w), rng.random_range(0..h));
+                    let (c1, r1) = (
+                        (c0 + rng.random_range(1..=w)).min(w),
+                        (r0 + rng.random_range(1..=h)).min(h),
+                    );
+                    for r in r0..r1 {
+                        cells[r * w + c0..r * w + c1].fill(true);
+                    }
+                }
+                maps.push(cells);
+            }
+            // A frame on the border, and the block pattern.
+            maps.push(
+                (0..w * h)
+                    .map(|i| i / w == 0 || i / w == h - 1 || i % w == 0 || i % w == w - 1)
+                    .collect(),
+            );
+            maps.push(
+                (0..w * h)
+                    .map(|i| {
+                        let (r, c) = (i / w, i % w);
+                        (c / 13 + r / 17) % 3 == 0 && (c % 13 > 2 || r % 17 > 4)
+                    })
+                    .collect(),
+            );
+            for cells in maps {
+                let occ = Occupancy::from_bools(w, h, &cells);
+                // Corners as a map at 0.05 m/px off the origin would place them.
+                let corner = |col: usize, row_line: usize| {
+                    Point::new(-3.7, 12.1)
+                        + Point::new(col as f64 * 0.05, (h - row_line) as f64 * 0.05)
+                };
+                let want = cracks_and_corners_per_pixel(&occ, corner);
+                let got = cracks_and_corners(&occ, corner);
+                assert_eq!(got.0, want.0, "edges of {w} × {h}");
+                assert_eq!(got.1, want.1, "corners of {w} × {h}");
+                checked += want.0.len();
+            }
+        }
+        assert!(checked > 10_000, "{checked}");
+    }
+
+    /// `clearance_at_least` answers `point_clearance(p) >= d` on random points (half of them
+    /// on pixel edges and corners) of speckle and block maps, for d at, just around and far from the clearance (ties included), above
+    /// `reach` and inside obstacles.
+    #[test]
+    fn clearance_at_least_answers_as_the_clearance_does() {
+        use crate::map::speckle::{block_pattern, speckle};
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        // Also off the origin at an odd resolution.
+        let cells: Vec<bool> = (0..80 * 60).map(|_| rng.random_bool(0.05)).collect();
+        let shifted = OccupancyMap::new(
+            Path::new("shifted"),
+            80,
+            60,
+            0.07,
+            Point::new(-3.7, 12.1),
+            cells,
+        )
+        .unwrap();
+        let maps = [
+            speckle(90, 0.05, 0.01, 1),
+            speckle(70, 0.1, 0.1, 2),
+            block_pattern(150, 90, 0.05),
+            shifted,
+        ];
+        let (mut shortcut, mut total) = (0, 0);
+        for map in maps {
+            let reach = 0.31;
+            let o = PixelObstacles::new(&map, reach);
+            let b = map.bounds();
+            let half = map.resolution() / 2.0;
+            for i in 0..4000 {
+                let mut p = Point::new(
+                    rng.random_range(b.min.x..b.max.x),
+                    rng.random_range(b.min.y..b.max.y),
+                );
+                // Every other point on the half-pixel lattice: on pixel edges and corners.
+                if i % 2 == 1 {
+                    p = b.min + ((p - b.min) / half).round() * half;
+                }
+                let c = o.point_clearance(p);
+                let ds = [
+                    c,
+                    c.next_up(),
+                    c.next_down(),
+                    c + 1e-6,
+                    c - 1e-6,
+                    rng.random_range(0.0..0.4),
+                    reach,
+                    reach.next_up(),
+                    0.0,
+                ];
+                for d in ds {
+                    assert_eq!(o.clearance_at_least(p, d), c >= d, "{p} {d} {c}");
+                    total += 1;
+                    shortcut +=
+                        usize::from(!matches!(o.squares_near(p, d), Some(Near::Unsure) | None));
+                }
+            }
+        }
+        // The pixels decide most.
+        assert!(shortcut > total / 2, "{shortcut} of {total}");
     }
 }
