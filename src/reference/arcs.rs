@@ -249,6 +249,18 @@ impl ArcNodes {
     }
 }
 
+/// The integer whose order is that of [`f64::total_cmp`] (its definition: the bits, with
+/// the magnitude bits flipped for negative numbers), so sorting by it sorts as `total_cmp`.
+fn total_key(x: f64) -> i64 {
+    let bits = x.to_bits() as i64;
+    bits ^ (((bits >> 63) as u64) >> 1) as i64
+}
+
+/// The number of a [`total_key`] (the sign bit, which picks the flip, is kept).
+fn from_total_key(key: i64) -> f64 {
+    f64::from_bits((key ^ (((key >> 63) as u64) >> 1) as i64) as u64)
+}
+
 /// The points of one class bucketed for double-wedge queries from an apex. In the frame
 /// (a, b) = (t·p, w·p) of the class, t the line direction at the window's centre and w = t
 /// turned by +90°, a line through the apex at angle θ from t is Δb = tan θ · Δa. The points are
@@ -279,24 +291,29 @@ impl ClassIndex {
     fn new(psi: f64, points: &[Point], members: &[u32]) -> Self {
         let t = unit(psi + FRAC_PI_2);
         let w = Point::new(-t.y, t.x);
-        let mut by_a: Vec<(f64, u32)> = members
+        // Sorted by the integer keys of `total_cmp` (a stable sort, so ties stay in input
+        // order): the comparisons are of integers.
+        let mut by_a: Vec<(i64, u32)> = members
             .iter()
-            .map(|&i| (t.dot(points[i as usize]), i))
+            .map(|&i| (total_key(t.dot(points[i as usize])), i))
             .collect();
-        by_a.sort_by(|x, y| x.0.total_cmp(&y.0));
+        by_a.sort_by_key(|&(a, _)| a);
         let size = ((by_a.len() as f64).sqrt().ceil() as usize).max(8);
         let buckets = by_a
             .chunks(size)
             .map(|chunk| {
-                let mut entries: Vec<(f64, u32)> = chunk
+                let mut entries: Vec<(i64, u32)> = chunk
                     .iter()
-                    .map(|&(_, i)| (w.dot(points[i as usize]), i))
+                    .map(|&(_, i)| (total_key(w.dot(points[i as usize])), i))
                     .collect();
-                entries.sort_by(|x, y| x.0.total_cmp(&y.0));
+                entries.sort_by_key(|&(b, _)| b);
                 Bucket {
-                    a_lo: chunk[0].0,
-                    a_hi: chunk[chunk.len() - 1].0,
-                    entries,
+                    a_lo: from_total_key(chunk[0].0),
+                    a_hi: from_total_key(chunk[chunk.len() - 1].0),
+                    entries: entries
+                        .into_iter()
+                        .map(|(b, i)| (from_total_key(b), i))
+                        .collect(),
                 }
             })
             .collect();
@@ -412,6 +429,38 @@ mod tests {
                     pairs += found.len();
                 }
                 assert!(pairs > nodes.len(), "{pairs}");
+            }
+        }
+    }
+
+    /// The integer keys order numbers as `total_cmp` does and give them back bit for bit.
+    #[test]
+    fn total_keys_sort_as_total_cmp() {
+        let mut x = 3u64;
+        let mut values = vec![
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+            -f64::NAN,
+            f64::MIN_POSITIVE / 2.0,
+            -f64::MIN_POSITIVE / 2.0,
+            f64::MAX,
+            f64::MIN,
+        ];
+        values.extend((0..200).map(|_| {
+            x = x
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            f64::from_bits(x)
+        }));
+        for &a in &values {
+            assert_eq!(from_total_key(total_key(a)).to_bits(), a.to_bits());
+            for &b in &values {
+                assert_eq!(total_key(a).cmp(&total_key(b)), a.total_cmp(&b), "{a} {b}");
             }
         }
     }
