@@ -95,8 +95,14 @@ impl Occupancy {
         self.words[row * self.stride + col / 64] |= 1 << (col % 64);
     }
 
-    /// Row `row`'s words: bit `c % 64` of word `c / 64` is column `c`; the bits past the width
-    /// are 0.
+    /// Words a row takes (the width rounded up to 64 bits).
+    pub fn stride(&self) -> usize {
+        self.stride
+    }
+
+    /// Row `row`'s words, for scans that work on 64 pixels at once (the tracer, the exact
+    /// model's crack edges and corners): bit `c % 64` of word `c / 64` is column `c`; the
+    /// bits past the width are 0.
     #[inline]
     pub fn row_words(&self, row: usize) -> &[u64] {
         &self.words[row * self.stride..(row + 1) * self.stride]
@@ -176,21 +182,6 @@ impl Occupancy {
             }
         }
         out
-    }
-}
-
-/// Whole words of a row, for scans that work on many pixels at once (the exact model's crack
-/// edges and corners, `reference::pixel_cspace`).
-impl Occupancy {
-    /// Words a row takes (the width rounded up to 64 bits).
-    pub fn stride(&self) -> usize {
-        self.stride
-    }
-
-    /// Row `row`'s words: bit `col % 64` of word `col / 64` is pixel (row, col); the bits past
-    /// the width are 0.
-    pub fn row_words(&self, row: usize) -> &[u64] {
-        &self.words[row * self.stride..(row + 1) * self.stride]
     }
 }
 
