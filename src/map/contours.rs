@@ -165,13 +165,18 @@ fn trace(
             })
         })
         .collect();
+    sort_largest_first(&mut obstacles);
+    obstacles
+}
+
+/// The order of [`trace_contours`]: largest area first, ties by the first outer corner.
+fn sort_largest_first(obstacles: &mut [TracedObstacle]) {
     obstacles.sort_by(|a, b| {
         b.area
             .total_cmp(&a.area)
             .then(a.outer[0].x.total_cmp(&b.outer[0].x))
             .then(a.outer[0].y.total_cmp(&b.outer[0].y))
     });
-    obstacles
 }
 
 /// Walks the boundary ring from `start` with the obstacle on its left and returns the corners
@@ -520,12 +525,7 @@ mod tests {
                     })
                 })
                 .collect();
-            obstacles.sort_by(|a, b| {
-                b.area
-                    .total_cmp(&a.area)
-                    .then(a.outer[0].x.total_cmp(&b.outer[0].x))
-                    .then(a.outer[0].y.total_cmp(&b.outer[0].y))
-            });
+            super::super::sort_largest_first(&mut obstacles);
             obstacles
         }
 
