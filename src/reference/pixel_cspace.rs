@@ -184,17 +184,18 @@ impl PixelObstacles {
         let occ = map.occupancy();
         let mut unsure = false;
         for j in j_lo..=j_hi {
-            let line = occ.row_words(map.height() - 1 - j as usize);
-            if !any_in_row(line, box_first, box_last) {
+            let row = map.height() - 1 - j as usize;
+            let any_in_row = |first, last| occ.ones_in_row(row, first, last).next().is_some();
+            if !any_in_row(box_first, box_last) {
                 continue;
             }
             let y = j as f64;
             let gap = (y - q.y).max(q.y - (y + 1.0)).max(0.0);
             if let Some((first, last)) = columns(outer, gap)
-                && any_in_row(line, first, last)
+                && any_in_row(first, last)
             {
                 if let Some((first, last)) = columns(inner, gap)
-                    && any_in_row(line, first, last)
+                    && any_in_row(first, last)
                 {
                     return Some(Near::Within);
                 }
@@ -277,18 +278,6 @@ enum Near {
     Within,
     /// Neither.
     Unsure,
-}
-
-/// Whether any bit in `first..=last` of the row `line` is set (`first ≤ last`).
-#[inline]
-fn any_in_row(line: &[u64], first: usize, last: usize) -> bool {
-    let (w0, w1) = (first / 64, last / 64);
-    let (head, tail) = (u64::MAX << (first % 64), u64::MAX >> (63 - last % 64));
-    if w0 == w1 {
-        line[w0] & head & tail != 0
-    } else {
-        line[w0] & head != 0 || line[w0 + 1..w1].iter().any(|&x| x != 0) || line[w1] & tail != 0
-    }
 }
 
 /// The maximal crack edges and the convex corners of the pixels `occ`, with the point of
