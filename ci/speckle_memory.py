@@ -1,11 +1,11 @@
 #!/usr/bin/env python3
 """The whole plan on an 8000 x 8000 px speckled map (issue 14): the peak resident memory
-must stay at most --max-gib GiB. Prints the wall time and the peak beside the plan's summary.
+must stay at most --max-gb GB (10^9 bytes, the issue's unit). Prints the wall time and the peak beside the plan's summary.
 
 The map: random 0.4 % speckle (a pixel is an obstacle where a byte of
 random.Random(8000).randbytes is 0), R = 0.05 m at 0.05 m/px, from (2, 2) to (398, 397) m.
 
-    python3 ci/speckle_memory.py target/release/gullpath [--size 8000] [--max-gib 1.0]
+    python3 ci/speckle_memory.py target/release/gullpath [--size 8000] [--max-gb 1.0]
 """
 import argparse
 import os
@@ -29,7 +29,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("binary")
     ap.add_argument("--size", type=int, default=8000)
-    ap.add_argument("--max-gib", type=float, default=1.0)
+    ap.add_argument("--max-gb", type=float, default=1.0)
     ap.add_argument("--map", help="write the map here and keep it (default: a temp file)")
     args = ap.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
@@ -50,10 +50,10 @@ def main():
         sys.exit("FAIL the plan exited %d" % done.returncode)
     if "certified" not in done.stdout.splitlines()[-1]:
         sys.exit("FAIL the trajectory is not certified")
-    limit_kib = args.max_gib * 1024 * 1024
+    limit_kib = args.max_gb * 1e9 / 1024
     verdict = "ok  " if peak_kib <= limit_kib else "FAIL"
-    print("%s %d² px speckle: whole plan %.1f s, peak RSS %d KiB (%.3f GB, limit %.2f GiB)"
-          % (verdict, args.size, wall, peak_kib, peak_kib * 1024 / 1e9, args.max_gib))
+    print("%s %d² px speckle: whole plan %.1f s, peak RSS %d KiB (%.3f GB, limit %.2f GB)"
+          % (verdict, args.size, wall, peak_kib, peak_kib * 1024 / 1e9, args.max_gb))
     if verdict == "FAIL":
         sys.exit(1)
 

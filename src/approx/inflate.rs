@@ -147,8 +147,10 @@ pub struct FineFans {
 struct FinePoints {
     points: Vec<Point>,
     /// Each point's box, grown by the reach (and a hair, for rounding), on a grid; `None`
-    /// when the points are few enough to test one by one.
-    grid: Option<SegmentGrid>,
+    /// when the points are few enough to test one by one. Boxed: most polygons have no fine
+    /// points at all, and an entry per polygon of a noisy 8000² map (245,000) would otherwise
+    /// carry the grid's 112 bytes each.
+    grid: Option<Box<SegmentGrid>>,
 }
 
 impl PartialEq for FinePoints {
@@ -169,11 +171,11 @@ impl FinePoints {
             .flatten()
             .map(|b| {
                 let area = Rect::new(b.min - pad, b.max + pad);
-                SegmentGrid::buckets_only(
+                Box::new(SegmentGrid::buckets_only(
                     points.len(),
                     |k| (points[k] - pad, points[k] + pad),
                     &area,
-                )
+                ))
             });
         Self { points, grid }
     }

@@ -248,9 +248,11 @@ fn release_free_memory() {
 /// triangulation (see [`prepare_observed`]).
 const EXACT_AFTER_TRIANGULATION_FROM: usize = 16 << 20;
 
-/// From this many pixels on, the distance field is kept in bytes once stage 2b is done
+/// From this many pixels on, the distance field is kept in bytes for the queries
 /// ([`DistanceField::cap_to_bytes`]; 64 MB less at 8000 × 8000 px), for robots of at most
-/// [`BYTE_FIELD_MAX_RADIUS_PX`]. The capped field gives the same verdicts, but its bounds
+/// [`BYTE_FIELD_MAX_RADIUS_PX`]. It is dropped once stage 2b is done and computed again after
+/// the triangulation, whose peak it would add to (a fraction of a second at 8000² px, for
+/// 64 MB less at the preparation's peak). The capped field gives the same verdicts, but its bounds
 /// stop at 14.5 px, so on a map with wide open space the smoother's walks take more steps:
 /// it is kept for the maps whose field is the memory that matters.
 const BYTE_FIELD_FROM: usize = 16 << 20;
@@ -301,13 +303,11 @@ fn method_model<E: Send>(
         )?)
     };
     let t_refine = Instant::now();
-    // Stage 2b was the field's last full-range reader.
-    let mut field = field;
-    if map.width() * map.height() >= BYTE_FIELD_FROM
-        && robot_radius <= BYTE_FIELD_MAX_RADIUS_PX * map.resolution()
-    {
-        field.cap_to_bytes();
-    }
+    // Stage 2b was the field's last reader until the queries: on a large map it is computed
+    // again once the triangulation is done, in bytes (see [`BYTE_FIELD_FROM`]).
+    let byte_field = map.width() * map.height() >= BYTE_FIELD_FROM
+        && robot_radius <= BYTE_FIELD_MAX_RADIUS_PX * map.resolution();
+    let field = (!byte_field).then_some(field);
     let (mdp_vertices, redundant_area_ratio) = crate::approx::totals(&approx);
     let mut totals = StageTotals {
         obstacles: approx.len(),
@@ -351,14 +351,24 @@ fn method_model<E: Send>(
     release_free_memory();
     let mesh = crate::maklink::triangulate_free(&cspace, &params)?;
     release_free_memory();
-    let ((maklink, t4, t4b, free, t4c), beside) = rayon::join(
+    let t_field_again = Instant::now();
+    let field = field.unwrap_or_else(|| {
+        let mut field = DistanceField::new(map);
+        field.cap_to_bytes();
+        field
+    });
+    let t_field_done = Instant::now();
+    // The decomposition holds the mesh, the convex cells and the packed cells at once (the
+    // preparation's peak, 8000 × 8000 px of speckle: 630 MB), so `beside` waits for it and runs
+    // beside the free-space index only.
+    let maklink = crate::maklink::decompose_mesh(&cspace, mesh, &params);
+    let t4 = Instant::now();
+    step(PrepareStep::FreeSpaceIndex);
+    let t4b = Instant::now();
+    let ((free, t4c), beside) = rayon::join(
         || {
-            let maklink = crate::maklink::decompose_mesh(&cspace, mesh, &params);
-            let t4 = Instant::now();
-            step(PrepareStep::FreeSpaceIndex);
-            let t4b = Instant::now();
             let free = FreeSpaceIndex::new(&cspace.free, &cspace.workspace);
-            (maklink, t4, t4b, free, Instant::now())
+            (free, Instant::now())
         },
         beside,
     );
@@ -384,7 +394,7 @@ fn method_model<E: Send>(
                 ms(t_refine0, t_refine)
             },
             maklink: ms(t3b, t4),
-            index: ms(t2b, t_field) + ms(t4b, t4c),
+            index: ms(t2b, t_field) + ms(t_field_again, t_field_done) + ms(t4b, t4c),
             wall: 0.0,
         },
     };

@@ -23,6 +23,7 @@
 //!   the axis directions is exactly R).
 
 use std::f64::consts::FRAC_PI_2;
+use std::sync::OnceLock;
 
 use super::pixel_cspace::PixelObstacles;
 use crate::geometry::{Point, cross};
@@ -57,8 +58,10 @@ pub struct ArcNodes {
     cone_of_kind: Vec<(Point, Point)>,
     /// The points of each class (u32: see `kind`).
     pub by_class: Vec<Vec<u32>>,
-    /// Per class: its points in a wedge-query index (see [`ClassIndex`]).
-    pub index: Vec<ClassIndex>,
+    /// Per class: its points in a wedge-query index (see [`ClassIndex`]), built at the first
+    /// map-wide search: tightening searches a tube's points only and never needs it, and at
+    /// 8000 × 8000 px of speckle it is 62 MB.
+    index: OnceLock<Vec<ClassIndex>>,
     /// Polygon step φ, rad.
     pub phi: f64,
     /// The clearance a segment of this graph must keep from the pixel squares, m.
@@ -153,16 +156,6 @@ impl ArcNodes {
                 (c0, c1)
             })
             .collect();
-        // The normal window of class j (mod π) is centred at ψ_j with half-width φ/2.
-        let index = (0..2 * m)
-            .map(|j| {
-                let psi = match side {
-                    Side::Enclosing => (j as f64 + 0.5) * phi,
-                    Side::Inscribed => j as f64 * phi,
-                };
-                ClassIndex::new(psi, &points, &by_class[j])
-            })
-            .collect();
         Self {
             side,
             points,
@@ -170,7 +163,7 @@ impl ArcNodes {
             offsets,
             cone_of_kind,
             by_class,
-            index,
+            index: OnceLock::new(),
             phi,
             accept,
             wall,
@@ -192,9 +185,26 @@ impl ArcNodes {
         let p = self.points[k];
         let h = self.phi / 2.0;
         // (class, window of the line's angle relative to that class's centre).
+        let index = self.index();
         for (i, lo, hi) in [((j + c - 1) % c, h, h), (j, -h, h), ((j + 1) % c, -h, -h)] {
-            self.index[i].query(p, lo, hi, &mut visit);
+            index[i].query(p, lo, hi, &mut visit);
         }
+    }
+
+    /// The classes' wedge-query indexes (built on the first call).
+    fn index(&self) -> &[ClassIndex] {
+        self.index.get_or_init(|| {
+            // The normal window of class j (mod π) is centred at ψ_j with half-width φ/2.
+            (0..self.by_class.len())
+                .map(|j| {
+                    let psi = match self.side {
+                        Side::Enclosing => (j as f64 + 0.5) * self.phi,
+                        Side::Inscribed => j as f64 * self.phi,
+                    };
+                    ClassIndex::new(psi, &self.points, &self.by_class[j])
+                })
+                .collect()
+        })
     }
 
     /// Whether a segment through point `k` with direction `d` touches the approximation there
