@@ -15,7 +15,7 @@ use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
 use super::arcs::{ArcNodes, Normal, Side};
-use super::pixel_cspace::PixelObstacles;
+use super::pixel_cspace::{Blocker, PixelObstacles};
 use crate::baselines::Budget;
 use crate::geometry::Point;
 
@@ -79,6 +79,57 @@ impl Ord for Entry {
 }
 
 const NONE: usize = usize::MAX;
+
+/// Blockers kept per corner, at most (the most recent replace the oldest).
+const BLOCKERS_PER_NODE: usize = 8;
+
+/// The obstacles that blocked a search's segments, kept per end corner: a candidate segment
+/// is first tested against those of its two ends ([`PixelObstacles::blocks`], a few
+/// distances), and walked only when none blocks it. The lazy search pops many long
+/// candidates from one corner into the same clutter (on a noisy map, 93 % of its checks were
+/// blocked, 67 m long on average), and the first obstacle near that corner blocks most of
+/// them; the verdicts are those of [`PixelObstacles::segment_clear`].
+#[derive(Default)]
+struct Blockers {
+    by_node: std::collections::HashMap<usize, (Vec<Blocker>, usize)>,
+}
+
+impl Blockers {
+    fn segment_clear(
+        &mut self,
+        obstacles: &PixelObstacles,
+        u: usize,
+        v: usize,
+        pos: impl Fn(usize) -> Point,
+        nodes: &ArcNodes,
+    ) -> bool {
+        let (a, b) = (pos(u), pos(v));
+        let known = |k: usize| self.by_node.get(&k).map_or(&[][..], |(list, _)| &list[..]);
+        if known(u)
+            .iter()
+            .chain(known(v))
+            .any(|blocker| obstacles.blocks(blocker, a, b, nodes.accept))
+        {
+            return false;
+        }
+        match obstacles.segment_blocker(a, b, nodes.accept, nodes.wall) {
+            Ok(()) => true,
+            Err(None) => false,
+            Err(Some(blocker)) => {
+                for k in [u, v] {
+                    let (list, next) = self.by_node.entry(k).or_default();
+                    if list.len() < BLOCKERS_PER_NODE {
+                        list.push(blocker);
+                    } else {
+                        list[*next] = blocker;
+                        *next = (*next + 1) % BLOCKERS_PER_NODE;
+                    }
+                }
+                false
+            }
+        }
+    }
+}
 
 /// The shortest path from `start` to `goal` whose bends are corners of `nodes` and whose
 /// segments keep `nodes.accept` from the pixel squares and `nodes.wall` from the wall; `None`
@@ -165,6 +216,7 @@ fn search(
     });
     let taut = nodes.side == Side::Enclosing;
     let mut checked = 0usize;
+    let mut blockers = Blockers::default();
     while let Some(e) = heap.pop() {
         if !closed_g[e.node].is_nan() {
             continue;
@@ -172,7 +224,7 @@ fn search(
         if e.parent != NONE {
             checked += 1;
             take_check(left)?;
-            if !obstacles.segment_clear(pos(e.parent), pos(e.node), nodes.accept, nodes.wall) {
+            if !blockers.segment_clear(obstacles, e.parent, e.node, pos, nodes) {
                 continue;
             }
         }

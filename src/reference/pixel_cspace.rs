@@ -215,12 +215,27 @@ impl PixelObstacles {
     /// the squares (clearance > 0), so that a segment reaching into an obstacle has to cross a
     /// crack edge.
     pub fn segment_clear(&self, a: Point, b: Point, r: f64, wall: f64) -> bool {
+        self.segment_blocker(a, b, r, wall) == Ok(())
+    }
+
+    /// [`Self::segment_clear`], saying what blocks the segment: `Err(Some(blocker))` for an
+    /// occupied square it passes through or a crack edge nearer than `r`, `Err(None)` for the
+    /// wall. A search keeps the blockers it finds and asks [`Self::blocks`] first for the
+    /// next segments from the same corner: most candidates of a lazy search are long
+    /// segments into clutter, and the first obstacle near their common end blocks most of
+    /// them.
+    pub fn segment_blocker(
+        &self,
+        a: Point,
+        b: Point,
+        r: f64,
+        wall: f64,
+    ) -> Result<(), Option<Blocker>> {
         debug_assert!(r <= self.reach);
         // The free rectangle is convex: both ends inside keep the whole segment inside.
         if !self.inside_walls(a, wall) || !self.inside_walls(b, wall) {
-            return false;
+            return Err(None);
         }
-        let (lo, hi) = (a.min(b) - Point::splat(r), a.max(b) + Point::splat(r));
         let d = b - a;
         let len = d.length();
         // A cheap exact rejection first: a point inside an occupied square has clearance 0.
@@ -233,28 +248,94 @@ impl PixelObstacles {
             if let Some((row, col)) = self.map.pixel_at(p)
                 && self.map.is_occupied(row as isize, col as isize)
             {
+                return Err(Some(Blocker::Square(self.map.pixel_square(row, col))));
+            }
+        }
+        let near = NearSegment::new(a, b, r);
+        let mut found = None;
+        self.grid.any_near(a, b, |k| {
+            let hit = near.edge(self.edges[k]);
+            if hit {
+                found = Some(Blocker::Edge(k as u32));
+            }
+            hit
+        });
+        found.map_or(Ok(()), |blocker| Err(Some(blocker)))
+    }
+
+    /// Whether `blocker` (found by [`Self::segment_blocker`] for another segment) comes nearer
+    /// than `r` to the segment a → b: then [`Self::segment_clear`] says no for it as well (a
+    /// square nearer than r has a crack edge of its obstacle nearer than r), and the check
+    /// costs a few distances instead of a walk along the segment.
+    pub fn blocks(&self, blocker: &Blocker, a: Point, b: Point, r: f64) -> bool {
+        let near = NearSegment::new(a, b, r);
+        match *blocker {
+            Blocker::Edge(k) => near.edge(self.edges[k as usize]),
+            Blocker::Square(sq) => {
+                let [p, q, s, t] = [
+                    sq.min,
+                    Point::new(sq.max.x, sq.min.y),
+                    sq.max,
+                    Point::new(sq.min.x, sq.max.y),
+                ];
+                [(p, q), (q, s), (s, t), (t, p)]
+                    .into_iter()
+                    .any(|edge| near.edge(edge))
+            }
+        }
+    }
+}
+
+/// What blocks a segment ([`PixelObstacles::segment_blocker`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Blocker {
+    /// An occupied pixel square the segment passes through.
+    Square(Rect),
+    /// A crack edge (its index) nearer than r.
+    Edge(u32),
+}
+
+/// The test "is this axis-parallel edge nearer than r to the segment a → b" of
+/// [`PixelObstacles::segment_clear`], with what it needs of the segment computed once.
+struct NearSegment {
+    a: Point,
+    b: Point,
+    d: Point,
+    len: f64,
+    r: f64,
+    lo: Point,
+    hi: Point,
+}
+
+impl NearSegment {
+    fn new(a: Point, b: Point, r: f64) -> Self {
+        let d = b - a;
+        Self {
+            a,
+            b,
+            d,
+            len: d.length(),
+            r,
+            lo: a.min(b) - Point::splat(r),
+            hi: a.max(b) + Point::splat(r),
+        }
+    }
+
+    fn edge(&self, (p, q): (Point, Point)) -> bool {
+        let (lo, hi, r) = (self.lo, self.hi, self.r);
+        // Axis-parallel edges: a cheap box test first, then the distance to the line.
+        if p.x.max(q.x) < lo.x || p.x.min(q.x) > hi.x || p.y.max(q.y) < lo.y || p.y.min(q.y) > hi.y
+        {
+            return false;
+        }
+        if self.len > 0.0 {
+            let (a, d, len) = (self.a, self.d, self.len);
+            let (sp, sq) = (d.perp_dot(p - a) / len, d.perp_dot(q - a) / len);
+            if (sp >= r && sq >= r) || (sp <= -r && sq <= -r) {
                 return false;
             }
         }
-        let blocked = self.grid.any_near(a, b, |k| {
-            let (p, q) = self.edges[k];
-            // Axis-parallel edges: a cheap box test first, then the distance to the line.
-            if p.x.max(q.x) < lo.x
-                || p.x.min(q.x) > hi.x
-                || p.y.max(q.y) < lo.y
-                || p.y.min(q.y) > hi.y
-            {
-                return false;
-            }
-            if len > 0.0 {
-                let (sp, sq) = (d.perp_dot(p - a) / len, d.perp_dot(q - a) / len);
-                if (sp >= r && sq >= r) || (sp <= -r && sq <= -r) {
-                    return false;
-                }
-            }
-            segment_distance(a, b, p, q) < r
-        });
-        !blocked
+        segment_distance(self.a, self.b, p, q) < r
     }
 }
 
