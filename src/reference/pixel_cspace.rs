@@ -745,4 +745,55 @@ mod tests {
         // The pixels decide most.
         assert!(shortcut > total / 2, "{shortcut} of {total}");
     }
+
+    #[test]
+    fn a_kept_blocker_blocks_only_segments_the_full_test_rejects() {
+        use crate::map::speckle::speckle;
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(9);
+        let (mut reused, mut blocked) = (0, 0);
+        for map in [speckle(120, 0.05, 0.004, 3), speckle(80, 0.1, 0.05, 4)] {
+            let r = 0.05;
+            let o = PixelObstacles::new(&map, 0.2);
+            let b = map.bounds();
+            let mut free_point = || loop {
+                let p = Point::new(
+                    rng.random_range(b.min.x..b.max.x),
+                    rng.random_range(b.min.y..b.max.y),
+                );
+                if o.point_clearance(p) > 0.0 {
+                    return p;
+                }
+            };
+            for _ in 0..300 {
+                // Segments from one corner into the clutter, as a search tries them.
+                let a = free_point();
+                let mut kept = Vec::new();
+                for _ in 0..20 {
+                    let z = free_point();
+                    let clear = o.segment_clear(a, z, r, r);
+                    // The verdict is that of the exact clearance (pixel squares and wall).
+                    assert_eq!(clear, map.segment_clearance(a, z, 1.0) >= r, "{a} {z}");
+                    if kept.iter().any(|k| o.blocks(k, a, z, r)) {
+                        assert!(!clear, "{a} {z}: a kept blocker blocks a clear segment");
+                        reused += 1;
+                    }
+                    match o.segment_blocker(a, z, r, r) {
+                        Ok(()) => assert!(clear),
+                        Err(found) => {
+                            assert!(!clear);
+                            blocked += 1;
+                            if let Some(k) = found {
+                                // What it found blocks the segment it was found for.
+                                assert!(o.blocks(&k, a, z, r), "{a} {z} {k:?}");
+                                kept.push(k);
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        // The kept blockers decide a good share of the blocked segments.
+        assert!(reused > blocked / 4, "{reused} of {blocked}");
+    }
 }
