@@ -70,6 +70,17 @@ pub struct ArcNodes {
     pub wall: f64,
 }
 
+/// Some points of an [`ArcNodes`] (a search's subset) by class, with wedge indexes of their
+/// own ([`ArcNodes::index_of`]).
+pub struct LocalIndex {
+    /// Per class, its points in the subset, in subset order.
+    members: Vec<Vec<usize>>,
+    /// Per class, a wedge index of `members` by position (none with fewer than 4 classes).
+    index: Option<Vec<ClassIndex>>,
+    /// Scratch for one query's positions.
+    found: Vec<u32>,
+}
+
 /// A segment direction's normal as [`ArcNodes::tangent`] tests it: `n` = d turned by +90°,
 /// and the round-off margin `t` = 10⁻⁹·|n|.
 #[derive(Debug, Clone, Copy)]
@@ -175,34 +186,102 @@ impl ArcNodes {
     /// `tangent(v, d) && tangent(k, d)` holds, d = v − k): in k's class, the points in the
     /// double wedge of k's line directions; in the two adjacent classes, those along the one
     /// direction both windows share. Each point is visited at most once.
-    pub fn for_each_tangent_candidate(&self, k: usize, mut visit: impl FnMut(usize)) {
-        let c = self.by_class.len();
-        if c < 4 {
+    pub fn for_each_tangent_candidate(&self, k: usize, visit: impl FnMut(usize)) {
+        if self.by_class.len() < 4 {
             self.tangent_candidates(k).for_each(visit);
             return;
         }
+        self.wedge_candidates(self.index(), k, visit);
+    }
+
+    /// The points `subset` by class, each class with a wedge index of its own (for
+    /// [`ArcNodes::for_each_tangent_candidate_among`]).
+    pub fn index_of(&self, subset: &[usize]) -> LocalIndex {
+        let mut members = vec![Vec::new(); self.by_class.len()];
+        for &k in subset {
+            members[self.class(k)].push(k);
+        }
+        // With fewer than 4 classes the classes are scanned whole.
+        let index = (self.by_class.len() >= 4).then(|| {
+            members
+                .iter()
+                .enumerate()
+                .map(|(j, list)| {
+                    // Indexed by position in the class's list, so that a query's answer can
+                    // be visited in list order.
+                    let points: Vec<Point> = list.iter().map(|&k| self.points[k]).collect();
+                    let ranks: Vec<u32> = (0..list.len() as u32).collect();
+                    ClassIndex::new(self.class_centre(j), &points, &ranks)
+                })
+                .collect()
+        });
+        LocalIndex {
+            members,
+            index,
+            found: Vec::new(),
+        }
+    }
+
+    /// Calls `visit(v)` for the points `v` of `local` in the classes of point `k` and its two
+    /// neighbours, in that order and in each in `subset` order ([`ArcNodes::index_of`]): all of
+    /// them with fewer than 4 classes, else those the wedges of
+    /// [`ArcNodes::for_each_tangent_candidate`] find (the same superset of the tangent ones,
+    /// visited in the same order as a scan of the whole classes would).
+    pub fn for_each_tangent_candidate_among(
+        &self,
+        local: &mut LocalIndex,
+        k: usize,
+        mut visit: impl FnMut(usize),
+    ) {
+        let c = self.by_class.len();
+        let j = self.class(k);
+        let classes = [(j + c - 1) % c, j, (j + 1) % c];
+        let Some(index) = &local.index else {
+            for i in classes.into_iter().take(c.min(3)) {
+                local.members[i].iter().copied().for_each(&mut visit);
+            }
+            return;
+        };
+        let p = self.points[k];
+        let h = self.phi / 2.0;
+        for (i, lo, hi) in [
+            (classes[0], h, h),
+            (classes[1], -h, h),
+            (classes[2], -h, -h),
+        ] {
+            local.found.clear();
+            index[i].query(p, lo, hi, &mut |r| local.found.push(r as u32));
+            local.found.sort_unstable();
+            for &r in &local.found {
+                visit(local.members[i][r as usize]);
+            }
+        }
+    }
+
+    fn wedge_candidates(&self, index: &[ClassIndex], k: usize, mut visit: impl FnMut(usize)) {
+        let c = self.by_class.len();
         let j = self.class(k);
         let p = self.points[k];
         let h = self.phi / 2.0;
         // (class, window of the line's angle relative to that class's centre).
-        let index = self.index();
         for (i, lo, hi) in [((j + c - 1) % c, h, h), (j, -h, h), ((j + 1) % c, -h, -h)] {
             index[i].query(p, lo, hi, &mut visit);
+        }
+    }
+
+    /// The direction ψ_j (mod π) at the centre of class j's normal window (half-width φ/2).
+    fn class_centre(&self, j: usize) -> f64 {
+        match self.side {
+            Side::Enclosing => (j as f64 + 0.5) * self.phi,
+            Side::Inscribed => j as f64 * self.phi,
         }
     }
 
     /// The classes' wedge-query indexes (built on the first call).
     fn index(&self) -> &[ClassIndex] {
         self.index.get_or_init(|| {
-            // The normal window of class j (mod π) is centred at ψ_j with half-width φ/2.
             (0..self.by_class.len())
-                .map(|j| {
-                    let psi = match self.side {
-                        Side::Enclosing => (j as f64 + 0.5) * self.phi,
-                        Side::Inscribed => j as f64 * self.phi,
-                    };
-                    ClassIndex::new(psi, &self.points, &self.by_class[j])
-                })
+                .map(|j| ClassIndex::new(self.class_centre(j), &self.points, &self.by_class[j]))
                 .collect()
         })
     }
@@ -440,6 +519,52 @@ mod tests {
                 }
                 assert!(pairs > nodes.len(), "{pairs}");
             }
+        }
+    }
+
+    /// Among a subset, the local wedge indexes visit the tangent pairs that a scan of the
+    /// subset's three classes finds, in the scan's order (a search's answer depends on it).
+    #[test]
+    fn a_subsets_wedge_indexes_visit_the_tangent_pairs_in_scan_order() {
+        use rand::seq::SliceRandom;
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        let map = crate::map::speckle::speckle(60, 0.1, 0.08, 6);
+        let obs = PixelObstacles::new(&map, 1.0);
+        for steps in [1, 2, 4] {
+            let nodes = ArcNodes::new(&obs, 0.15, steps, Side::Enclosing);
+            let mut subset: Vec<usize> =
+                (0..nodes.len()).filter(|_| rng.random_bool(0.6)).collect();
+            subset.shuffle(&mut rng);
+            let mut local = nodes.index_of(&subset);
+            let c = nodes.by_class.len();
+            let mut pairs = 0;
+            for &u in &subset {
+                let pair = |v: usize| {
+                    let d = nodes.points[v] - nodes.points[u];
+                    v != u && nodes.tangent(v, d) && nodes.tangent(u, d)
+                };
+                let j = nodes.class(u);
+                let classes: Vec<usize> = [(j + c - 1) % c, j, (j + 1) % c]
+                    .into_iter()
+                    .take(c.min(3))
+                    .collect();
+                let nodes = &nodes;
+                let scan: Vec<usize> = classes
+                    .iter()
+                    .flat_map(|&i| subset.iter().copied().filter(move |&v| nodes.class(v) == i))
+                    .filter(|&v| pair(v))
+                    .collect();
+                let mut found = Vec::new();
+                nodes.for_each_tangent_candidate_among(&mut local, u, |v| {
+                    if pair(v) {
+                        found.push(v)
+                    }
+                });
+                assert_eq!(scan, found, "steps {steps} point {u}");
+                pairs += found.len();
+            }
+            assert!(pairs > subset.len(), "{pairs}");
         }
     }
 

@@ -91,7 +91,7 @@ const BLOCKERS_PER_NODE: usize = 8;
 /// them; the verdicts are those of [`PixelObstacles::segment_clear`].
 #[derive(Default)]
 struct Blockers {
-    by_node: std::collections::HashMap<usize, (Vec<Blocker>, usize)>,
+    by_node: hashbrown::HashMap<usize, (Vec<Blocker>, usize)>,
 }
 
 impl Blockers {
@@ -206,14 +206,8 @@ fn search(
         node: s,
         parent: NONE,
     });
-    // A small subset is scanned by class directly (cheaper than the map-wide wedge index).
-    let local = subset.map(|(list, _)| {
-        let mut by_class = vec![Vec::new(); nodes.by_class.len()];
-        for &k in list {
-            by_class[nodes.class(k)].push(k);
-        }
-        by_class
-    });
+    // A subset is searched with wedge indexes of its own.
+    let mut local = subset.map(|(list, _)| nodes.index_of(list));
     let taut = nodes.side == Side::Enclosing;
     let mut checked = 0usize;
     let mut blockers = Blockers::default();
@@ -290,16 +284,10 @@ fn search(
                 push(v, q);
             }
         };
-        match (u == s, &local) {
+        match (u == s, &mut local) {
             (true, Some(_)) => subset.unwrap().0.iter().copied().for_each(&mut visit),
             (true, None) => (0..n).for_each(&mut visit),
-            (false, Some(local)) => {
-                let c = local.len();
-                let j = nodes.class(u);
-                for i in [(j + c - 1) % c, j, (j + 1) % c].into_iter().take(c.min(3)) {
-                    local[i].iter().copied().for_each(&mut visit);
-                }
-            }
+            (false, Some(local)) => nodes.for_each_tangent_candidate_among(local, u, &mut visit),
             (false, None) => nodes.for_each_tangent_candidate(u, &mut visit),
         }
         take_queued(left, queued)?;
