@@ -257,6 +257,40 @@ pub fn decompose_mesh(
     }
 }
 
+/// The cells containing a query's start and goal, within [`crate::geometry::tol::TOUCH`]
+/// ([`Maklink::end_cells`]): the route, every candidate corridor and every corridor optimum of
+/// one query ask for them, each lookup a walk of the cell index and point-in-ring tests.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EndCells {
+    start: Point,
+    goal: Point,
+    start_cells: Vec<usize>,
+    goal_cells: Vec<usize>,
+}
+
+impl EndCells {
+    pub fn start(&self) -> Point {
+        self.start
+    }
+
+    pub fn goal(&self) -> Point {
+        self.goal
+    }
+
+    /// `maklink.cells_at(p, TOUCH)`: kept for the start and the goal (the same point to the
+    /// bit), looked up for any other `p`. `maklink` must be the one the cells came from.
+    pub fn at<'a>(&'a self, maklink: &Maklink, p: Point) -> std::borrow::Cow<'a, [usize]> {
+        let same = |q: Point| q.x.to_bits() == p.x.to_bits() && q.y.to_bits() == p.y.to_bits();
+        if same(self.start) {
+            (&self.start_cells[..]).into()
+        } else if same(self.goal) {
+            (&self.goal_cells[..]).into()
+        } else {
+            maklink.cells_at(p, crate::geometry::tol::TOUCH).into()
+        }
+    }
+}
+
 /// The midpoint graph: an edge between every two lines on the boundary of the same cell.
 fn graph_edges(cells: &Cells) -> impl Iterator<Item = (usize, usize)> + '_ {
     cells.iter().flat_map(|cell| {
@@ -287,6 +321,17 @@ impl Maklink {
     /// is not in the free space.
     pub fn cells_at(&self, p: Point, tol: f64) -> Vec<usize> {
         self.cell_index.cells_at(&self.cells, p, tol)
+    }
+
+    /// The cells containing a query's start and goal, looked up once ([`EndCells`]).
+    pub fn end_cells(&self, start: Point, goal: Point) -> EndCells {
+        let tol = crate::geometry::tol::TOUCH;
+        EndCells {
+            start,
+            goal,
+            start_cells: self.cells_at(start, tol),
+            goal_cells: self.cells_at(goal, tol),
+        }
     }
 
     /// Area of the free space, m², less what the added obstacles cover.
@@ -370,6 +415,32 @@ mod tests {
 
     fn room(obstacles: &[Polygon]) -> Maklink {
         super::fixtures::room(10.0, 6.0, obstacles)
+    }
+
+    #[test]
+    fn end_cells_are_the_cells_at_the_ends_and_look_up_any_other_point() {
+        let m = super::fixtures::two_boxes();
+        let tol = crate::geometry::tol::TOUCH;
+        // A line's midpoint lies on two cells; a corner of the room on one.
+        let (start, goal) = (m.lines[0].midpoint(), Point::new(0.0, 0.0));
+        let ends = m.end_cells(start, goal);
+        assert_eq!(
+            ends.at(&m, start).as_ref(),
+            m.cells_at(start, tol).as_slice()
+        );
+        assert_eq!(ends.at(&m, goal).as_ref(), m.cells_at(goal, tol).as_slice());
+        assert!(m.cells_at(start, tol).len() >= 2);
+        for p in [
+            Point::new(5.0, 3.0),
+            m.lines[1].midpoint(),
+            Point::new(-1.0, 2.0),
+        ] {
+            assert_eq!(
+                ends.at(&m, p).as_ref(),
+                m.cells_at(p, tol).as_slice(),
+                "{p}"
+            );
+        }
     }
 
     #[test]

@@ -126,11 +126,26 @@ pub fn optimize_shortest(
     seed: u64,
     history: bool,
 ) -> Optimized {
-    let mut exact: Vec<(usize, super::CorridorOptimum)> = corridors
+    let optima = corridors
         .iter()
-        .enumerate()
-        .map(|(k, c)| (k, super::corridor_optimum(maklink, c)))
+        .map(|c| super::corridor_optimum(maklink, c))
         .collect();
+    optimize_shortest_given(maklink, corridors, optima, optimizer, seed, history)
+}
+
+/// [`optimize_shortest`] with each corridor's exact optimum given (`optima[k]` that of
+/// `corridors[k]`, as [`super::corridor_optimum`] gives it): the route stage has already
+/// computed most of them to rank the corridors.
+pub fn optimize_shortest_given(
+    maklink: &Maklink,
+    corridors: &[Corridor],
+    optima: Vec<super::CorridorOptimum>,
+    optimizer: &Optimizer,
+    seed: u64,
+    history: bool,
+) -> Optimized {
+    assert_eq!(optima.len(), corridors.len(), "one optimum per corridor");
+    let mut exact: Vec<(usize, super::CorridorOptimum)> = optima.into_iter().enumerate().collect();
     exact.sort_by(|a, b| a.1.length.total_cmp(&b.1.length).then(a.0.cmp(&b.0)));
     let (mut runs, mut pruned) = (Vec::new(), Vec::new());
     let mut bound = f64::INFINITY;

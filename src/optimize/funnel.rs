@@ -10,7 +10,7 @@
 //! (reflection), until no waypoint moves by more than 1e-12 m.
 
 use crate::geometry::{Point, cross, line_intersection, orient, signed_area};
-use crate::maklink::Maklink;
+use crate::maklink::{EndCells, Maklink};
 use crate::route::Corridor;
 
 /// The optimum of Eq. (9) for one corridor.
@@ -52,6 +52,17 @@ fn ends(c: &Corridor) -> (Point, Point) {
 /// The exact minimum of Eq. (9) over the corridor's lines.
 pub fn corridor_optimum(maklink: &Maklink, corridor: &Corridor) -> CorridorOptimum {
     let (s, t) = ends(corridor);
+    corridor_optimum_in(maklink, corridor, &maklink.end_cells(s, t))
+}
+
+/// [`corridor_optimum`] with the query's end cells looked up already
+/// ([`Maklink::end_cells`]; a query's corridors all share them).
+pub fn corridor_optimum_in(
+    maklink: &Maklink,
+    corridor: &Corridor,
+    end_cells: &EndCells,
+) -> CorridorOptimum {
+    let (s, t) = ends(corridor);
     if corridor.lines.is_empty() {
         return CorridorOptimum {
             gammas: vec![],
@@ -60,7 +71,7 @@ pub fn corridor_optimum(maklink: &Maklink, corridor: &Corridor) -> CorridorOptim
             funnel: true,
         };
     }
-    match portals(maklink, corridor) {
+    match portals(maklink, corridor, end_cells) {
         Some(portals) => {
             let gammas = funnel(s, t, &portals, maklink, corridor);
             let points = waypoints(maklink, corridor, &gammas);
@@ -77,10 +88,14 @@ pub fn corridor_optimum(maklink: &Maklink, corridor: &Corridor) -> CorridorOptim
 
 /// Each line as (left, right) end points seen in the direction of travel; `None` when the
 /// corridor does not cross each line into its other cell, from S's cell to T's.
-fn portals(maklink: &Maklink, corridor: &Corridor) -> Option<Vec<(Point, Point)>> {
+fn portals(
+    maklink: &Maklink,
+    corridor: &Corridor,
+    end_cells: &EndCells,
+) -> Option<Vec<(Point, Point)>> {
     let (s, t) = ends(corridor);
     let first = &maklink.lines[corridor.lines[0]];
-    let start_cells = maklink.cells_at(s, 1e-9);
+    let start_cells = end_cells.at(maklink, s);
     let mut cell = *first.cells.iter().find(|c| start_cells.contains(c))?;
     let mut out = Vec::with_capacity(corridor.lines.len());
     for &i in &corridor.lines {
@@ -99,7 +114,7 @@ fn portals(maklink: &Maklink, corridor: &Corridor) -> Option<Vec<(Point, Point)>
         cell = next;
     }
     // The corridor must end in a cell containing T (not cross the last line and come back).
-    maklink.cells_at(t, 1e-9).contains(&cell).then_some(out)
+    end_cells.at(maklink, t).contains(&cell).then_some(out)
 }
 
 fn centroid(ring: &[Point]) -> Point {

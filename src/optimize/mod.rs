@@ -11,7 +11,8 @@ pub mod seagull;
 
 pub use corridors::{
     CorridorRun, Optimized, Optimizer, PrunedCorridor, optimize_corridors, optimize_shortest,
+    optimize_shortest_given,
 };
-pub use funnel::{CorridorOptimum, corridor_optimum, path_length, waypoints};
+pub use funnel::{CorridorOptimum, corridor_optimum, corridor_optimum_in, path_length, waypoints};
 pub use objective::Objective;
 pub use path_objective::{PathLength, PathObjective};

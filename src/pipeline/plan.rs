@@ -139,7 +139,11 @@ pub fn plan(
     }
     observer.starting(Stage::Route);
     let t = Instant::now();
-    let routes = corridors(&prepared.maklink, query, config)?;
+    let maklink = &prepared.maklink;
+    let ends = maklink.end_cells(query.start, query.goal);
+    let (routes, ranked): (Vec<Corridor>, Vec<_>) = ranked_corridors(maklink, &ends, config)?
+        .into_iter()
+        .unzip();
     let route = ms(t);
     if routes.is_empty() {
         return Err(PlanError::NoPath { route_ms: route });
@@ -151,9 +155,18 @@ pub fn plan(
 
     observer.starting(Stage::Optimize);
     let t = Instant::now();
-    let optimized = crate::optimize::optimize_shortest(
-        &prepared.maklink,
+    // The corridors the route stage did not rank get their optimum here.
+    let optima = ranked
+        .into_iter()
+        .zip(&routes)
+        .map(|(optimum, c)| {
+            optimum.unwrap_or_else(|| crate::optimize::corridor_optimum_in(maklink, c, &ends))
+        })
+        .collect();
+    let optimized = crate::optimize::optimize_shortest_given(
+        maklink,
         &routes,
+        optima,
         &config.optimizer,
         config.seed,
         observer.wants_history(),
@@ -230,28 +243,45 @@ pub fn corridors(
     query: Query,
     config: &MethodConfig,
 ) -> Result<Vec<Corridor>, RouteError> {
+    let ends = maklink.end_cells(query.start, query.goal);
+    let ranked = ranked_corridors(maklink, &ends, config)?;
+    Ok(ranked.into_iter().map(|(c, _)| c).collect())
+}
+
+/// [`corridors`], each with the exact optimum the ranking computed for it (none for the
+/// Dijkstra route, nor when nothing was ranked).
+fn ranked_corridors(
+    maklink: &crate::maklink::Maklink,
+    ends: &crate::maklink::EndCells,
+    config: &MethodConfig,
+) -> Result<Vec<(Corridor, Option<crate::optimize::CorridorOptimum>)>, RouteError> {
     let k = config.corridors;
+    let unranked = |found: Vec<Corridor>| found.into_iter().map(|c| (c, None)).collect();
     if config.paper {
-        return crate::route::homotopy_routes(maklink, query.start, query.goal, k);
+        return crate::route::homotopy::homotopy_routes_in(maklink, ends, k).map(unranked);
     }
     let searched = k.saturating_mul(MethodConfig::CANDIDATES_PER_CORRIDOR);
-    let mut found = crate::route::homotopy_routes(maklink, query.start, query.goal, searched)?;
+    let mut found = crate::route::homotopy::homotopy_routes_in(maklink, ends, searched)?;
     if found.len() <= k {
-        return Ok(found);
+        return Ok(unranked(found));
     }
     let rest = found.split_off(1);
-    let mut ranked: Vec<(f64, Corridor)> = rest
+    let mut ranked: Vec<(Corridor, Option<crate::optimize::CorridorOptimum>)> = rest
         .into_iter()
         .map(|c| {
-            (
-                crate::optimize::funnel::corridor_optimum(maklink, &c).length,
-                c,
-            )
+            let optimum = crate::optimize::corridor_optimum_in(maklink, &c, ends);
+            (c, Some(optimum))
         })
         .collect();
-    ranked.sort_by(|a, b| a.0.total_cmp(&b.0));
-    found.extend(ranked.into_iter().take(k - 1).map(|(_, c)| c));
-    Ok(found)
+    ranked.sort_by(|a, b| {
+        let length = |x: &(Corridor, Option<crate::optimize::CorridorOptimum>)| {
+            x.1.as_ref().map_or(f64::INFINITY, |o| o.length)
+        };
+        length(a).total_cmp(&length(b))
+    });
+    let mut out: Vec<_> = unranked(found);
+    out.extend(ranked.into_iter().take(k - 1));
+    Ok(out)
 }
 
 /// Stage 6: smooths `path` with the free-space test `free` for the smoother's safety checks,

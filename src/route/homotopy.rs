@@ -23,8 +23,9 @@
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
-use super::{Corridor, Node, QueryGraph, RouteError, proper_corridor};
+use super::{Corridor, Node, QueryGraph, RouteError, proper_corridor_in};
 use crate::geometry::{Point, interior_point};
+use crate::maklink::EndCells;
 use crate::maklink::Maklink;
 
 /// A crossing signature: (ray, net crossings) for the rays crossed a non-zero net number of
@@ -156,7 +157,17 @@ pub fn homotopy_routes(
     goal: Point,
     k: usize,
 ) -> Result<Vec<Corridor>, RouteError> {
-    let g = QueryGraph::new(maklink, start, goal)?;
+    homotopy_routes_in(maklink, &maklink.end_cells(start, goal), k)
+}
+
+/// [`homotopy_routes`] with the query's end cells looked up already
+/// ([`Maklink::end_cells`]).
+pub fn homotopy_routes_in(
+    maklink: &Maklink,
+    ends: &EndCells,
+    k: usize,
+) -> Result<Vec<Corridor>, RouteError> {
+    let g = QueryGraph::new(maklink, ends)?;
     let to_goal = DistancesToGoal::new(&g);
     let Some(first) = to_goal.route(&g) else {
         // Not connected at all.
@@ -193,7 +204,7 @@ pub fn homotopy_routes(
             }
             nodes.reverse();
             let c = g.corridor(&nodes);
-            let c = proper_corridor(maklink, &c).unwrap_or(c);
+            let c = proper_corridor_in(maklink, &c, ends).unwrap_or(c);
             if !out.iter().any(|o| o.lines == c.lines) {
                 out.push(c);
             }
@@ -243,7 +254,7 @@ pub fn homotopy_routes(
     // The search finds the Dijkstra route's class first; when its budget ran out before
     // that, the route is the one the distances to the goal give.
     if out.is_empty() {
-        out.push(proper_corridor(maklink, &first).unwrap_or(first));
+        out.push(proper_corridor_in(maklink, &first, ends).unwrap_or(first));
     }
     out.sort_by(|a, b| a.length.total_cmp(&b.length));
     Ok(out)

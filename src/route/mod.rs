@@ -13,7 +13,7 @@ pub mod homotopy;
 pub use homotopy::homotopy_routes;
 
 use crate::geometry::Point;
-use crate::maklink::Maklink;
+use crate::maklink::{EndCells, Maklink};
 
 /// A node of the route graph.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -47,9 +47,6 @@ pub enum RouteError {
 /// Yen's routes asked for per corridor wanted (duplicates after [`proper_corridor`] are dropped).
 const YEN_CANDIDATES_PER_CORRIDOR: usize = 4;
 
-/// Tolerance for a point on a cell's boundary, m.
-const ON_BOUNDARY: f64 = crate::geometry::tol::TOUCH;
-
 /// A length as a route cost: whole nanometres, rounded half away from zero.
 fn cost(d: f64) -> u64 {
     // `(d * 1e9).round() as u64` to the bit, without the libm call `round` is on baseline
@@ -74,9 +71,10 @@ struct QueryGraph<'a> {
 }
 
 impl<'a> QueryGraph<'a> {
-    fn new(maklink: &'a Maklink, start: Point, goal: Point) -> Result<Self, RouteError> {
-        let s_cells = maklink.cells_at(start, ON_BOUNDARY);
-        let t_cells = maklink.cells_at(goal, ON_BOUNDARY);
+    fn new(maklink: &'a Maklink, ends: &EndCells) -> Result<Self, RouteError> {
+        let (start, goal) = (ends.start(), ends.goal());
+        let s_cells = ends.at(maklink, start);
+        let t_cells = ends.at(maklink, goal);
         for (cells, what, p) in [(&s_cells, "start", start), (&t_cells, "goal", goal)] {
             if cells.is_empty() {
                 return Err(RouteError::NotFree {
@@ -179,7 +177,8 @@ pub fn shortest_route(
     start: Point,
     goal: Point,
 ) -> Result<Option<Corridor>, RouteError> {
-    let g = QueryGraph::new(maklink, start, goal)?;
+    let ends = maklink.end_cells(start, goal);
+    let g = QueryGraph::new(maklink, &ends)?;
     // A* with the straight distance to the goal (less a nanometre for the costs' rounding) as
     // its lower bound: Dijkstra's route, expanding only what can still be on it.
     let found = pathfinding::directed::astar::astar(
@@ -199,7 +198,8 @@ pub fn k_best_routes(
     goal: Point,
     k: usize,
 ) -> Result<Vec<Corridor>, RouteError> {
-    let g = QueryGraph::new(maklink, start, goal)?;
+    let ends = maklink.end_cells(start, goal);
+    let g = QueryGraph::new(maklink, &ends)?;
     // Several of Yen's routes often make the same proper corridor: ask for more candidates.
     let found = pathfinding::directed::yen::yen(
         &Node::Start,
@@ -210,7 +210,7 @@ pub fn k_best_routes(
     let mut out: Vec<Corridor> = Vec::with_capacity(k);
     for (nodes, _) in &found {
         let c = g.corridor(nodes);
-        let c = proper_corridor(maklink, &c).unwrap_or(c);
+        let c = proper_corridor_in(maklink, &c, &ends).unwrap_or(c);
         if !out.iter().any(|o| o.lines == c.lines) {
             out.push(c);
         }
@@ -227,11 +227,22 @@ pub fn k_best_routes(
 pub fn proper_corridor(maklink: &Maklink, corridor: &Corridor) -> Option<Corridor> {
     let start = *corridor.waypoints.first()?;
     let goal = *corridor.waypoints.last()?;
-    let t_cells = maklink.cells_at(goal, ON_BOUNDARY);
+    proper_corridor_in(maklink, corridor, &maklink.end_cells(start, goal))
+}
+
+/// [`proper_corridor`] with the query's end cells looked up already.
+pub(crate) fn proper_corridor_in(
+    maklink: &Maklink,
+    corridor: &Corridor,
+    ends: &EndCells,
+) -> Option<Corridor> {
+    let start = *corridor.waypoints.first()?;
+    let goal = *corridor.waypoints.last()?;
+    let t_cells = ends.at(maklink, goal);
     let Some(&first) = corridor.lines.first() else {
         return Some(corridor.clone());
     };
-    let s_cells = maklink.cells_at(start, ON_BOUNDARY);
+    let s_cells = ends.at(maklink, start);
     let mut cell = *maklink.lines[first]
         .cells
         .iter()
