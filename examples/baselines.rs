@@ -25,9 +25,16 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .nth(1)
         .and_then(|s| s.parse().ok())
         .unwrap_or(1);
-    println!(
+    gullpath::outln!(
         "{:<7} {:>2} {:<16} {:>9} {:>8} {:>9} {:>9} {:>9}",
-        "map", "q", "planner", "length", "vs vis", "ms", "work", "clear m"
+        "map",
+        "q",
+        "planner",
+        "length",
+        "vs vis",
+        "ms",
+        "work",
+        "clear m"
     );
     let mut sums: std::collections::BTreeMap<String, (f64, usize)> = Default::default();
     for k in 1..=3 {
@@ -51,7 +58,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let lower = json["queries"][qi]["lower_bound_m"].as_f64().unwrap_or(0.0);
             let mut report = |name: String, path: Option<Vec<Point>>, ms: f64, work: usize| {
                 let Some(path) = path else {
-                    println!("{:<7} {qi:>2} {name:<16} {:>9}", s.name, "no path");
+                    gullpath::outln!("{:<7} {qi:>2} {name:<16} {:>9}", s.name, "no path");
                     return;
                 };
                 let length: f64 = path.windows(2).map(|w| w[0].distance(w[1])).sum();
@@ -66,7 +73,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 } else {
                     ""
                 };
-                println!(
+                gullpath::outln!(
                     "{:<7} {qi:>2} {name:<16} {length:>9.3} {:>7.2}% {ms:>9.3} {work:>9} {clear:>9.4}{flag}",
                     s.name,
                     (length / vis - 1.0) * 100.0
@@ -118,9 +125,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             );
         }
     }
-    println!("mean gap to the visibility optimum:");
+    gullpath::outln!("mean gap to the visibility optimum:");
     for (name, (sum, n)) in sums {
-        println!("  {name:<16} {:>7.2} % over {n}", sum / n as f64 * 100.0);
+        gullpath::outln!("  {name:<16} {:>7.2} % over {n}", sum / n as f64 * 100.0);
     }
     Ok(())
 }

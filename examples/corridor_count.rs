@@ -18,7 +18,7 @@ const K: usize = 10;
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut worst = [[0.0f64; K]; 2];
     let mut ms = [Vec::new(), Vec::new()];
-    println!("map query  visibility_m  generator  gap_% for K = 1..{K}  (corridors found)");
+    gullpath::outln!("map query  visibility_m  generator  gap_% for K = 1..{K}  (corridors found)");
     for k in 1..=3 {
         let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("maps/generated");
         let s = Scenario::load(&dir.join(format!("map_s{k}.toml")))?;
@@ -49,7 +49,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                     *w = w.max(gap);
                     gaps.push(format!("{gap:5.2}"));
                 }
-                println!(
+                gullpath::outln!(
                     "{k:>3} {qi:>5} {vis:>13.3}  {name:<9}  {}  ({})",
                     gaps.join(" "),
                     routes.len()
@@ -61,7 +61,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let w: Vec<String> = worst[g].iter().map(|x| format!("{x:5.2}")).collect();
         let mut t = ms[g].clone();
         t.sort_by(f64::total_cmp);
-        println!(
+        gullpath::outln!(
             "{name:<9} worst gap %, K = 1..{K}: {}   time for K = {K}: median {:.2} ms, max {:.2} ms",
             w.join(" "),
             t[t.len() / 2],

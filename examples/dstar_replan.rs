@@ -20,9 +20,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .iter()
         .map(|ring| Polygon::new(ring.clone(), vec![]))
         .collect();
-    println!(
+    gullpath::outln!(
         "{:<22} {:>5} | {:>10} {:>10} {:>12} | {:>12} {:>12}",
-        "obstacle", "cell", "repair ms", "A* ms", "D* new ms", "repair exp.", "blocked"
+        "obstacle",
+        "cell",
+        "repair ms",
+        "A* ms",
+        "D* new ms",
+        "repair exp.",
+        "blocked"
     );
     for cell in [1.0, 0.1] {
         let limits = Limits {
@@ -46,7 +52,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 .filter_map(|_| dstar_replan(&map, r, *q, &added, &limits))
                 .collect();
             if runs.is_empty() {
-                println!("{name:<22} {cell:>5} | start or goal blocked");
+                gullpath::outln!("{name:<22} {cell:>5} | start or goal blocked");
                 continue;
             }
             let med =
@@ -59,9 +65,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let astar = med(&|d| d.astar_scratch_ms, &mut runs);
             let dnew = med(&|d| d.dstar_scratch_ms, &mut runs);
             let d = &runs[0];
-            println!(
+            gullpath::outln!(
                 "{name:<22} {cell:>5} | {repair:>10.3} {astar:>10.3} {dnew:>12.3} | {:>12} {:>12}",
-                d.replanned.work, d.blocked_cells
+                d.replanned.work,
+                d.blocked_cells
             );
         }
     }

@@ -61,15 +61,23 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let t = Instant::now();
     let prepared = prepare_with(&map, default.epsilon_m(), R, &options)?;
     let prep = t.elapsed().as_secs_f64() * 1e3;
-    println!(
+    gullpath::outln!(
         "{w} × {h} px: {} obstacles, {} Maklink lines, {} cells; preparation {prep:.0} ms",
         prepared.obstacles.len(),
         prepared.maklink.lines.len(),
         prepared.maklink.cells.len()
     );
-    println!(
+    gullpath::outln!(
         "{:<3} {:<8} {:>9} {:>8} {:>8} {:>8} {:>8} {:>8} {:>9}",
-        "q", "method", "total_ms", "route", "optimize", "tighten", "smooth", "certify", "length_m"
+        "q",
+        "method",
+        "total_ms",
+        "route",
+        "optimize",
+        "tighten",
+        "smooth",
+        "certify",
+        "length_m"
     );
     let mut totals = (Vec::new(), Vec::new());
     for (qi, &q) in queries.iter().enumerate() {
@@ -87,7 +95,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                         stages.push(run.timing);
                     }
                     Err(e) => {
-                        println!("q{qi} {name}: {e}");
+                        gullpath::outln!("q{qi} {name}: {e}");
                         break;
                     }
                 }
@@ -102,7 +110,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             } else {
                 totals.1.push(total);
             }
-            println!(
+            gullpath::outln!(
                 "{qi:<3} {name:<8} {total:>9.2} {:>8.2} {:>8.2} {:>8.2} {:>8.2} {:>8.2} {length:>9.3}",
                 m(|t| t.route),
                 m(|t| t.optimize),
@@ -113,7 +121,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
     }
     if !totals.0.is_empty() && !totals.1.is_empty() {
-        println!(
+        gullpath::outln!(
             "median over the queries: default {:.2} ms, exact {:.2} ms per query",
             median(totals.0),
             median(totals.1)

@@ -18,7 +18,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let t = Instant::now();
     let m = decompose(&prepared.cspace)?;
     let ms = t.elapsed().as_secs_f64() * 1e3;
-    println!(
+    gullpath::outln!(
         "{path}: {} c-space obstacles → {} lines, {} cells, {} graph edges in {ms:.2} ms; check: {:?}",
         prepared.cspace.obstacles.len(),
         m.lines.len(),

@@ -20,8 +20,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     );
     let map = load_map(&path, &LoadOptions::default())?;
     let obstacles = trace_contours(&map);
-    println!("{}: {} obstacles", path.display(), obstacles.len());
-    println!(
+    gullpath::outln!("{}: {} obstacles", path.display(), obstacles.len());
+    gullpath::outln!(
         "{:>6} {:>9} {:>9} {:>8} {:>7} {:>6} {:>5} {:>6} {:>4} {:>9}",
         "eps",
         "dp_verts",
@@ -45,7 +45,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             ring_is_simple(&a.mdp.exterior, EPS) && region_within(&o.outer, &a.mdp.exterior, EPS)
         });
         let dp_le = approx.iter().all(|a| a.dp_vertices() <= a.mdp_vertices());
-        println!(
+        gullpath::outln!(
             "{eps:>6.2} {dp:>9} {verts:>9} {ratio:>8.4} {:>7} {:>6} {:>5} {:>6} {:>4} {:>9}{}",
             count(|c| *c == Construction::ShiftedEdges),
             count(|c| matches!(c, Construction::Repaired { .. })),

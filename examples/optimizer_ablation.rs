@@ -130,11 +130,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
     }
     let dims: Vec<usize> = queries.iter().map(|p| p.routes[0].lines.len()).collect();
-    println!(
+    gullpath::outln!(
         "{} queries, Dijkstra-corridor dimensions {dims:?}, up to {k} corridors, {runs} seeds each",
         queries.len()
     );
-    println!(
+    gullpath::outln!(
         "{:<16} | {:>7} {:>7} {:>7} {:>7} {:>7} | {:>7} | {:>7} {:>6} | {:>6} {:>7}",
         "variant",
         "mean %",
@@ -148,7 +148,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "evals",
         "ms/qry"
     );
-    println!(
+    gullpath::outln!(
         "(then: improvements of the best per Dijkstra-corridor run, by seagull moves / by mutants)"
     );
     for (name, params) in &variants {
@@ -203,13 +203,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let (_, _, _, all_within) = stats(&all);
         let (_, vis_min, vis_max, _) = stats(&vis_gaps);
         let over = vis_gaps.iter().filter(|&&g| g > 1.0).count();
-        println!(
+        gullpath::outln!(
             "{name:<16} | {mean:>7.3} {min:>7.3} {max:>7.3} {within:>6.1}% {worst_query:>6.0}% | {all_within:>6.1}% | {vis_max:>7.3} {over:>6} | {evaluations:>6} {ms:>7.3} | {:.1} / {:.1}",
             swarm as f64 / dijkstra.len() as f64,
             mutants as f64 / dijkstra.len() as f64
         );
         if vis_min < -1e-6 {
-            println!("  !! {name}: shorter than the visibility-graph optimum by {vis_min:.6} %");
+            gullpath::outln!(
+                "  !! {name}: shorter than the visibility-graph optimum by {vis_min:.6} %"
+            );
         }
     }
     Ok(())

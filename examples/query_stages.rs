@@ -30,9 +30,16 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     if paths.is_empty() {
         return Err("usage: query_stages SCENARIO.toml...".into());
     }
-    println!(
+    gullpath::outln!(
         "{:<22} {:<8} {:>9} {:>8} {:>8} {:>8} {:>8} {:>8}",
-        "query", "method", "total_ms", "route", "optimize", "tighten", "smooth", "certify"
+        "query",
+        "method",
+        "total_ms",
+        "route",
+        "optimize",
+        "tighten",
+        "smooth",
+        "certify"
     );
     let mut all: [Vec<Row>; 2] = [Vec::new(), Vec::new()];
     for path in &paths {
@@ -78,8 +85,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 }
 
 fn print_row(query: &str, method: &str, r: &Row) {
-    println!(
+    gullpath::outln!(
         "{query:<22} {method:<8} {:>9.3} {:>8.3} {:>8.3} {:>8.3} {:>8.3} {:>8.3}",
-        r[0], r[1], r[2], r[3], r[4], r[5]
+        r[0],
+        r[1],
+        r[2],
+        r[3],
+        r[4],
+        r[5]
     );
 }

@@ -13,7 +13,7 @@ use gullpath::pipeline::prepare;
 use gullpath::route::homotopy_routes;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    println!("map query  exact_m  visibility_m  gap_%  dijkstra_m  gap_%  vis_ms");
+    gullpath::outln!("map query  exact_m  visibility_m  gap_%  dijkstra_m  gap_%  vis_ms");
     for k in 1..=3 {
         let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("maps/generated");
         let s = Scenario::load(&dir.join(format!("map_s{k}.toml")))?;
@@ -34,7 +34,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let ms = t.elapsed().as_secs_f64() * 1e3;
             let routes = homotopy_routes(&prepared.maklink, q.start, q.goal, 1)?;
             let dij = routes.first().map_or(f64::NAN, |c| c.length);
-            println!(
+            gullpath::outln!(
                 "{k:>3} {qi:>5} {exact:>8.3} {vis:>13.3} {:>6.2} {dij:>11.3} {:>6.2} {ms:>7.2}",
                 (vis / exact - 1.0) * 100.0,
                 (dij / vis - 1.0) * 100.0

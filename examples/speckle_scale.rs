@@ -45,7 +45,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         sizes
     };
     let config = MethodConfig::new(0.05);
-    println!(
+    gullpath::outln!(
         "{:>6} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>8} {:>7}",
         "px",
         "obstacles",
@@ -87,7 +87,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         step_done(&mut running, None);
         let p = &prepared.timing;
         let n = prepared.obstacles.len() as f64;
-        println!(
+        gullpath::outln!(
             "{size:>6} {n:>9} {:>9.1} {:>9.1} {:>9.1} {:>9.1} {:>9.1} {:>9.1} {wall:>9.1} {:>8} {:>7.0}",
             p.contours,
             p.approx,
@@ -99,9 +99,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             peak_of_overall
         );
         for (name, peak) in &steps {
-            println!("       peak {peak:>7.0} MiB  {name}");
+            gullpath::outln!("       peak {peak:>7.0} MiB  {name}");
         }
-        println!(
+        gullpath::outln!(
             "       resident after the preparation: {:.0} MiB",
             status_mib("VmRSS:")
         );
@@ -117,7 +117,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let mut before = rss();
             let step = |name: &str, before: &mut f64| {
                 let now = rss();
-                println!("       drop {name}: {:.0} MiB", *before - now);
+                gullpath::outln!("       drop {name}: {:.0} MiB", *before - now);
                 *before = now;
             };
             drop(std::mem::take(&mut prepared.obstacles));
@@ -144,7 +144,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             step("rest (index, field, cell index)", &mut before);
         }
         if let Some((n0, t0)) = last {
-            println!(
+            gullpath::outln!(
                 "       slope of log(time) over log(obstacles): {:.2}",
                 (wall / t0).ln() / (n / n0).ln()
             );

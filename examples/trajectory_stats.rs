@@ -29,7 +29,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .map(|k| dir.join(format!("map_s{k}.toml")))
             .collect();
     }
-    println!(
+    gullpath::outln!(
         "{:<14} {:>5} {:>6} | {:>6} {:>9} {:>9} {:>9} {:>8} {:>8} {:>7}",
         "scenario",
         "query",
@@ -84,7 +84,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                         }
                     }
                 }
-                println!(
+                gullpath::outln!(
                     "{:<14} {qi:>5} {k:>6.2} | {:>6} {:>9} {:>9.3} {:>9.4} {:>8.4} {:>8} {ms:>7.2}",
                     s.name,
                     sm.trajectory.pieces.len(),
@@ -97,6 +97,6 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             }
         }
     }
-    println!("worst trajectory / reference length: {worst_ratio:.4}");
+    gullpath::outln!("worst trajectory / reference length: {worst_ratio:.4}");
     Ok(())
 }

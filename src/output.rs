@@ -113,6 +113,32 @@ pub fn is_broken_pipe(e: &std::io::Error) -> bool {
     e.kind() == std::io::ErrorKind::BrokenPipe
 }
 
+/// Writes one line to stdout, for the examples' tables ([`crate::outln!`]): a reader that
+/// went away (`… | head`) ends the program normally (exit 0), another write error ends it
+/// with a one-line message and exit 1, never a panic as `println!` would.
+pub fn write_stdout_line(line: std::fmt::Arguments) {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    if let Err(e) = out.write_fmt(format_args!("{line}\n")) {
+        if is_broken_pipe(&e) {
+            std::process::exit(0);
+        }
+        eprintln!("error: writing to stdout: {e}");
+        std::process::exit(1);
+    }
+}
+
+/// `println!` for the examples, through [`write_stdout_line`]: a closed stdout is a normal end.
+#[macro_export]
+macro_rules! outln {
+    () => {
+        $crate::output::write_stdout_line(format_args!(""))
+    };
+    ($($arg:tt)*) => {
+        $crate::output::write_stdout_line(format_args!($($arg)*))
+    };
+}
+
 // ---------------------------------------------------------------------------------------------
 // Identities: the same file under any name.
 
