@@ -201,10 +201,11 @@ pub fn prepare_observed(
     crate::approx::check_epsilon(epsilon)?;
     let start = Instant::now();
     // The exact model needs only the map: it is built on a second thread beside the other
-    // steps, all of them on a small map (its time hides behind theirs), only those after the
-    // triangulation on a large one (whose memory peak it would add to: 1.62 instead of 1.35 GB
-    // at 8000 × 8000 px of speckle). Each step's time is its own elapsed time; `wall` is the
-    // whole.
+    // steps, all of them on a small map (its time hides behind theirs), only beside the
+    // free-space index on a large one, once the triangulation and the Maklink decomposition
+    // have freed their working memory (at 8000 × 8000 px of speckle, beside the decomposition
+    // it made the preparation's peak: 874 instead of 823 MB of heap). Each step's time is its
+    // own elapsed time; `wall` is the whole.
     let want_exact = !(options.paper || robot_radius <= 0.0);
     let exact_model = || {
         want_exact.then(|| {
@@ -244,8 +245,8 @@ fn release_free_memory() {
     }
 }
 
-/// From this many pixels on, the exact model is built only beside the steps after the
-/// triangulation (see [`prepare_observed`]).
+/// From this many pixels on, the exact model is built only beside the free-space index,
+/// after the Maklink decomposition (see [`prepare_observed`]).
 const EXACT_AFTER_TRIANGULATION_FROM: usize = 16 << 20;
 
 /// From this many pixels on, the distance field is kept in bytes for the queries
@@ -261,8 +262,8 @@ const BYTE_FIELD_FROM: usize = 16 << 20;
 /// smoother ask it up to R + 2√2 + 2 px ≈ 13 px, below the cap's 15.9 px.
 const BYTE_FIELD_MAX_RADIUS_PX: f64 = 8.0;
 
-/// Everything but the exact model, which `beside` builds on a second thread once the free
-/// space is triangulated; its result is returned beside the model.
+/// Everything but the exact model, which `beside` builds on a second thread beside the
+/// free-space index; its result is returned beside the model.
 fn method_model<E: Send>(
     map: &OccupancyMap,
     epsilon: f64,
@@ -358,9 +359,8 @@ fn method_model<E: Send>(
         field
     });
     let t_field_done = Instant::now();
-    // The decomposition holds the mesh, the convex cells and the packed cells at once (the
-    // preparation's peak, 8000 × 8000 px of speckle: 630 MB), so `beside` waits for it and runs
-    // beside the free-space index only.
+    // The decomposition holds the mesh, the convex cells and the packed cells at once, so
+    // `beside` waits for it and runs beside the free-space index only.
     let maklink = crate::maklink::decompose_mesh(&cspace, mesh, &params);
     let t4 = Instant::now();
     step(PrepareStep::FreeSpaceIndex);
