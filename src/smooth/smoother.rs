@@ -331,11 +331,14 @@ fn piece(
         return straight(a, b, None);
     }
     let kappa = params.max_curvature;
-    // `estimated_max_curvature(..) <= κ && max_curvature(..) <= κ`, stopping at the first
-    // sample over κ (most arms tried fail).
+    // `max_curvature(..) <= κ && estimated_max_curvature(..) <= κ`, stopping at the first
+    // sample over κ (most arms tried fail). The analytic test goes first: it rejects most of
+    // the arms the estimate would pass (scenario 1 q0: the estimate then runs for 41 of the
+    // 117 arms tried, where the analytic test ran for 100), and both tests are pure, so the
+    // order changes no verdict.
     let fits = |s: f64| {
         let c = curve(a, b, ta, tb, s);
-        estimate_within(&c, ESTIMATE_SAMPLES, kappa) && c.curvature_within(CURVATURE_SAMPLES, kappa)
+        c.curvature_within(CURVATURE_SAMPLES, kappa) && estimate_within(&c, ESTIMATE_SAMPLES, kappa)
     };
     // The smallest arm on the grid that fits, then the golden-section search below it.
     let Some(g) = ARM_GRID.iter().rposition(|&s| fits(s)) else {
