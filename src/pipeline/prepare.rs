@@ -204,8 +204,8 @@ pub fn prepare_observed(
     // steps, all of them on a small map (its time hides behind theirs), only beside the
     // free-space index on a large one, once the triangulation and the Maklink decomposition
     // have freed their working memory (at 8000 × 8000 px of speckle, beside the decomposition
-    // it made the preparation's peak: 874 instead of 823 MB of heap). Each step's time is its
-    // own elapsed time; `wall` is the whole.
+    // it made the preparation's peak). Each step's time is its own elapsed time; `wall` is
+    // the whole.
     let want_exact = !(options.paper || robot_radius <= 0.0);
     let exact_model = || {
         want_exact.then(|| {
