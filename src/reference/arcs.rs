@@ -186,12 +186,15 @@ impl ArcNodes {
     /// `tangent(v, d) && tangent(k, d)` holds, d = v − k): in k's class, the points in the
     /// double wedge of k's line directions; in the two adjacent classes, those along the one
     /// direction both windows share. Each point is visited at most once.
-    pub fn for_each_tangent_candidate(&self, k: usize, visit: impl FnMut(usize)) {
+    pub fn for_each_tangent_candidate(&self, k: usize, mut visit: impl FnMut(usize)) {
         if self.by_class.len() < 4 {
             self.tangent_candidates(k).for_each(visit);
             return;
         }
-        self.wedge_candidates(self.index(), k, visit);
+        let (index, p) = (self.index(), self.points[k]);
+        for (i, lo, hi) in self.wedges(k) {
+            index[i].query(p, lo, hi, &mut visit);
+        }
     }
 
     /// The points `subset` by class, each class with a wedge index of its own (for
@@ -233,22 +236,16 @@ impl ArcNodes {
         k: usize,
         mut visit: impl FnMut(usize),
     ) {
-        let c = self.by_class.len();
-        let j = self.class(k);
-        let classes = [(j + c - 1) % c, j, (j + 1) % c];
+        let wedges = self.wedges(k);
         let Some(index) = &local.index else {
-            for i in classes.into_iter().take(c.min(3)) {
+            let c = self.by_class.len();
+            for (i, _, _) in wedges.into_iter().take(c.min(3)) {
                 local.members[i].iter().copied().for_each(&mut visit);
             }
             return;
         };
         let p = self.points[k];
-        let h = self.phi / 2.0;
-        for (i, lo, hi) in [
-            (classes[0], h, h),
-            (classes[1], -h, h),
-            (classes[2], -h, -h),
-        ] {
+        for (i, lo, hi) in wedges {
             local.found.clear();
             index[i].query(p, lo, hi, &mut |r| local.found.push(r as u32));
             local.found.sort_unstable();
@@ -258,15 +255,13 @@ impl ArcNodes {
         }
     }
 
-    fn wedge_candidates(&self, index: &[ClassIndex], k: usize, mut visit: impl FnMut(usize)) {
+    /// The wedges point `k`'s tangent partners lie in: (class, window of the line's angle
+    /// relative to that class's centre) for k's class and its two neighbours.
+    fn wedges(&self, k: usize) -> [(usize, f64, f64); 3] {
         let c = self.by_class.len();
         let j = self.class(k);
-        let p = self.points[k];
         let h = self.phi / 2.0;
-        // (class, window of the line's angle relative to that class's centre).
-        for (i, lo, hi) in [((j + c - 1) % c, h, h), (j, -h, h), ((j + 1) % c, -h, -h)] {
-            index[i].query(p, lo, hi, &mut visit);
-        }
+        [((j + c - 1) % c, h, h), (j, -h, h), ((j + 1) % c, -h, -h)]
     }
 
     /// The direction ψ_j (mod π) at the centre of class j's normal window (half-width φ/2).
