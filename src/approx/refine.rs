@@ -101,6 +101,45 @@ const FINE_PX: f64 = 0.05;
 /// kept open.
 const MIN_SPOT_JOIN: f64 = std::f64::consts::PI / 180.0;
 
+/// The pixel test of the refinement: the clearance a free centre must have, and the join
+/// angle of the fine fans that make it enough.
+struct PixelTest {
+    fine_join: f64,
+    threshold: f64,
+}
+
+impl PixelTest {
+    fn new(params: &InflateParams, res: f64) -> Self {
+        let r = params.robot_radius;
+        // The fans near refined stretches exceed the disc-swept set by ≤ 0.44 px:
+        // R·(1/cos(φ/2) − 1) ≤ 0.44·res (the inflation's 45° where that already holds, R ≤
+        // 5.3 px). The test threshold R + f + that excess is then below R + res/2, the centre
+        // clearance of a passage one pixel wider than 2R.
+        let max_excess = FAN_EXCESS_PX * res;
+        let fine_join =
+            if params.corner_excess_at(params.max_join_angle) - params.margin <= max_excess {
+                params.max_join_angle
+            } else {
+                (2.0 * (1.0 / (1.0 + max_excess / r)).acos()).min(params.max_join_angle)
+            };
+        let threshold = r + res * FINE_PX + params.corner_excess_at(fine_join) + 1e-6;
+        Self {
+            fine_join,
+            threshold,
+        }
+    }
+}
+
+/// How far from the occupied centres, px, [`refine`] reads the distance field: a field
+/// [`DistanceField::capped`] at this or more serves it.
+pub fn field_reach_px(params: &InflateParams, res: f64) -> u32 {
+    Grid::surely_free(PixelTest::new(params, res).threshold, res)
+        .ceil()
+        .sqrt()
+        .ceil() as u32
+        + 1
+}
+
 /// Refines the mDP polygons `approx` in place, before they are grown, until no blob of free
 /// pixel centres swallowed by their growth with `params` changes the free space's topology
 /// (module docs), and none of `keep_free` (clearance ≥ R) lies inside a grown polygon. Each
@@ -125,22 +164,18 @@ pub fn refine(
     let res = map.resolution();
     let fine = res * FINE_PX;
     let excess = params.corner_excess();
-    // The fans near refined stretches exceed the disc-swept set by ≤ 0.44 px:
-    // R·(1/cos(φ/2) − 1) ≤ 0.44·res (the inflation's 45° where that already holds, R ≤ 5.3
-    // px). The test threshold R + f + that excess is then below R + res/2, the centre
-    // clearance of a passage one pixel wider than 2R.
-    let max_excess = FAN_EXCESS_PX * res;
-    let fine_join = if params.corner_excess_at(params.max_join_angle) - params.margin <= max_excess
-    {
-        params.max_join_angle
-    } else {
-        (2.0 * (1.0 / (1.0 + max_excess / r)).acos()).min(params.max_join_angle)
-    };
-    let fine_excess = params.corner_excess_at(fine_join);
+    let PixelTest {
+        fine_join,
+        threshold,
+    } = PixelTest::new(params, res);
     // Fine fans at the vertices near a fine contour point: the stretch's own vertices and the
     // ones where it meets the coarse outline (an mDP vertex is within ε of its contour).
     let mut fans = FineFans::new(fine_join, epsilon + res, approx.len());
-    let threshold = r + fine + fine_excess + 1e-6;
+    assert!(
+        field.exact_below() >= Grid::surely_free(threshold, res).ceil(),
+        "stage 2b needs the distance field exact up to {} px",
+        field_reach_px(params, res)
+    );
     // Each mDP polygon's box grown by the growth's reach: a point outside is not covered.
     let reach = params.grow() / (params.max_join_angle / 2.0).cos() + 1e-6;
     let mut boxes: Vec<Option<Rect>> = approx.iter().map(|a| grown_box(&a.mdp, reach)).collect();
@@ -565,6 +600,12 @@ struct Grid {
 }
 
 impl Grid {
+    /// The squared centre distance, px², from which on a centre surely has clearance
+    /// ≥ `threshold` (see [`Grid::new`]).
+    fn surely_free(threshold: f64, res: f64) -> f64 {
+        (threshold / res + std::f64::consts::FRAC_1_SQRT_2).powi(2)
+    }
+
     /// The grid of `map`'s free centres (clearance ≥ `threshold`) inside the regions
     /// `within` (elsewhere no centre is free: the refinement looks only near the grown
     /// polygons); the centres there that are not free but may have clearance ≥ `band`
@@ -588,7 +629,7 @@ impl Grid {
         // thin band between the two needs the exact clearance; the field is compared squared,
         // in pixels².
         let t = threshold / res;
-        let surely_free = (t + std::f64::consts::FRAC_1_SQRT_2).powi(2);
+        let surely_free = Self::surely_free(threshold, res);
         let never_free = (t + 0.5 - 1e-9).max(0.0).powi(2);
         let band_d2 = (band / res + 0.5).max(0.0).powi(2);
         // The field's squared distances are whole numbers: d2 ≥ surely_free ⟺ d2 ≥ its ceiling.
@@ -1268,6 +1309,27 @@ fn contains(poly: &Polygon, p: Point) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A field capped at [`field_reach_px`] is exact wherever the pixel test reads it, for
+    /// robots from none to 60 px at any resolution.
+    #[test]
+    fn the_field_reach_covers_the_pixel_test() {
+        for res in [0.01, 0.05, 0.1, 0.25] {
+            for i in 0..=240 {
+                let params = InflateParams::new(f64::from(i) * 0.25 * res);
+                let reach = f64::from(field_reach_px(&params, res));
+                let threshold = PixelTest::new(&params, res).threshold;
+                assert!(
+                    reach * reach >= Grid::surely_free(threshold, res).ceil(),
+                    "{res} {i}"
+                );
+                assert!(
+                    reach * res <= threshold + 3.0 * res,
+                    "{res} {i}: {reach} px"
+                );
+            }
+        }
+    }
     use crate::approx::inflate;
     use crate::map::trace_contours;
 

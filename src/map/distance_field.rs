@@ -5,6 +5,11 @@
 //! for a point p in the pixel with centre c, the distance from p to the nearest occupied
 //! square is at least `field(c) − √2·res` ([`DistanceField::lower_bound`]). The certifier uses
 //! this to skip the exact computation where it cannot matter.
+//!
+//! Its readers need it exact only near the obstacles (a robot radius plus a few pixels), so a
+//! field can be [`DistanceField::capped`]: exact below a distance, "at least that" beyond. The
+//! transform then sees only the columns whose nearest occupied pixel is nearer than the cap,
+//! which on a map of wide open space is a small part of them.
 
 use super::OccupancyMap;
 use crate::geometry::{Point, Rect, floor_index};
@@ -19,31 +24,38 @@ pub struct DistanceField {
     resolution: f64,
     origin: Point,
     /// Row-major like the map (row 0 at the top); [`NONE`] when nothing is occupied, at most
-    /// [`SATURATED`] (a map more than 65,535 px from corner to corner).
+    /// `cap`.
     squared: Squared,
+    /// From this squared distance on, px², a value is only a lower bound: the cap's square,
+    /// or [`SATURATED`] for an uncapped field (a map more than 65,535 px from corner to
+    /// corner).
+    cap: u32,
 }
 
-/// The squared distances, in 2 bytes a pixel when every one fits (no pixel 256 px or more
-/// from the nearest occupied one: an 8000 × 8000 px speckled map is then 128 MB, not 256),
-/// else in 4. The values are the same either way. [`DistanceField::cap_to_bytes`] keeps them
-/// in 1 byte, capped.
+/// The squared distances, in 1 or 2 bytes a pixel when every one fits (no pixel 256 px or
+/// more from the nearest occupied one, or a cap below that: an 8000 × 8000 px speckled map is
+/// then 64 or 128 MB, not 256), else in 4. The values are the same either way.
 #[derive(Debug, Clone, PartialEq)]
 enum Squared {
-    /// Capped at [`BYTE_CAP`] (which then means "at least that"); `u8::MAX` for [`NONE`].
+    /// At most [`BYTE_CAP`]; `u8::MAX` for [`NONE`].
     Byte(Vec<u8>),
     /// `u16::MAX` for [`NONE`].
     Narrow(Vec<u16>),
     Wide(Vec<u32>),
 }
 
-/// The largest squared distance, px², a byte field keeps exactly; larger ones read as this.
-const BYTE_CAP: u8 = u8::MAX - 1;
-
 impl Squared {
-    /// `wide` in 2 bytes a pixel if `max`, its largest finite value, fits.
+    /// `wide` in 1 or 2 bytes a pixel if `max`, its largest finite value, fits.
     fn from_wide(wide: Vec<u32>, max: u32) -> Self {
         if max >= u32::from(u16::MAX) {
             return Squared::Wide(wide);
+        }
+        if max <= u32::from(BYTE_CAP) {
+            return Squared::Byte(
+                wide.iter()
+                    .map(|&d| if d == NONE { u8::MAX } else { d as u8 })
+                    .collect(),
+            );
         }
         Squared::Narrow(
             wide.iter()
@@ -52,7 +64,7 @@ impl Squared {
         )
     }
 
-    /// The squared distance, or a lower bound of it where [`Self::capped`].
+    /// The squared distance, or a lower bound of it where [`DistanceField::is_capped`].
     fn get(&self, i: usize) -> u32 {
         match self {
             Squared::Byte(v) => match v[i] {
@@ -66,16 +78,11 @@ impl Squared {
             Squared::Wide(v) => v[i],
         }
     }
-
-    /// Whether [`Self::get`] is only a lower bound at `i`.
-    fn capped(&self, i: usize) -> bool {
-        match self {
-            Squared::Byte(v) => v[i] == BYTE_CAP,
-            Squared::Narrow(_) => false,
-            Squared::Wide(v) => v[i] == SATURATED,
-        }
-    }
 }
+
+/// The largest squared distance, px², kept in a byte; [`DistanceField::cap_to_bytes`] caps
+/// the field there.
+const BYTE_CAP: u8 = u8::MAX - 1;
 
 /// "Nothing occupied" in [`DistanceField::squared`].
 const NONE: u32 = u32::MAX;
@@ -148,48 +155,116 @@ impl Envelope {
         self.len = len + 1;
     }
 
-    /// Writes the envelope's value at every x of `xs` (increasing) into `row`, px² (at most
-    /// [`SATURATED`]); returns the largest.
-    fn write(&self, row: &mut [u32], xs: std::ops::Range<usize>) -> u32 {
+    /// Writes the envelope's value at every x of `xs` (increasing) into `row`, px², where it
+    /// is below `cap`, and `cap` elsewhere; returns the largest value written. Slot by slot:
+    /// each is the lowest from the first whole x at or after its start, and over its run the
+    /// values are (x − col)² + g², below `cap` on the stretch |x − col| ≤ reach, the square
+    /// kept up to date by additions there. Being convex, the run's largest value is at an end.
+    fn write(&self, row: &mut [u32], xs: std::ops::Range<usize>, cap: u32) -> u32 {
         let slots = &self.slots[..self.len];
-        let (mut k, mut max) = (0usize, 0u32);
-        let mut p = slots[0];
-        for (x, out) in row[xs.clone()].iter_mut().enumerate() {
-            let x = (x + xs.start) as i64;
-            while let Some(next) = slots.get(k + 1) {
-                if next.start_num <= x * next.start_den {
-                    (k, p) = (k + 1, *next);
-                } else {
-                    break;
-                }
+        let (mut x, mut max) = (xs.start, 0u32);
+        let cap_i = i64::from(cap);
+        for (k, p) in slots.iter().enumerate() {
+            if x >= xs.end {
+                break;
             }
-            let d = x - p.col;
-            let squared = (d * d + p.g2).min(i64::from(SATURATED)) as u32;
-            max = max.max(squared);
-            *out = squared;
+            let stop = slots.get(k + 1).map_or(xs.end, |next| {
+                next.first_x().clamp(x as i64, xs.end as i64) as usize
+            });
+            if stop == x {
+                continue;
+            }
+            let (first, last) = (x as i64 - p.col, (stop - 1) as i64 - p.col);
+            let ends = (first * first).max(last * last) + p.g2;
+            if ends < cap_i {
+                // Convex, so below the cap all the way.
+                fill_run(&mut row[x..stop], first, p.g2);
+                max = max.max(ends as u32);
+            } else {
+                // The whole x with (x − col)² + g² < cap: |x − col| ≤ reach.
+                let (lo, hi) = match whole_sqrt(cap_i - 1 - p.g2) {
+                    Some(reach) => (
+                        (p.col - reach).clamp(x as i64, stop as i64) as usize,
+                        (p.col + reach + 1).clamp(x as i64, stop as i64) as usize,
+                    ),
+                    None => (stop, stop),
+                };
+                row[x..lo].fill(cap);
+                fill_run(&mut row[lo..hi], lo as i64 - p.col, p.g2);
+                row[hi..stop].fill(cap);
+                max = cap;
+            }
+            x = stop;
         }
         max
     }
 }
 
+/// Writes (d + i)² + g2 at `run[i]`, the square kept up to date by additions (every value
+/// below 2³²).
+#[inline]
+fn fill_run(run: &mut [u32], d: i64, g2: i64) {
+    let (mut value, mut step) = (d * d + g2, 2 * d + 1);
+    for out in run {
+        *out = value as u32;
+        value += step;
+        step += 2;
+    }
+}
+
+/// ⌊√v⌋ for v ≥ 0 (an f64 guess settled in integers), `None` for v < 0.
+fn whole_sqrt(v: i64) -> Option<i64> {
+    if v < 0 {
+        return None;
+    }
+    let mut r = (v as f64).sqrt() as i64;
+    while r * r > v {
+        r -= 1;
+    }
+    while (r + 1) * (r + 1) <= v {
+        r += 1;
+    }
+    Some(r)
+}
+
+impl Parabola {
+    /// The first whole x at which this parabola is the envelope's: ⌈start_num / start_den⌉,
+    /// guessed in f64 and settled in integers.
+    #[inline]
+    fn first_x(&self) -> i64 {
+        let (num, den) = (self.start_num, self.start_den);
+        // (Truncated, one off at most: the loops settle it.)
+        let mut x = (num as f64 / den as f64) as i64;
+        while x * den < num {
+            x += 1;
+        }
+        while (x - 1) * den >= num {
+            x -= 1;
+        }
+        x
+    }
+}
+
 /// Phase 2 of the transform on one row, in place: `row[x]` holds the vertical distance g(x)
-/// of column x, px ([`NONE`] where the column has no occupied pixel), and becomes
-/// min over columns u of (x − u)² + g(u)², px² ([`NONE`] when every g is). Exact: the
-/// envelope compares fractions by cross-multiplying. An occupied pixel u (g = 0) hides every
-/// parabola left of it at x ≥ u and every one right of it at x ≤ u, so the envelope so far
-/// is final up to u and starts afresh from u: runs of occupied pixels cost next to nothing.
-/// Returns the largest finite value written.
-fn lower_envelope(row: &mut [u32], envelope: &mut Envelope) -> u32 {
+/// of column x, px (`far` or more where the column has no occupied pixel nearer than the
+/// cap), and becomes min over columns u of (x − u)² + g(u)², px², where that is below `cap`
+/// (the cap's square), `cap` elsewhere, and `empty` when no column has a g below `far`.
+/// Exact: the envelope compares fractions by cross-multiplying, and a column at `far` or more
+/// adds only values of at least `cap`. An occupied pixel u (g = 0) hides every parabola left
+/// of it at x ≥ u and every one right of it at x ≤ u, so the envelope so far is final up to u
+/// and starts afresh from u: runs of occupied pixels cost next to nothing. Returns the largest
+/// value written but `empty`.
+fn lower_envelope(row: &mut [u32], envelope: &mut Envelope, far: u32, cap: u32, empty: u32) -> u32 {
     envelope.len = 0;
     // Every x < `done` is written (the g it held already read).
     let (mut done, mut max) = (0usize, 0u32);
     for u in 0..row.len() {
         match row[u] {
-            NONE => {}
+            g if g >= far => {}
             0 => {
                 if done < u {
                     envelope.push(u, 0);
-                    max = max.max(envelope.write(row, done..u));
+                    max = max.max(envelope.write(row, done..u, cap));
                 }
                 done = u + 1;
                 envelope.reset_to(u);
@@ -198,30 +273,59 @@ fn lower_envelope(row: &mut [u32], envelope: &mut Envelope) -> u32 {
         }
     }
     if envelope.len == 0 {
-        row.fill(NONE);
-        return 0;
+        row.fill(empty);
+        return if empty == NONE { 0 } else { empty };
     }
-    max.max(envelope.write(row, done..row.len()))
+    max.max(envelope.write(row, done..row.len(), cap))
 }
 
 impl DistanceField {
     /// The field of `map` (a few ns per pixel).
     pub fn new(map: &OccupancyMap) -> DistanceField {
+        Self::build(map, None)
+    }
+
+    /// The field of `map` exact where the squared distance is below `cap` px²; a pixel at
+    /// least that far from every occupied centre reads as `cap` (a lower bound:
+    /// [`Self::lower_bound`] stays one there, [`Self::upper_bound`] says ∞). Cheaper than
+    /// [`Self::new`] by about the share of the map's columns that are farther than the cap
+    /// from the obstacles, and in 1 byte a pixel when `cap` fits one (≤ 254 px², 15.9 px).
+    pub fn capped(map: &OccupancyMap, cap: u32) -> DistanceField {
+        Self::build(map, Some(cap.clamp(1, SATURATED)))
+    }
+
+    /// The exact squared distances, px², are those below this; from it on, lower bounds.
+    pub fn exact_below(&self) -> f64 {
+        f64::from(self.cap)
+    }
+
+    fn build(map: &OccupancyMap, cap: Option<u32>) -> DistanceField {
         let (w, h) = (map.width(), map.height());
         let occ = map.occupancy();
+        // A column's vertical distance from `far` on (far² ≥ cap) adds nothing below the cap.
+        let (far, cap) = match cap {
+            Some(cap) => (
+                whole_sqrt(i64::from(cap) - 1).map_or(0, |r| r as u32 + 1),
+                cap,
+            ),
+            None => (NONE, SATURATED),
+        };
         // Phase 1 (Meijster et al. 2000): the vertical distance to the nearest occupied pixel
-        // of each column, px, by a downward and an upward sweep over whole rows (each row a
-        // plain loop over the row above or below, then its occupied pixels set to 0).
-        let mut squared = vec![NONE; w * h];
+        // of each column, px (at most `far`), by a downward and an upward sweep over whole
+        // rows (each row a plain loop over the row above or below, then its occupied pixels
+        // set to 0).
+        let mut squared = vec![far; w * h];
+        let mut any_occupied = false;
         for r in 0..h {
             if r > 0 {
                 let (done, rest) = squared.split_at_mut(r * w);
                 for (d, &above) in rest[..w].iter_mut().zip(&done[(r - 1) * w..]) {
-                    *d = above.saturating_add(1);
+                    *d = above.saturating_add(1).min(far);
                 }
             }
             for c in occ.ones_in_row(r, 0, w) {
                 squared[r * w + c] = 0;
+                any_occupied = true;
             }
         }
         for r in (0..h.saturating_sub(1)).rev() {
@@ -230,6 +334,8 @@ impl DistanceField {
                 *d = (*d).min(below.saturating_add(1));
             }
         }
+        // With nothing occupied every pixel is infinitely far.
+        let empty = if any_occupied { cap } else { NONE };
         // Phase 2: each row's lower envelope of parabolas, in place; the rows are independent,
         // so they are shared out between rayon's threads (a few dozen rows a job).
         let max = if w == 0 {
@@ -240,7 +346,7 @@ impl DistanceField {
                 .with_min_len(32)
                 .map_init(
                     || Envelope::with_capacity(w),
-                    |envelope, row| lower_envelope(row, envelope),
+                    |envelope, row| lower_envelope(row, envelope, far, cap, empty),
                 )
                 .max()
                 .unwrap_or(0)
@@ -251,7 +357,14 @@ impl DistanceField {
             resolution: map.resolution(),
             origin: map.origin(),
             squared: Squared::from_wide(squared, max),
+            cap,
         }
+    }
+
+    /// Whether pixel `i`'s value is only a lower bound.
+    fn is_capped(&self, i: usize) -> bool {
+        let d = self.squared.get(i);
+        d != NONE && d >= self.cap
     }
 
     /// Keeps the field in 1 byte a pixel (a quarter of the 4-byte field, half the 2-byte
@@ -262,19 +375,20 @@ impl DistanceField {
     /// ask the exact model where the bound is below R plus a few pixels.
     pub fn cap_to_bytes(&mut self) {
         let n = self.width * self.height;
+        let cap = self.cap.min(u32::from(BYTE_CAP));
         let bytes = (0..n)
             .map(|i| match self.squared.get(i) {
                 NONE => u8::MAX,
-                d if self.squared.capped(i) || d >= u32::from(BYTE_CAP) => BYTE_CAP,
-                d => d as u8,
+                d => d.min(cap) as u8,
             })
             .collect();
         self.squared = Squared::Byte(bytes);
+        self.cap = cap;
     }
 
     /// The squared distance from the centre of pixel (row, col) to the nearest occupied
-    /// centre, in pixels² (∞ when nothing is occupied; after [`Self::cap_to_bytes`], at most
-    /// 254 px²).
+    /// centre, in pixels² (∞ when nothing is occupied; in a capped field, at most the cap,
+    /// [`Self::exact_below`]).
     pub fn squared_centre_distance(&self, row: usize, col: usize) -> f64 {
         match self.squared.get(row * self.width + col) {
             NONE => f64::INFINITY,
@@ -287,14 +401,21 @@ impl DistanceField {
     /// filled with it when the field keeps 2 bytes a pixel.
     pub fn squared_row<'a>(&'a self, row: usize, buf: &'a mut Vec<u32>) -> &'a [u32] {
         let range = row * self.width..(row + 1) * self.width;
+        buf.clear();
         match &self.squared {
-            Squared::Wide(v) => &v[range],
-            Squared::Narrow(_) | Squared::Byte(_) => {
-                buf.clear();
-                buf.extend(range.map(|i| self.squared.get(i)));
-                buf
-            }
+            Squared::Wide(v) => return &v[range],
+            Squared::Narrow(v) => buf.extend(
+                v[range]
+                    .iter()
+                    .map(|&d| if d == u16::MAX { NONE } else { u32::from(d) }),
+            ),
+            Squared::Byte(v) => buf.extend(
+                v[range]
+                    .iter()
+                    .map(|&d| if d == u8::MAX { NONE } else { u32::from(d) }),
+            ),
         }
+        buf
     }
 
     /// Distance from the centre of pixel (row, col) to the nearest occupied centre, m.
@@ -340,7 +461,7 @@ impl DistanceField {
         let col = floor_index(q.x, self.width);
         let row = self.height - 1 - floor_index(q.y, self.height);
         let outside = (p - self.origin) / self.resolution - q;
-        if self.squared.capped(row * self.width + col) {
+        if self.is_capped(row * self.width + col) {
             return f64::INFINITY;
         }
         self.centre_distance(row, col) + self.resolution * (1.0 + outside.length())
@@ -367,11 +488,14 @@ mod tests {
     }
 
     /// Phase 2 against its definition, min over u of (x − u)² + g(u)², on random rows: sparse
-    /// and dense occupied pixels (g = 0), columns with nothing occupied, large heights.
+    /// and dense occupied pixels (g = 0), columns with nothing occupied, large heights; and
+    /// capped at a random distance c (the columns' g at most c, as phase 1 leaves them), where
+    /// it is that minimum where below c², else c².
     #[test]
     fn a_rows_lower_envelope_is_the_minimum_over_its_columns() {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
         let mut envelope = Envelope::with_capacity(300);
+        let (mut capped_values, mut exact_values) = (0, 0);
         for case in 0..3000 {
             let n = rng.random_range(1..300usize);
             let (p_none, p_zero) = (rng.random::<f64>(), rng.random::<f64>() * 0.3);
@@ -387,22 +511,38 @@ mod tests {
                     }
                 })
                 .collect();
+            let minimum = |x: i64| {
+                g.iter()
+                    .enumerate()
+                    .filter(|&(_, &v)| v != NONE)
+                    .map(|(u, &v)| (x - u as i64).pow(2) + i64::from(v).pow(2))
+                    .min()
+            };
             let brute: Vec<u32> = (0..n as i64)
-                .map(|x| {
-                    g.iter()
-                        .enumerate()
-                        .filter(|&(_, &v)| v != NONE)
-                        .map(|(u, &v)| (x - u as i64).pow(2) + i64::from(v).pow(2))
-                        .min()
-                        .map_or(NONE, |d| d.min(i64::from(SATURATED)) as u32)
-                })
+                .map(|x| minimum(x).map_or(NONE, |d| d.min(i64::from(SATURATED)) as u32))
                 .collect();
             let mut row = g.clone();
-            let max = lower_envelope(&mut row, &mut envelope);
+            let max = lower_envelope(&mut row, &mut envelope, NONE, SATURATED, NONE);
             assert_eq!(row, brute, "case {case}: {g:?}");
             let finite_max = brute.iter().filter(|&&d| d != NONE).max().copied();
             assert_eq!(max, finite_max.unwrap_or(0), "case {case}");
+
+            let c = rng.random_range(1..[4u32, 30, 200, 2000][case % 4]);
+            let cap = c * c;
+            let brute: Vec<u32> = (0..n as i64)
+                .map(|x| minimum(x).map_or(cap, |d| d.min(i64::from(cap)) as u32))
+                .collect();
+            let mut row: Vec<u32> = g.iter().map(|&v| v.min(c)).collect();
+            let max = lower_envelope(&mut row, &mut envelope, c, cap, cap);
+            assert_eq!(row, brute, "case {case}, cap {c}: {g:?}");
+            assert_eq!(max, brute.iter().copied().max().unwrap_or(0), "case {case}");
+            capped_values += brute.iter().filter(|&&d| d == cap).count();
+            exact_values += brute.iter().filter(|&&d| d < cap).count();
         }
+        assert!(
+            capped_values > 10_000 && exact_values > 10_000,
+            "{capped_values} {exact_values}"
+        );
     }
 
     #[test]
@@ -490,62 +630,79 @@ mod tests {
         }
     }
 
+    /// A field capped after the fact ([`DistanceField::cap_to_bytes`]) and fields built capped
+    /// ([`DistanceField::capped`], in 1, 2 bytes a pixel) keep the full field's values below
+    /// their cap and the cap beyond, bound the exact distance, and give `segment_is_clear`
+    /// the full field's verdicts.
     #[test]
-    fn a_field_capped_to_bytes_keeps_its_near_values_and_bounds_and_gives_the_same_verdicts() {
-        // Sparse speckle: many pixels are farther than the cap's 254 px² (15.9 px).
+    fn a_capped_field_keeps_its_near_values_and_bounds_and_gives_the_same_verdicts() {
+        // Sparse speckle: many pixels are farther than the caps.
         let map = OccupancyMap::from_fn(300, 200, 0.1, |c, r| {
             (c.wrapping_mul(2654435761) ^ r.wrapping_mul(40503)) % 613 == 0
         });
         let full = DistanceField::new(&map);
-        let mut capped = full.clone();
-        capped.cap_to_bytes();
-        assert!(matches!(capped.squared, Squared::Byte(_)));
-        let mut far = 0;
-        for r in 0..200 {
-            for c in 0..300 {
-                let d = full.squared_centre_distance(r, c);
+        let mut to_bytes = full.clone();
+        to_bytes.cap_to_bytes();
+        assert!(matches!(to_bytes.squared, Squared::Byte(_)));
+        let fields = [
+            (to_bytes, 254u32),
+            (DistanceField::capped(&map, 254), 254),
+            (DistanceField::capped(&map, 50), 50),
+            (DistanceField::capped(&map, 1000), 1000),
+        ];
+        assert!(matches!(fields[1].0.squared, Squared::Byte(_)));
+        assert!(matches!(fields[3].0.squared, Squared::Narrow(_)));
+        for (capped, cap) in &fields {
+            let cap = f64::from(*cap);
+            assert_eq!(capped.exact_below(), cap);
+            let mut far = 0;
+            for r in 0..200 {
+                for c in 0..300 {
+                    let d = full.squared_centre_distance(r, c);
+                    assert_eq!(
+                        capped.squared_centre_distance(r, c),
+                        d.min(cap),
+                        "cap {cap} ({r}, {c})"
+                    );
+                    far += usize::from(d >= cap);
+                }
+            }
+            assert!(far > 1000, "{far} pixels beyond the cap {cap}");
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(12345);
+            let mut point = || Point::new(rng.random::<f64>() * 30.0, rng.random::<f64>() * 20.0);
+            let (mut clear, mut blocked) = (0, 0);
+            for _ in 0..3000 {
+                let (p, q) = (point(), point());
+                let exact = map.distance_to_occupied(p, 100.0);
+                assert!(capped.lower_bound(p) <= exact + 1e-12, "{p} {exact}");
+                assert!(capped.upper_bound(p) >= exact - 1e-12, "{p} {exact}");
+                let q = p + (q - p) * 0.1;
+                let need = 0.1 + 0.4 * (p.x / 30.0);
+                let verdict = map.segment_is_clear(&full, p, q, need);
                 assert_eq!(
-                    capped.squared_centre_distance(r, c),
-                    d.min(254.0),
-                    "({r}, {c})"
+                    map.segment_is_clear(capped, p, q, need),
+                    verdict,
+                    "cap {cap}: {p} → {q}, {need}"
                 );
-                far += usize::from(d >= 254.0);
+                if verdict {
+                    clear += 1;
+                } else {
+                    blocked += 1;
+                }
             }
-        }
-        assert!(far > 1000, "{far} pixels beyond the cap");
-        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(12345);
-        let mut point = || Point::new(rng.random::<f64>() * 30.0, rng.random::<f64>() * 20.0);
-        let (mut clear, mut blocked) = (0, 0);
-        for _ in 0..3000 {
-            let (p, q) = (point(), point());
-            let exact = map.distance_to_occupied(p, 100.0);
-            assert!(capped.lower_bound(p) <= exact + 1e-12, "{p} {exact}");
-            assert!(capped.upper_bound(p) >= exact - 1e-12, "{p} {exact}");
-            let q = p + (q - p) * 0.1;
-            let need = 0.1 + 0.4 * (p.x / 30.0);
-            let verdict = map.segment_is_clear(&full, p, q, need);
-            assert_eq!(
-                map.segment_is_clear(&capped, p, q, need),
-                verdict,
-                "{p} → {q}, {need}"
+            assert!(
+                clear > 100 && blocked > 100,
+                "{clear} clear, {blocked} blocked"
             );
-            if verdict {
-                clear += 1;
-            } else {
-                blocked += 1;
-            }
         }
-        assert!(
-            clear > 100 && blocked > 100,
-            "{clear} clear, {blocked} blocked"
-        );
     }
 
     #[test]
     fn an_empty_map_is_infinitely_far_from_everything() {
         let map =
             OccupancyMap::new(Path::new("t"), 4, 3, 1.0, Point::ZERO, vec![false; 12]).unwrap();
-        let field = DistanceField::new(&map);
-        assert!(field.lower_bound(Point::new(1.5, 1.5)).is_infinite());
+        for field in [DistanceField::new(&map), DistanceField::capped(&map, 9)] {
+            assert!(field.lower_bound(Point::new(1.5, 1.5)).is_infinite());
+        }
     }
 }

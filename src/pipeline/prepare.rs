@@ -249,18 +249,44 @@ fn release_free_memory() {
 /// after the Maklink decomposition (see [`prepare_observed`]).
 const EXACT_AFTER_TRIANGULATION_FROM: usize = 16 << 20;
 
-/// From this many pixels on, the distance field is kept in bytes for the queries
-/// ([`DistanceField::cap_to_bytes`]; 64 MB less at 8000 × 8000 px), for robots of at most
+/// From this many pixels on, the distance field is kept in bytes for the queries (capped at
+/// [`BYTE_FIELD_CAP`]; 64 MB less at 8000 × 8000 px than in 2 bytes), for robots of at most
 /// [`BYTE_FIELD_MAX_RADIUS_PX`]. It is dropped once stage 2b is done and computed again after
 /// the triangulation, whose peak it would add to (a fraction of a second at 8000² px, for
-/// 64 MB less at the preparation's peak). The capped field gives the same verdicts, but its bounds
-/// stop at 14.5 px, so on a map with wide open space the smoother's walks take more steps:
-/// it is kept for the maps whose field is the memory that matters.
+/// 64 MB less at the preparation's peak). The byte field gives the same verdicts, but its
+/// bounds stop at 15.9 px, so on a map with wide open space the smoother's walks take more
+/// steps: it is kept for the maps whose field is the memory that matters.
 const BYTE_FIELD_FROM: usize = 16 << 20;
 
 /// The largest robot radius, px, for which the field is capped: the certifier and the
 /// smoother ask it up to R + 2√2 + 2 px ≈ 13 px, below the cap's 15.9 px.
 const BYTE_FIELD_MAX_RADIUS_PX: f64 = 8.0;
+
+/// The byte field's cap, px² (15.9 px).
+const BYTE_FIELD_CAP: u32 = 254;
+
+/// Beyond what the certifier and the smoother must read exactly (R + 2√2 + 2 px), the field
+/// is exact this much farther, px, so that their walks in the open take longer steps. On the
+/// scenarios a query's instructions hardly change with it (scenario 1 q0, exact optimiser:
+/// 4.90 M at 0 px, 4.88 M at 1000 px), while the preparation's grow with it (scenario 1: 80 M
+/// at 0 px, 85 M at 16 px, 114 M uncapped).
+const FIELD_OPEN_REACH_PX: f64 = 8.0;
+
+/// The squared distance, px², up to which the distance field is kept exact
+/// ([`DistanceField::capped`]): as far as stage 2b reads it and as far as the queries' bounds
+/// need to reach ([`FIELD_OPEN_REACH_PX`]). Where a map's pixels are farther than that from
+/// every obstacle, the field is not computed.
+fn field_cap(params: &InflateParams, res: f64, paper: bool) -> u32 {
+    let queries = params.robot_radius / res + 2.0 * std::f64::consts::SQRT_2 + 2.0;
+    let open = (queries + FIELD_OPEN_REACH_PX).ceil();
+    let refine = if paper {
+        0.0
+    } else {
+        f64::from(crate::approx::refine::field_reach_px(params, res))
+    };
+    let reach = open.max(refine).min(f64::from(u16::MAX));
+    (reach * reach) as u32
+}
 
 /// Everything but the exact model, which `beside` builds on a second thread beside the
 /// free-space index; its result is returned beside the model.
@@ -283,7 +309,8 @@ fn method_model<E: Send>(
     let t2 = Instant::now();
     step(PrepareStep::DistanceField);
     let t2b = Instant::now();
-    let field = DistanceField::new(map);
+    let cap = field_cap(&params, map.resolution(), options.paper);
+    let field = DistanceField::capped(map, cap);
     let t_field = Instant::now();
     if !options.paper {
         step(PrepareStep::Refine);
@@ -353,11 +380,7 @@ fn method_model<E: Send>(
     let mesh = crate::maklink::triangulate_free(&cspace, &params)?;
     release_free_memory();
     let t_field_again = Instant::now();
-    let field = field.unwrap_or_else(|| {
-        let mut field = DistanceField::new(map);
-        field.cap_to_bytes();
-        field
-    });
+    let field = field.unwrap_or_else(|| DistanceField::capped(map, BYTE_FIELD_CAP.min(cap)));
     let t_field_done = Instant::now();
     // The decomposition holds the mesh, the convex cells and the packed cells at once, so
     // `beside` waits for it and runs beside the free-space index only.
