@@ -89,6 +89,52 @@ const NONE: u32 = u32::MAX;
 /// The largest squared distance kept; larger ones are stored as this (a lower bound).
 const SATURATED: u32 = u32::MAX - 1;
 
+/// A pixel's value in memory while the field is built and after: `u8`, `u16` or `u32`, its
+/// largest value meaning [`NONE`]. Phase 1's sweeps in bytes are a saturating add and a
+/// minimum that SSE2 does 16 at a time.
+trait Cell: Copy + Ord + Send + Sync {
+    const NONE: Self;
+    /// The cell of a value below [`Cell::NONE`] (the caller's promise) or of [`NONE`].
+    fn put(v: u32) -> Self;
+    /// The cell of a value below [`Cell::NONE`], unchecked (the caller's promise).
+    fn put_finite(v: u32) -> Self;
+    /// The value as `u32`, [`NONE`] for `NONE`.
+    fn get(self) -> u32;
+    /// One more, saturating at `NONE`.
+    fn next(self) -> Self;
+}
+
+macro_rules! cell {
+    ($t:ty) => {
+        impl Cell for $t {
+            const NONE: Self = <$t>::MAX;
+            #[inline]
+            fn put(v: u32) -> Self {
+                if v == NONE { Self::NONE } else { v as $t }
+            }
+            #[inline]
+            fn put_finite(v: u32) -> Self {
+                v as $t
+            }
+            #[inline]
+            fn get(self) -> u32 {
+                if self == Self::NONE {
+                    NONE
+                } else {
+                    u32::from(self)
+                }
+            }
+            #[inline]
+            fn next(self) -> Self {
+                self.saturating_add(1)
+            }
+        }
+    };
+}
+cell!(u8);
+cell!(u16);
+cell!(u32);
+
 /// One parabola of a row's lower envelope ([`Envelope`]): column `col`'s (x − col)² + g²,
 /// kept as `g2` = g² and `h` = col² + g², the lowest from x = `start_num / start_den` on (a
 /// fraction, `start_den` > 0, so that every comparison is exact in integers; −∞ for the
@@ -160,7 +206,7 @@ impl Envelope {
     /// each is the lowest from the first whole x at or after its start, and over its run the
     /// values are (x − col)² + g², below `cap` on the stretch |x − col| ≤ reach, the square
     /// kept up to date by additions there. Being convex, the run's largest value is at an end.
-    fn write(&self, row: &mut [u32], xs: std::ops::Range<usize>, cap: u32) -> u32 {
+    fn write<T: Cell>(&self, row: &mut [T], xs: std::ops::Range<usize>, cap: u32) -> u32 {
         let slots = &self.slots[..self.len];
         let (mut x, mut max) = (xs.start, 0u32);
         let cap_i = i64::from(cap);
@@ -189,9 +235,9 @@ impl Envelope {
                     ),
                     None => (stop, stop),
                 };
-                row[x..lo].fill(cap);
+                row[x..lo].fill(T::put(cap));
                 fill_run(&mut row[lo..hi], lo as i64 - p.col, p.g2);
-                row[hi..stop].fill(cap);
+                row[hi..stop].fill(T::put(cap));
                 max = cap;
             }
             x = stop;
@@ -201,12 +247,12 @@ impl Envelope {
 }
 
 /// Writes (d + i)² + g2 at `run[i]`, the square kept up to date by additions (every value
-/// below 2³²).
+/// below the cell's [`Cell::NONE`]).
 #[inline]
-fn fill_run(run: &mut [u32], d: i64, g2: i64) {
+fn fill_run<T: Cell>(run: &mut [T], d: i64, g2: i64) {
     let (mut value, mut step) = (d * d + g2, 2 * d + 1);
     for out in run {
-        *out = value as u32;
+        *out = T::put_finite(value as u32);
         value += step;
         step += 2;
     }
@@ -254,14 +300,21 @@ impl Parabola {
 /// of it at x ≥ u and every one right of it at x ≤ u, so the envelope so far is final up to u
 /// and starts afresh from u: runs of occupied pixels cost next to nothing. Returns the largest
 /// value written but `empty`.
-fn lower_envelope(row: &mut [u32], envelope: &mut Envelope, far: u32, cap: u32, empty: u32) -> u32 {
+fn lower_envelope<T: Cell>(
+    row: &mut [T],
+    envelope: &mut Envelope,
+    far: u32,
+    cap: u32,
+    empty: u32,
+) -> u32 {
     envelope.len = 0;
     // Every x < `done` is written (the g it held already read).
     let (mut done, mut max) = (0usize, 0u32);
+    let far = T::put(far);
     for u in 0..row.len() {
         match row[u] {
             g if g >= far => {}
-            0 => {
+            g if g.get() == 0 => {
                 if done < u {
                     envelope.push(u, 0);
                     max = max.max(envelope.write(row, done..u, cap));
@@ -269,14 +322,67 @@ fn lower_envelope(row: &mut [u32], envelope: &mut Envelope, far: u32, cap: u32, 
                 done = u + 1;
                 envelope.reset_to(u);
             }
-            g => envelope.push(u, g),
+            g => envelope.push(u, g.get()),
         }
     }
     if envelope.len == 0 {
-        row.fill(empty);
+        row.fill(T::put(empty));
         return if empty == NONE { 0 } else { empty };
     }
     max.max(envelope.write(row, done..row.len(), cap))
+}
+
+/// The transform of `map` in cells of type `T`: the squared distances below `cap`, `cap`
+/// elsewhere ([`NONE`] everywhere when nothing is occupied), and the largest value written
+/// but `NONE`. Columns' vertical distances from `far` on (far² ≥ cap) are not followed
+/// (`far` is [`NONE`] for a field capped only at [`SATURATED`]).
+fn transform<T: Cell>(map: &OccupancyMap, far: u32, cap: u32) -> (Vec<T>, u32) {
+    let (w, h) = (map.width(), map.height());
+    let occ = map.occupancy();
+    // Phase 1 (Meijster et al. 2000): the vertical distance to the nearest occupied pixel
+    // of each column, px (at most `far`), by a downward and an upward sweep over whole
+    // rows (each row a plain loop over the row above or below, then its occupied pixels
+    // set to 0).
+    let far_cell = T::put(far);
+    let mut squared = vec![far_cell; w * h];
+    let zero = T::put(0);
+    let mut any_occupied = false;
+    for r in 0..h {
+        if r > 0 {
+            let (done, rest) = squared.split_at_mut(r * w);
+            for (d, &above) in rest[..w].iter_mut().zip(&done[(r - 1) * w..]) {
+                *d = above.next().min(far_cell);
+            }
+        }
+        for c in occ.ones_in_row(r, 0, w) {
+            squared[r * w + c] = zero;
+            any_occupied = true;
+        }
+    }
+    for r in (0..h.saturating_sub(1)).rev() {
+        let (upper, lower) = squared.split_at_mut((r + 1) * w);
+        for (d, &below) in upper[r * w..].iter_mut().zip(&lower[..w]) {
+            *d = (*d).min(below.next());
+        }
+    }
+    // With nothing occupied every pixel is infinitely far.
+    let empty = if any_occupied { cap } else { NONE };
+    // Phase 2: each row's lower envelope of parabolas, in place; the rows are independent,
+    // so they are shared out between rayon's threads (a few dozen rows a job).
+    let max = if w == 0 {
+        0
+    } else {
+        squared
+            .par_chunks_exact_mut(w)
+            .with_min_len(32)
+            .map_init(
+                || Envelope::with_capacity(w),
+                |envelope, row| lower_envelope(row, envelope, far, cap, empty),
+            )
+            .max()
+            .unwrap_or(0)
+    };
+    (squared, max)
 }
 
 impl DistanceField {
@@ -300,64 +406,31 @@ impl DistanceField {
     }
 
     fn build(map: &OccupancyMap, cap: Option<u32>) -> DistanceField {
-        let (w, h) = (map.width(), map.height());
-        let occ = map.occupancy();
-        // A column's vertical distance from `far` on (far² ≥ cap) adds nothing below the cap.
-        let (far, cap) = match cap {
-            Some(cap) => (
-                whole_sqrt(i64::from(cap) - 1).map_or(0, |r| r as u32 + 1),
-                cap,
-            ),
-            None => (NONE, SATURATED),
-        };
-        // Phase 1 (Meijster et al. 2000): the vertical distance to the nearest occupied pixel
-        // of each column, px (at most `far`), by a downward and an upward sweep over whole
-        // rows (each row a plain loop over the row above or below, then its occupied pixels
-        // set to 0).
-        let mut squared = vec![far; w * h];
-        let mut any_occupied = false;
-        for r in 0..h {
-            if r > 0 {
-                let (done, rest) = squared.split_at_mut(r * w);
-                for (d, &above) in rest[..w].iter_mut().zip(&done[(r - 1) * w..]) {
-                    *d = above.saturating_add(1).min(far);
+        let squared = match cap {
+            None => {
+                let (wide, max) = transform::<u32>(map, NONE, SATURATED);
+                Squared::from_wide(wide, max)
+            }
+            Some(cap) => {
+                // A column's vertical distance from `far` on (far² ≥ cap) adds nothing below
+                // the cap.
+                let far = whole_sqrt(i64::from(cap) - 1).map_or(0, |r| r as u32 + 1);
+                if cap <= u32::from(BYTE_CAP) {
+                    Squared::Byte(transform::<u8>(map, far, cap).0)
+                } else if cap < u32::from(u16::MAX) {
+                    Squared::Narrow(transform::<u16>(map, far, cap).0)
+                } else {
+                    Squared::Wide(transform::<u32>(map, far, cap).0)
                 }
             }
-            for c in occ.ones_in_row(r, 0, w) {
-                squared[r * w + c] = 0;
-                any_occupied = true;
-            }
-        }
-        for r in (0..h.saturating_sub(1)).rev() {
-            let (upper, lower) = squared.split_at_mut((r + 1) * w);
-            for (d, &below) in upper[r * w..].iter_mut().zip(&lower[..w]) {
-                *d = (*d).min(below.saturating_add(1));
-            }
-        }
-        // With nothing occupied every pixel is infinitely far.
-        let empty = if any_occupied { cap } else { NONE };
-        // Phase 2: each row's lower envelope of parabolas, in place; the rows are independent,
-        // so they are shared out between rayon's threads (a few dozen rows a job).
-        let max = if w == 0 {
-            0
-        } else {
-            squared
-                .par_chunks_exact_mut(w)
-                .with_min_len(32)
-                .map_init(
-                    || Envelope::with_capacity(w),
-                    |envelope, row| lower_envelope(row, envelope, far, cap, empty),
-                )
-                .max()
-                .unwrap_or(0)
         };
         DistanceField {
-            width: w,
-            height: h,
+            width: map.width(),
+            height: map.height(),
             resolution: map.resolution(),
             origin: map.origin(),
-            squared: Squared::from_wide(squared, max),
-            cap,
+            squared,
+            cap: cap.unwrap_or(SATURATED),
         }
     }
 
@@ -496,6 +569,7 @@ mod tests {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
         let mut envelope = Envelope::with_capacity(300);
         let (mut capped_values, mut exact_values) = (0, 0);
+        let (mut narrow_cases, mut byte_cases) = (0, 0);
         for case in 0..3000 {
             let n = rng.random_range(1..300usize);
             let (p_none, p_zero) = (rng.random::<f64>(), rng.random::<f64>() * 0.3);
@@ -536,12 +610,29 @@ mod tests {
             let max = lower_envelope(&mut row, &mut envelope, c, cap, cap);
             assert_eq!(row, brute, "case {case}, cap {c}: {g:?}");
             assert_eq!(max, brute.iter().copied().max().unwrap_or(0), "case {case}");
+            // The same in the narrow cells the field keeps such caps in.
+            if cap < u32::from(u16::MAX) {
+                let mut narrow: Vec<u16> = g.iter().map(|&v| v.min(c) as u16).collect();
+                lower_envelope(&mut narrow, &mut envelope, c, cap, cap);
+                assert!(narrow.iter().zip(&brute).all(|(&a, &b)| u32::from(a) == b));
+                narrow_cases += 1;
+            }
+            if cap <= u32::from(BYTE_CAP) {
+                let mut bytes: Vec<u8> = g.iter().map(|&v| v.min(c) as u8).collect();
+                lower_envelope(&mut bytes, &mut envelope, c, cap, cap);
+                assert!(bytes.iter().zip(&brute).all(|(&a, &b)| u32::from(a) == b));
+                byte_cases += 1;
+            }
             capped_values += brute.iter().filter(|&&d| d == cap).count();
             exact_values += brute.iter().filter(|&&d| d < cap).count();
         }
         assert!(
             capped_values > 10_000 && exact_values > 10_000,
             "{capped_values} {exact_values}"
+        );
+        assert!(
+            narrow_cases > 1000 && byte_cases > 500,
+            "{narrow_cases} {byte_cases}"
         );
     }
 
