@@ -1309,6 +1309,8 @@ fn contains(poly: &Polygon, p: Point) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::approx::inflate;
+    use crate::map::trace_contours;
 
     /// A field capped at [`field_reach_px`] is exact wherever the pixel test reads it, for
     /// robots from none to 60 px at any resolution.
@@ -1330,8 +1332,6 @@ mod tests {
             }
         }
     }
-    use crate::approx::inflate;
-    use crate::map::trace_contours;
 
     /// Two 1 m blocks 1.3 m apart (0.1 m/px) in a 10 m × 6 m room: open for R = 0.5 in the
     /// pixel model (1.3 > 2R + 1 px), closed by mDP at ε = 1.

@@ -266,16 +266,16 @@ const BYTE_FIELD_MAX_RADIUS_PX: f64 = 8.0;
 const BYTE_FIELD_CAP: u32 = 254;
 
 /// Beyond what the certifier and the smoother must read exactly (R + 2√2 + 2 px), the field
-/// is exact this much farther, px, so that their walks in the open take longer steps. On the
-/// scenarios a query's instructions hardly change with it (scenario 1 q0, exact optimiser:
-/// 4.90 M at 0 px, 4.88 M at 1000 px), while the preparation's grow with it (scenario 1: 80 M
-/// at 0 px, 85 M at 16 px, 114 M uncapped).
+/// is exact this much farther, px, so that their walks in the open take longer steps. A
+/// query's instructions hardly change with it (scenario 1 q0, exact optimiser: 4.89 M at 0 px,
+/// 4.87 M uncapped), the preparation's do (scenario 1: 72 M at 0 px, 75 M at 8, 77 M at 16,
+/// 113 M uncapped).
 const FIELD_OPEN_REACH_PX: f64 = 8.0;
 
 /// The squared distance, px², up to which the distance field is kept exact
 /// ([`DistanceField::capped`]): as far as stage 2b reads it and as far as the queries' bounds
-/// need to reach ([`FIELD_OPEN_REACH_PX`]). Where a map's pixels are farther than that from
-/// every obstacle, the field is not computed.
+/// need to reach ([`FIELD_OPEN_REACH_PX`]). Pixels farther than that from every obstacle read
+/// as the cap, and the transform does not follow the columns that are.
 fn field_cap(params: &InflateParams, res: f64, paper: bool) -> u32 {
     let queries = params.robot_radius / res + 2.0 * std::f64::consts::SQRT_2 + 2.0;
     let open = (queries + FIELD_OPEN_REACH_PX).ceil();
@@ -434,6 +434,34 @@ mod tests {
         OccupancyMap::from_fn(100, 60, 0.1, |c, r| {
             (40..60).contains(&c) && (20..40).contains(&r)
         })
+    }
+
+    /// The prepared field is the full one below its cap, and the cap reaches R + 2√2 + 2 px
+    /// and stage 2b's reach (robots of 0 to 8 px; the room's far corners are beyond the caps).
+    #[test]
+    fn the_prepared_field_is_exact_as_far_as_its_readers_read() {
+        let map = room();
+        let full = DistanceField::new(&map);
+        for r_px in [0.0, 3.0, 8.0] {
+            let r = r_px * map.resolution();
+            let prepared = prepare(&map, 0.2, r).unwrap();
+            let cap = prepared.field.exact_below();
+            let params = InflateParams::new(r);
+            let refine = f64::from(crate::approx::refine::field_reach_px(&params, 0.1));
+            assert!(cap.sqrt() >= (r_px + 2.0 * std::f64::consts::SQRT_2 + 2.0).max(refine));
+            let mut beyond = 0;
+            for row in 0..map.height() {
+                for col in 0..map.width() {
+                    let d = full.squared_centre_distance(row, col);
+                    assert_eq!(prepared.field.squared_centre_distance(row, col), d.min(cap));
+                    beyond += usize::from(d > cap);
+                }
+            }
+            assert!(
+                beyond > 0 || r_px == 20.0,
+                "R {r_px} px: {beyond} beyond {cap}"
+            );
+        }
     }
 
     #[test]
