@@ -266,21 +266,17 @@ fn ranked_corridors(
         return Ok(unranked(found));
     }
     let rest = found.split_off(1);
-    let mut ranked: Vec<(Corridor, Option<crate::optimize::CorridorOptimum>)> = rest
+    let mut ranked: Vec<(Corridor, crate::optimize::CorridorOptimum)> = rest
         .into_iter()
         .map(|c| {
             let optimum = crate::optimize::corridor_optimum_in(maklink, &c, ends);
-            (c, Some(optimum))
+            (c, optimum)
         })
         .collect();
-    ranked.sort_by(|a, b| {
-        let length = |x: &(Corridor, Option<crate::optimize::CorridorOptimum>)| {
-            x.1.as_ref().map_or(f64::INFINITY, |o| o.length)
-        };
-        length(a).total_cmp(&length(b))
-    });
+    // Stable: equal optima keep the search's order.
+    ranked.sort_by(|a, b| a.1.length.total_cmp(&b.1.length));
     let mut out: Vec<_> = unranked(found);
-    out.extend(ranked.into_iter().take(k - 1));
+    out.extend(ranked.into_iter().take(k - 1).map(|(c, o)| (c, Some(o))));
     Ok(out)
 }
 
