@@ -299,9 +299,8 @@ mod tests {
     fn the_distance_field_gives_the_same_certificate() {
         let map = block();
         let field = DistanceField::new(&map);
-        // Capped to bytes (prepare does so on large maps): the same certificate too.
-        let mut capped = field.clone();
-        capped.cap_to_bytes();
+        // Capped in bytes (prepare does so on large maps): the same certificate too.
+        let capped = DistanceField::capped(&map, 254);
         let paths: [&[Point]; 4] = [
             &[Point::new(2.0, 3.45), Point::new(8.0, 3.45)],
             &[

@@ -51,37 +51,23 @@ impl Squared {
             return Squared::Wide(wide);
         }
         if max <= u32::from(BYTE_CAP) {
-            return Squared::Byte(
-                wide.iter()
-                    .map(|&d| if d == NONE { u8::MAX } else { d as u8 })
-                    .collect(),
-            );
+            return Squared::Byte(wide.into_iter().map(u8::put).collect());
         }
-        Squared::Narrow(
-            wide.iter()
-                .map(|&d| if d == NONE { u16::MAX } else { d as u16 })
-                .collect(),
-        )
+        Squared::Narrow(wide.into_iter().map(u16::put).collect())
     }
 
     /// The squared distance, or a lower bound of it where [`DistanceField::is_capped`].
     fn get(&self, i: usize) -> u32 {
         match self {
-            Squared::Byte(v) => match v[i] {
-                u8::MAX => NONE,
-                d => u32::from(d),
-            },
-            Squared::Narrow(v) => match v[i] {
-                u16::MAX => NONE,
-                d => u32::from(d),
-            },
+            Squared::Byte(v) => v[i].get(),
+            Squared::Narrow(v) => v[i].get(),
             Squared::Wide(v) => v[i],
         }
     }
 }
 
-/// The largest squared distance, px², kept in a byte; [`DistanceField::cap_to_bytes`] caps
-/// the field there.
+/// The largest squared distance, px², kept in a byte (a cap up to this keeps the field in
+/// bytes).
 const BYTE_CAP: u8 = u8::MAX - 1;
 
 /// "Nothing occupied" in [`DistanceField::squared`].
@@ -310,11 +296,11 @@ fn lower_envelope<T: Cell>(
     envelope.len = 0;
     // Every x < `done` is written (the g it held already read).
     let (mut done, mut max) = (0usize, 0u32);
-    let far = T::put(far);
+    let (far, zero) = (T::put(far), T::put(0));
     for u in 0..row.len() {
         match row[u] {
             g if g >= far => {}
-            g if g.get() == 0 => {
+            g if g == zero => {
                 if done < u {
                     envelope.push(u, 0);
                     max = max.max(envelope.write(row, done..u, cap));
@@ -386,6 +372,9 @@ fn transform<T: Cell>(map: &OccupancyMap, far: u32, cap: u32) -> (Vec<T>, u32) {
 }
 
 impl DistanceField {
+    /// The largest cap, px², of a field kept in 1 byte a pixel (15.9 px).
+    pub const BYTE_CAP: u32 = BYTE_CAP as u32;
+
     /// The field of `map` (a few ns per pixel).
     pub fn new(map: &OccupancyMap) -> DistanceField {
         Self::build(map, None)
@@ -440,25 +429,6 @@ impl DistanceField {
         d != NONE && d >= self.cap
     }
 
-    /// Keeps the field in 1 byte a pixel (a quarter of the 4-byte field, half the 2-byte
-    /// one), the squared distances capped at 254 px²: from then on a farther pixel reads as
-    /// 254 px² (a lower bound, so [`Self::lower_bound`] stays one, and [`Self::upper_bound`]
-    /// says ∞ there). For a field whose readers only need it near the obstacles: the
-    /// certifier and [`OccupancyMap::segment_is_clear`] for a robot of a few pixels, which
-    /// ask the exact model where the bound is below R plus a few pixels.
-    pub fn cap_to_bytes(&mut self) {
-        let n = self.width * self.height;
-        let cap = self.cap.min(u32::from(BYTE_CAP));
-        let bytes = (0..n)
-            .map(|i| match self.squared.get(i) {
-                NONE => u8::MAX,
-                d => d.min(cap) as u8,
-            })
-            .collect();
-        self.squared = Squared::Byte(bytes);
-        self.cap = cap;
-    }
-
     /// The squared distance from the centre of pixel (row, col) to the nearest occupied
     /// centre, in pixels² (∞ when nothing is occupied; in a capped field, at most the cap,
     /// [`Self::exact_below`]).
@@ -477,16 +447,8 @@ impl DistanceField {
         buf.clear();
         match &self.squared {
             Squared::Wide(v) => return &v[range],
-            Squared::Narrow(v) => buf.extend(
-                v[range]
-                    .iter()
-                    .map(|&d| if d == u16::MAX { NONE } else { u32::from(d) }),
-            ),
-            Squared::Byte(v) => buf.extend(
-                v[range]
-                    .iter()
-                    .map(|&d| if d == u8::MAX { NONE } else { u32::from(d) }),
-            ),
+            Squared::Narrow(v) => buf.extend(v[range].iter().map(|&d| d.get())),
+            Squared::Byte(v) => buf.extend(v[range].iter().map(|&d| d.get())),
         }
         buf
     }
@@ -721,10 +683,9 @@ mod tests {
         }
     }
 
-    /// A field capped after the fact ([`DistanceField::cap_to_bytes`]) and fields built capped
-    /// ([`DistanceField::capped`], in 1, 2 bytes a pixel) keep the full field's values below
-    /// their cap and the cap beyond, bound the exact distance, and give `segment_is_clear`
-    /// the full field's verdicts.
+    /// Fields built capped ([`DistanceField::capped`], in 1 and 2 bytes a pixel) keep the full
+    /// field's values below their cap and the cap beyond, bound the exact distance, and give
+    /// `segment_is_clear` the full field's verdicts.
     #[test]
     fn a_capped_field_keeps_its_near_values_and_bounds_and_gives_the_same_verdicts() {
         // Sparse speckle: many pixels are farther than the caps.
@@ -732,17 +693,14 @@ mod tests {
             (c.wrapping_mul(2654435761) ^ r.wrapping_mul(40503)) % 613 == 0
         });
         let full = DistanceField::new(&map);
-        let mut to_bytes = full.clone();
-        to_bytes.cap_to_bytes();
-        assert!(matches!(to_bytes.squared, Squared::Byte(_)));
         let fields = [
-            (to_bytes, 254u32),
-            (DistanceField::capped(&map, 254), 254),
+            (DistanceField::capped(&map, 254), 254u32),
             (DistanceField::capped(&map, 50), 50),
             (DistanceField::capped(&map, 1000), 1000),
         ];
+        assert!(matches!(fields[0].0.squared, Squared::Byte(_)));
         assert!(matches!(fields[1].0.squared, Squared::Byte(_)));
-        assert!(matches!(fields[3].0.squared, Squared::Narrow(_)));
+        assert!(matches!(fields[2].0.squared, Squared::Narrow(_)));
         for (capped, cap) in &fields {
             let cap = f64::from(*cap);
             assert_eq!(capped.exact_below(), cap);

@@ -250,7 +250,7 @@ fn release_free_memory() {
 const EXACT_AFTER_TRIANGULATION_FROM: usize = 16 << 20;
 
 /// From this many pixels on, the distance field is kept in bytes for the queries (capped at
-/// [`BYTE_FIELD_CAP`]; 64 MB less at 8000 × 8000 px than in 2 bytes), for robots of at most
+/// [`DistanceField::BYTE_CAP`]; 64 MB less at 8000 × 8000 px than in 2 bytes), for robots of at most
 /// [`BYTE_FIELD_MAX_RADIUS_PX`]. It is dropped once stage 2b is done and computed again after
 /// the triangulation, whose peak it would add to (a fraction of a second at 8000² px, for
 /// 64 MB less at the preparation's peak). The byte field gives the same verdicts, but its
@@ -261,9 +261,6 @@ const BYTE_FIELD_FROM: usize = 16 << 20;
 /// The largest robot radius, px, for which the field is capped: the certifier and the
 /// smoother ask it up to R + 2√2 + 2 px ≈ 13 px, below the cap's 15.9 px.
 const BYTE_FIELD_MAX_RADIUS_PX: f64 = 8.0;
-
-/// The byte field's cap, px² (15.9 px).
-const BYTE_FIELD_CAP: u32 = 254;
 
 /// Beyond what the certifier and the smoother must read exactly (R + 2√2 + 2 px), the field
 /// is exact this much farther, px, so that their walks in the open take longer steps. A
@@ -380,7 +377,8 @@ fn method_model<E: Send>(
     let mesh = crate::maklink::triangulate_free(&cspace, &params)?;
     release_free_memory();
     let t_field_again = Instant::now();
-    let field = field.unwrap_or_else(|| DistanceField::capped(map, BYTE_FIELD_CAP.min(cap)));
+    let field =
+        field.unwrap_or_else(|| DistanceField::capped(map, DistanceField::BYTE_CAP.min(cap)));
     let t_field_done = Instant::now();
     // The decomposition holds the mesh, the convex cells and the packed cells at once, so
     // `beside` waits for it and runs beside the free-space index only.
