@@ -11,6 +11,12 @@
 //!   (`pipeline::cspace_optimum`); the bench panics when they differ by more than
 //!   [`LENGTH_REL_TOL`].
 //!
+//! - Per exact query, by stage: the times the timed runs report of themselves, so that the
+//!   search (route + exact optimiser: what Polyanya's query does on the same polygons) stands
+//!   apart from the pixel-true tightening, the smoothing and the certification.
+//! - Issue 14's targets, on scenarios 1–3: the median query ratios and each map's preparation
+//!   ratio, beside the targets.
+//!
 //! Every number is a criterion benchmark (group `anchors_map` / `anchors_query`); the per-call
 //! times those benchmarks measure are kept, and their medians make the table printed at the end
 //! of the same run.
@@ -35,7 +41,9 @@ use gullpath::approx::Cspace;
 use gullpath::geometry::{Point, Polygon};
 use gullpath::map::{OccupancyMap, Query, Scenario};
 use gullpath::optimize::Optimizer;
-use gullpath::pipeline::{MethodConfig, NoObserver, Prepared, cspace_optimum, plan};
+use gullpath::pipeline::{
+    MethodConfig, MethodRun, NoObserver, Prepared, QueryTiming, cspace_optimum, plan,
+};
 use polyanya::{Mesh, Triangulation};
 
 /// Polyanya's length against the visibility optimum: relative difference allowed (f32 corners
@@ -82,6 +90,8 @@ struct QueryTimes {
     polyanya: Samples,
     exact: Samples,
     default: Samples,
+    /// The stage times the exact runs reported of themselves (`MethodRun::timing`).
+    exact_stages: RefCell<Vec<QueryTiming>>,
 }
 
 /// A Polyanya point (glam 0.33, f32) from ours.
@@ -217,11 +227,15 @@ fn bench_case(c: &mut Criterion, case: &Case, times: &mut MapTimes) {
         timed(&mut group, &id("polyanya"), &t.polyanya, || {
             polyanya_path(&case.meshes, q)
         });
-        let run = |config: &MethodConfig| {
+        let run = |config: &MethodConfig| -> MethodRun {
             plan(&case.prepared, &case.map, q, config, &mut NoObserver)
                 .unwrap_or_else(|e| panic!("{} q{qi}: {e}", case.path.display()))
         };
-        timed(&mut group, &id("exact"), &t.exact, || run(&case.exact));
+        timed(&mut group, &id("exact"), &t.exact, || {
+            let r = run(&case.exact);
+            t.exact_stages.borrow_mut().push(r.timing);
+            r
+        });
         timed(
             &mut group,
             &id("default"),
@@ -369,17 +383,13 @@ fn print_table(cases: &[Case], times: &[MapTimes]) {
             pa_all.push(pa);
         }
     }
-    let med = |mut v: Vec<f64>| {
-        v.sort_by(f64::total_cmp);
-        v.get(v.len() / 2).copied().unwrap_or(f64::NAN)
-    };
     println!();
     println!(
         "over the {} queries: median Polyanya query {:.4} ms; median ratio exact/Polyanya {:.1}×, default/Polyanya {:.1}×",
         pa_all.len(),
-        med(pa_all.clone()),
-        med(ex_ratios),
-        med(def_ratios)
+        median(pa_all.clone()),
+        median(ex_ratios),
+        median(def_ratios)
     );
     println!(
         "lengths: Polyanya vs visibility optimum within {LENGTH_REL_TOL:e} relative on {} of {} queries",
@@ -389,10 +399,104 @@ fn print_table(cases: &[Case], times: &[MapTimes]) {
     println!(
         "(exopt_%: the exact optimiser's path over its corridors vs the visibility optimum; pa_mesh: one mesh per free component)"
     );
+    print_stages(cases, times);
+    print_targets(cases, times);
     assert!(
         bad.is_empty(),
         "Polyanya and the visibility optimum disagree on the same c-space:\n{}",
         bad.join("\n")
+    );
+}
+
+/// The median of `v` (NaN when empty).
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v.get(v.len() / 2).copied().unwrap_or(f64::NAN)
+}
+
+/// One exact query's stage medians, ms: route, optimise, their sum (the search Polyanya's
+/// query does on the same polygons), tighten, smooth, certify.
+fn stage_medians(stages: &[QueryTiming]) -> [f64; 6] {
+    let of = |f: fn(&QueryTiming) -> f64| median(stages.iter().map(f).collect());
+    [
+        of(|t| t.route),
+        of(|t| t.optimize),
+        of(|t| t.route + t.optimize),
+        of(|t| t.tighten),
+        of(|t| t.smooth),
+        of(|t| t.certify),
+    ]
+}
+
+/// Where the exact query's time goes, by the stage times each timed run reported.
+fn print_stages(cases: &[Case], times: &[MapTimes]) {
+    println!();
+    println!(
+        "exact query by stage: medians of the timed runs' own stage times, ms (search = route + \
+         optimise, what Polyanya's query does on the same polygons; tighten, smooth and certify \
+         make the pixel-true path, its curvature-bounded trajectory and its certificate)"
+    );
+    println!(
+        "{:<20} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9}",
+        "query", "route", "optimize", "search", "tighten", "smooth", "certify", "search/pa"
+    );
+    for (case, t) in cases.iter().zip(times) {
+        for (qi, qt) in t.queries.iter().enumerate() {
+            let s = stage_medians(&qt.exact_stages.borrow());
+            let pa = median_ms(&qt.polyanya).0;
+            println!(
+                "{:<20} {:>9.4} {:>9.4} {:>9.4} {:>9.4} {:>9.4} {:>9.4} {:>8.1}×",
+                format!("{}_q{qi}", case.name),
+                s[0],
+                s[1],
+                s[2],
+                s[3],
+                s[4],
+                s[5],
+                s[2] / pa
+            );
+        }
+    }
+}
+
+/// The scenarios issue 14's anchor targets are stated on.
+const TARGET_MAPS: [&str; 3] = ["scenario1", "scenario2", "scenario3"];
+
+/// Issue 14's anchor targets on scenarios 1–3: median per-query ratios and per-map
+/// preparation ratios against Polyanya, beside the targets.
+fn print_targets(cases: &[Case], times: &[MapTimes]) {
+    let (mut ex, mut def, mut search, mut prep) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    for (case, t) in cases.iter().zip(times) {
+        if !TARGET_MAPS.contains(&case.name.as_str()) {
+            continue;
+        }
+        prep.push((
+            case.name.as_str(),
+            median_ms(&t.prepare).0 / median_ms(&t.mesh).0,
+        ));
+        for qt in &t.queries {
+            let pa = median_ms(&qt.polyanya).0;
+            ex.push(median_ms(&qt.exact).0 / pa);
+            def.push(median_ms(&qt.default).0 / pa);
+            search.push(stage_medians(&qt.exact_stages.borrow())[2] / pa);
+        }
+    }
+    println!();
+    println!(
+        "issue 14's targets, scenarios 1–3 ({} queries): median exact/Polyanya {:.1}× (target ≤ 6×), \
+         default/Polyanya {:.1}× (≤ 25×); the exact search alone {:.1}×",
+        ex.len(),
+        median(ex),
+        median(def),
+        median(search)
+    );
+    let prep: Vec<String> = prep
+        .iter()
+        .map(|(name, r)| format!("{name} {r:.1}×"))
+        .collect();
+    println!(
+        "preparation/Polyanya's mesh build: {} (target ≤ 2×)",
+        prep.join(", ")
     );
 }
 

@@ -6,6 +6,9 @@ use crate::geometry::{Point, cross};
 /// Samples checked together by [`CubicBezier::curvature_within`] before it may stop.
 const BLOCK: usize = 8;
 
+/// The stride of [`CubicBezier::curvature_within`]'s first, coarse pass over its samples.
+const COARSE: usize = 16;
+
 /// |B'|² below this is a stop (|B'| < 10⁻¹², where [`CubicBezier::curvature`] says ∞).
 const STOPPED: f64 = 1e-24;
 
@@ -152,6 +155,12 @@ impl CubicBezier {
                 k * k > kappa2 * (s2 * s2 * s2)
             }
         };
+        // A coarse pass first: an arm that fails is mostly over κ on a stretch far wider than
+        // 1/`COARSE` of the curve, so one of every `COARSE`-th samples finds it. The verdict is
+        // the same either way (it is whether any sample is over).
+        if (0..=n).step_by(COARSE).any(over) {
+            return false;
+        }
         let mut i = 0;
         while i <= n {
             let end = (i + BLOCK).min(n + 1);
