@@ -6,9 +6,6 @@ use crate::geometry::{Point, cross};
 /// Samples checked together by [`CubicBezier::curvature_within`] before it may stop.
 const BLOCK: usize = 8;
 
-/// The stride of [`CubicBezier::curvature_within`]'s first, coarse pass over its samples.
-const COARSE: usize = 16;
-
 /// |B'|² below this is a stop (|B'| < 10⁻¹², where [`CubicBezier::curvature`] says ∞).
 const STOPPED: f64 = 1e-24;
 
@@ -155,10 +152,10 @@ impl CubicBezier {
                 k * k > kappa2 * (s2 * s2 * s2)
             }
         };
-        // A coarse pass first: an arm that fails is mostly over κ on a stretch far wider than
-        // 1/`COARSE` of the curve, so one of every `COARSE`-th samples finds it. The verdict is
-        // the same either way (it is whether any sample is over).
-        if (0..=n).step_by(COARSE).any(over) {
+        // The two ends first: κ there grows as 1/s² as the arms (s) shorten, so most of the
+        // arms the smoother tries, too short, are over κ at an end. The verdict is the same
+        // (whether any sample is over).
+        if over(0) || over(n) {
             return false;
         }
         let mut i = 0;
