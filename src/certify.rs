@@ -189,7 +189,10 @@ pub fn certify_with_field(
     }
     let (samples, max_gap) = sample_pieces(trajectory, map.resolution() / 4.0);
     let bounds = map.bounds();
-    let lower = |p: Point| field.lower_bound(p).min(bounds.inner_distance(p).max(0.0));
+    let wall = |p: Point| bounds.inner_distance(p).max(0.0);
+    let lower = |p: Point| field.lower_bound(p).min(wall(p));
+    // The tighter bound, for the samples the first leaves in doubt.
+    let near_lower = |p: Point| field.near_lower_bound(p).min(wall(p));
     let exact =
         |p: Point| map.clearance(p, field.upper_bound(p).min(map.width_m() + map.height_m()));
     // First one bound per block of samples: most blocks are far from every obstacle, and
@@ -227,7 +230,7 @@ pub fn certify_with_field(
         for i in block(b) {
             let (p, k) = samples[i];
             let threshold = threshold(&tally);
-            if lower(p) > threshold {
+            if lower(p) > threshold || near_lower(p) > threshold {
                 continue;
             }
             // The scan is capped just above the threshold, and a capped answer (the true

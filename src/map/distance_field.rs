@@ -477,6 +477,32 @@ impl DistanceField {
         ((self.squared_centre_distance(row, col).sqrt() - slack) * self.resolution).max(0.0)
     }
 
+    /// A lower bound of the same distance as [`Self::lower_bound`]'s, never below it and
+    /// tighter by about half a pixel on average: the best over the four pixel centres around
+    /// `p` (p's own among them) of the centre distance less the way from p to that centre,
+    /// less half a diagonal. Four reads instead of one, for the callers that need the bound
+    /// only when the cheap one falls short.
+    pub fn near_lower_bound(&self, p: Point) -> f64 {
+        let q = (p - self.origin) / self.resolution;
+        if !(q.x >= 0.0 && q.y >= 0.0 && q.x <= self.width as f64 && q.y <= self.height as f64) {
+            return 0.0;
+        }
+        // The centres around q are at (c + 0.5, b + 0.5) for c ∈ {c0, c0 + 1}, b ∈ {b0, b0 + 1}.
+        let (c0, b0) = ((q.x - 0.5).floor(), (q.y - 0.5).floor());
+        let mut best = 0.0f64;
+        for (dc, db) in [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0)] {
+            let (c, b) = (c0 + dc, b0 + db);
+            if c < 0.0 || b < 0.0 || c >= self.width as f64 || b >= self.height as f64 {
+                continue;
+            }
+            let (col, from_bottom) = (c as usize, b as usize);
+            let row = self.height - 1 - from_bottom;
+            let way = (q - Point::new(c + 0.5, b + 0.5)).length();
+            best = best.max(self.squared_centre_distance(row, col).sqrt() - way);
+        }
+        ((best - std::f64::consts::FRAC_1_SQRT_2) * self.resolution).max(0.0)
+    }
+
     /// A lower bound of the same distance for every point of the box `b`, m: the bound at its
     /// centre less half its diagonal (the distance is 1-Lipschitz), the diagonal taken a hair
     /// longer so that rounding cannot make the bound too high.
@@ -646,7 +672,7 @@ mod tests {
             // looser than the centre distance less √2·res (a whole diagonal): on a grid of
             // points and at random ones.
             let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-            let (mut slack, mut n) = (0.0, 0);
+            let (mut slack, mut near_slack, mut n) = (0.0, 0.0, 0);
             for i in 0..800 {
                 let (fx, fy) = if i < 400 {
                     ((i % 20) as f64 / 20.0, (i / 20) as f64 / 20.0)
@@ -657,6 +683,11 @@ mod tests {
                 let exact = map.distance_to_occupied(p, 100.0);
                 let lower = field.lower_bound(p);
                 assert!(lower <= exact + 1e-12, "{p} {exact}");
+                let near = field.near_lower_bound(p);
+                assert!(
+                    near <= exact + 1e-12 && near >= lower - 1e-12,
+                    "{p} {exact}"
+                );
                 assert!(field.upper_bound(p) >= exact - 1e-12, "{p} {exact}");
                 let q = (p - map.origin()) / 0.1;
                 let (c, r) = (
@@ -671,15 +702,15 @@ mod tests {
                 );
                 if exact > 0.0 {
                     slack += exact - lower;
+                    near_slack += exact - near;
                     n += 1;
                 }
             }
-            // On average well inside the whole diagonal (0.141 m here).
-            assert!(
-                slack / f64::from(n) < 0.12,
-                "mean slack {}",
-                slack / f64::from(n)
-            );
+            // On average well inside the whole diagonal (0.141 m here), and the four centres'
+            // bound a quarter tighter.
+            let (mean, near_mean) = (slack / f64::from(n), near_slack / f64::from(n));
+            assert!(mean < 0.12, "mean slack {mean}");
+            assert!(near_mean < 0.75 * mean, "mean slack {near_mean} vs {mean}");
         }
     }
 
@@ -724,6 +755,7 @@ mod tests {
                 let (p, q) = (point(), point());
                 let exact = map.distance_to_occupied(p, 100.0);
                 assert!(capped.lower_bound(p) <= exact + 1e-12, "{p} {exact}");
+                assert!(capped.near_lower_bound(p) <= exact + 1e-12, "{p} {exact}");
                 assert!(capped.upper_bound(p) >= exact - 1e-12, "{p} {exact}");
                 let q = p + (q - p) * 0.1;
                 let need = 0.1 + 0.4 * (p.x / 30.0);
