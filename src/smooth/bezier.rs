@@ -104,19 +104,17 @@ impl CubicBezier {
     /// every sample, as the two agree far closer than the margin.
     pub fn max_curvature(&self, n: usize) -> f64 {
         let terms = PowerTerms::new(self);
-        let screened = |i: usize| terms.squared_curvature(i as f64 / n as f64);
-        let mut top = 0.0f64;
-        for i in 0..=n {
-            let s = screened(i);
-            if !s.is_finite() {
-                // A stop (κ = ∞) or a NaN: every sample, as written.
-                return self.max_curvature_everywhere(n);
-            }
-            top = top.max(s);
+        let screened: Vec<f64> = (0..=n)
+            .map(|i| terms.squared_curvature(i as f64 / n as f64))
+            .collect();
+        if screened.iter().any(|s| !s.is_finite()) {
+            // A stop (κ = ∞) or a NaN: every sample, as written.
+            return self.max_curvature_everywhere(n);
         }
+        let top = screened.iter().fold(0.0f64, |m, &s| m.max(s));
         let floor = top * (1.0 - SCREEN_MARGIN);
         (0..=n)
-            .filter(|&i| screened(i) >= floor)
+            .filter(|&i| screened[i] >= floor)
             .map(|i| self.curvature(i as f64 / n as f64))
             .fold(0.0, f64::max)
     }
