@@ -479,10 +479,9 @@ impl DistanceField {
 
     /// A lower bound of the same distance as [`Self::lower_bound`]'s, never below it (on the
     /// random maps of the tests its mean slack is 0.28 px against 0.48 px): the best over the
-    /// four pixel centres around
-    /// `p` (p's own among them) of the centre distance less the way from p to that centre,
-    /// less half a diagonal. Four reads instead of one, for the callers that need the bound
-    /// only when the cheap one falls short.
+    /// four pixel centres around `p` (p's own among them) of the centre distance less the way
+    /// from p to that centre, less half a diagonal. Four reads instead of one, for the
+    /// callers that need the bound only when the cheap one falls short.
     pub fn near_lower_bound(&self, p: Point) -> f64 {
         let q = (p - self.origin) / self.resolution;
         if !(q.x >= 0.0 && q.y >= 0.0 && q.x <= self.width as f64 && q.y <= self.height as f64) {
