@@ -487,17 +487,18 @@ impl DistanceField {
         if !(q.x >= 0.0 && q.y >= 0.0 && q.x <= self.width as f64 && q.y <= self.height as f64) {
             return 0.0;
         }
-        // The centres around q are at (c + 0.5, b + 0.5) for c ∈ {c0, c0 + 1}, b ∈ {b0, b0 + 1}.
-        let (c0, b0) = ((q.x - 0.5).floor(), (q.y - 0.5).floor());
+        // The centres around q are at (c + 0.5, b + 0.5) for c ∈ {c0, c0 + 1}, b ∈ {b0, b0 + 1}
+        // (⌊x⌋ for x ≥ −0.5, without a call to floor).
+        let below = |x: f64| if x < 0.0 { -1 } else { x as isize };
+        let (c0, b0) = (below(q.x - 0.5), below(q.y - 0.5));
+        let (w, h) = (self.width as isize, self.height as isize);
         let mut best = 0.0f64;
-        for (dc, db) in [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0)] {
-            let (c, b) = (c0 + dc, b0 + db);
-            if c < 0.0 || b < 0.0 || c >= self.width as f64 || b >= self.height as f64 {
+        for (c, b) in [(c0, b0), (c0 + 1, b0), (c0, b0 + 1), (c0 + 1, b0 + 1)] {
+            if c < 0 || b < 0 || c >= w || b >= h {
                 continue;
             }
-            let (col, from_bottom) = (c as usize, b as usize);
-            let row = self.height - 1 - from_bottom;
-            let way = (q - Point::new(c + 0.5, b + 0.5)).length();
+            let (col, row) = (c as usize, (h - 1 - b) as usize);
+            let way = (q - Point::new(c as f64 + 0.5, b as f64 + 0.5)).length();
             best = best.max(self.squared_centre_distance(row, col).sqrt() - way);
         }
         ((best - std::f64::consts::FRAC_1_SQRT_2) * self.resolution).max(0.0)
