@@ -414,18 +414,30 @@ fn median(mut v: Vec<f64>) -> f64 {
     v.get(v.len() / 2).copied().unwrap_or(f64::NAN)
 }
 
-/// One exact query's stage medians, ms: route, optimise, their sum (the search Polyanya's
-/// query does on the same polygons), tighten, smooth, certify.
-fn stage_medians(stages: &[QueryTiming]) -> [f64; 6] {
-    let of = |f: fn(&QueryTiming) -> f64| median(stages.iter().map(f).collect());
-    [
-        of(|t| t.route),
-        of(|t| t.optimize),
-        of(|t| t.route + t.optimize),
-        of(|t| t.tighten),
-        of(|t| t.smooth),
-        of(|t| t.certify),
-    ]
+/// One exact query's stage medians, ms.
+struct StageMedians {
+    route: f64,
+    optimize: f64,
+    /// Route + optimise (the median of their sums): the search Polyanya's query does on the
+    /// same polygons.
+    search: f64,
+    tighten: f64,
+    smooth: f64,
+    certify: f64,
+}
+
+impl StageMedians {
+    fn of(stages: &[QueryTiming]) -> Self {
+        let of = |f: fn(&QueryTiming) -> f64| median(stages.iter().map(f).collect());
+        Self {
+            route: of(|t| t.route),
+            optimize: of(|t| t.optimize),
+            search: of(|t| t.route + t.optimize),
+            tighten: of(|t| t.tighten),
+            smooth: of(|t| t.smooth),
+            certify: of(|t| t.certify),
+        }
+    }
 }
 
 /// Where the exact query's time goes, by the stage times each timed run reported.
@@ -442,18 +454,18 @@ fn print_stages(cases: &[Case], times: &[MapTimes]) {
     );
     for (case, t) in cases.iter().zip(times) {
         for (qi, qt) in t.queries.iter().enumerate() {
-            let s = stage_medians(&qt.exact_stages.borrow());
+            let s = StageMedians::of(&qt.exact_stages.borrow());
             let pa = median_ms(&qt.polyanya).0;
             println!(
                 "{:<20} {:>9.4} {:>9.4} {:>9.4} {:>9.4} {:>9.4} {:>9.4} {:>8.1}×",
                 format!("{}_q{qi}", case.name),
-                s[0],
-                s[1],
-                s[2],
-                s[3],
-                s[4],
-                s[5],
-                s[2] / pa
+                s.route,
+                s.optimize,
+                s.search,
+                s.tighten,
+                s.smooth,
+                s.certify,
+                s.search / pa
             );
         }
     }
@@ -478,7 +490,7 @@ fn print_targets(cases: &[Case], times: &[MapTimes]) {
             let pa = median_ms(&qt.polyanya).0;
             ex.push(median_ms(&qt.exact).0 / pa);
             def.push(median_ms(&qt.default).0 / pa);
-            search.push(stage_medians(&qt.exact_stages.borrow())[2] / pa);
+            search.push(StageMedians::of(&qt.exact_stages.borrow()).search / pa);
         }
     }
     println!();
