@@ -87,12 +87,7 @@ impl VisibilityGraph {
         };
         let mut closed = vec![false; n];
         let mut parent = vec![usize::MAX; n];
-        let mut heap = BinaryHeap::from([Entry {
-            key: start.distance(goal),
-            g: 0.0,
-            node: 0,
-            parent: usize::MAX,
-        }]);
+        let mut heap = BinaryHeap::from([Entry::new(start.distance(goal), 0.0, 0, usize::MAX)]);
         let (mut checks, mut queued) = (0usize, 1usize);
         while let Some(e) = heap.pop() {
             if closed[e.node] {
@@ -125,13 +120,8 @@ impl VisibilityGraph {
                 if !(tangent(e.node, d) && tangent(m, d)) {
                     continue;
                 }
-                let g = e.g + from.distance(to);
-                heap.push(Entry {
-                    key: g + to.distance(goal),
-                    g,
-                    node: m,
-                    parent: e.node,
-                });
+                let g = e.g() + from.distance(to);
+                heap.push(Entry::new(g + to.distance(goal), g, m, e.node));
                 queued += 1;
             }
             if queued > budget.queued {

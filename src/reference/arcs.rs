@@ -335,13 +335,13 @@ impl ArcNodes {
 
 /// The integer whose order is that of [`f64::total_cmp`] (its definition: the bits, with
 /// the magnitude bits flipped for negative numbers), so sorting by it sorts as `total_cmp`.
-fn total_key(x: f64) -> i64 {
+pub(crate) fn total_key(x: f64) -> i64 {
     let bits = x.to_bits() as i64;
     bits ^ (((bits >> 63) as u64) >> 1) as i64
 }
 
 /// The number of a [`total_key`] (the sign bit, which picks the flip, is kept).
-fn from_total_key(key: i64) -> f64 {
+pub(crate) fn from_total_key(key: i64) -> f64 {
     f64::from_bits((key ^ (((key >> 63) as u64) >> 1) as i64) as u64)
 }
 

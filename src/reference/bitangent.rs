@@ -14,7 +14,7 @@
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
-use super::arcs::{ArcNodes, Normal, Side};
+use super::arcs::{ArcNodes, Normal, Side, from_total_key, total_key};
 use super::pixel_cspace::{Blocker, PixelObstacles};
 use crate::baselines::Budget;
 use crate::geometry::Point;
@@ -47,13 +47,30 @@ pub struct GraphPath {
 }
 
 /// A queued candidate edge parent → node of a lazy A* (also the configuration-space
-/// optimum's, `baselines::visibility_graph`).
+/// optimum's, `baselines::visibility_graph`). The key and g are kept as their
+/// [`total_key`]s, so that the heap compares integers; the order is `total_cmp`'s.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Entry {
-    pub(crate) key: f64,
-    pub(crate) g: f64,
+    key_rank: i64,
+    g_rank: i64,
     pub(crate) node: usize,
     pub(crate) parent: usize,
+}
+
+impl Entry {
+    pub(crate) fn new(key: f64, g: f64, node: usize, parent: usize) -> Self {
+        Self {
+            key_rank: total_key(key),
+            g_rank: total_key(g),
+            node,
+            parent,
+        }
+    }
+
+    /// The path length to `node` through `parent`.
+    pub(crate) fn g(&self) -> f64 {
+        from_total_key(self.g_rank)
+    }
 }
 
 impl PartialEq for Entry {
@@ -71,9 +88,9 @@ impl Ord for Entry {
     /// Smallest key first (`BinaryHeap` is a max-heap), ties by larger g (deeper first).
     fn cmp(&self, other: &Self) -> Ordering {
         other
-            .key
-            .total_cmp(&self.key)
-            .then(self.g.total_cmp(&other.g))
+            .key_rank
+            .cmp(&self.key_rank)
+            .then(self.g_rank.cmp(&other.g_rank))
             .then(other.node.cmp(&self.node))
     }
 }
@@ -200,12 +217,7 @@ fn search(
     let mut closed_g = vec![f64::NAN; n + 2];
     let mut parent = vec![NONE; n + 2];
     let mut heap = BinaryHeap::new();
-    heap.push(Entry {
-        key: start.distance(goal),
-        g: 0.0,
-        node: s,
-        parent: NONE,
-    });
+    heap.push(Entry::new(start.distance(goal), 0.0, s, NONE));
     // A subset is searched with wedge indexes of its own.
     let mut local = subset.map(|(list, _)| nodes.index_of(list));
     let taut = nodes.side == Side::Enclosing;
@@ -222,7 +234,7 @@ fn search(
                 continue;
             }
         }
-        closed_g[e.node] = e.g;
+        closed_g[e.node] = e.g();
         parent[e.node] = e.parent;
         if e.node == t {
             let mut points = vec![goal];
@@ -259,14 +271,9 @@ fn search(
                     return;
                 }
             }
-            let g = e.g + p.distance(q);
+            let g = e.g() + p.distance(q);
             queued += 1;
-            heap.push(Entry {
-                key: g + q.distance(goal),
-                g,
-                node: v,
-                parent: u,
-            });
+            heap.push(Entry::new(g + q.distance(goal), g, v, u));
         };
         // The last bend of a taut path is tangent to the segment to the goal, like every
         // other bend (so this prunes no shortest path of either approximation).
