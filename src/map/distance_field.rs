@@ -37,7 +37,7 @@ pub struct DistanceField {
 /// then 64 or 128 MB, not 256), else in 4. The values are the same either way.
 #[derive(Debug, Clone, PartialEq)]
 enum Squared {
-    /// At most [`BYTE_CAP`]; `u8::MAX` for [`NONE`].
+    /// At most [`DistanceField::BYTE_CAP`]; `u8::MAX` for [`NONE`].
     Byte(Vec<u8>),
     /// `u16::MAX` for [`NONE`].
     Narrow(Vec<u16>),
@@ -50,7 +50,7 @@ impl Squared {
         if max >= u32::from(u16::MAX) {
             return Squared::Wide(wide);
         }
-        if max <= u32::from(BYTE_CAP) {
+        if max <= DistanceField::BYTE_CAP {
             return Squared::Byte(wide.into_iter().map(u8::put).collect());
         }
         Squared::Narrow(wide.into_iter().map(u16::put).collect())
@@ -65,10 +65,6 @@ impl Squared {
         }
     }
 }
-
-/// The largest squared distance, px², kept in a byte (a cap up to this keeps the field in
-/// bytes).
-const BYTE_CAP: u8 = u8::MAX - 1;
 
 /// "Nothing occupied" in [`DistanceField::squared`].
 const NONE: u32 = u32::MAX;
@@ -372,8 +368,9 @@ fn transform<T: Cell>(map: &OccupancyMap, far: u32, cap: u32) -> (Vec<T>, u32) {
 }
 
 impl DistanceField {
-    /// The largest cap, px², of a field kept in 1 byte a pixel (15.9 px).
-    pub const BYTE_CAP: u32 = BYTE_CAP as u32;
+    /// The largest squared distance, px², kept in a byte: the largest cap of a field kept in
+    /// 1 byte a pixel (15.9 px).
+    pub const BYTE_CAP: u32 = u8::MAX as u32 - 1;
 
     /// The field of `map` (a few ns per pixel).
     pub fn new(map: &OccupancyMap) -> DistanceField {
@@ -404,7 +401,7 @@ impl DistanceField {
                 // A column's vertical distance from `far` on (far² ≥ cap) adds nothing below
                 // the cap.
                 let far = whole_sqrt(i64::from(cap) - 1).map_or(0, |r| r as u32 + 1);
-                if cap <= u32::from(BYTE_CAP) {
+                if cap <= DistanceField::BYTE_CAP {
                     Squared::Byte(transform::<u8>(map, far, cap).0)
                 } else if cap < u32::from(u16::MAX) {
                     Squared::Narrow(transform::<u16>(map, far, cap).0)
@@ -606,7 +603,7 @@ mod tests {
                 assert!(narrow.iter().zip(&brute).all(|(&a, &b)| u32::from(a) == b));
                 narrow_cases += 1;
             }
-            if cap <= u32::from(BYTE_CAP) {
+            if cap <= DistanceField::BYTE_CAP {
                 let mut bytes: Vec<u8> = g.iter().map(|&v| v.min(c) as u8).collect();
                 lower_envelope(&mut bytes, &mut envelope, c, cap, cap);
                 assert!(bytes.iter().zip(&brute).all(|(&a, &b)| u32::from(a) == b));

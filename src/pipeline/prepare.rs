@@ -250,8 +250,8 @@ fn release_free_memory() {
 const EXACT_AFTER_TRIANGULATION_FROM: usize = 16 << 20;
 
 /// From this many pixels on, the distance field is kept in bytes for the queries (capped at
-/// [`DistanceField::BYTE_CAP`]; 64 MB less at 8000 × 8000 px than in 2 bytes), for robots of at most
-/// [`BYTE_FIELD_MAX_RADIUS_PX`]. It is dropped once stage 2b is done and computed again after
+/// [`DistanceField::BYTE_CAP`]; 64 MB less at 8000 × 8000 px than in 2 bytes), for robots of
+/// at most [`BYTE_FIELD_MAX_RADIUS_PX`]. It is dropped once stage 2b is done and computed again after
 /// the triangulation, whose peak it would add to (a fraction of a second at 8000² px, for
 /// 64 MB less at the preparation's peak). The byte field gives the same verdicts, but its
 /// bounds stop at 15.9 px, so on a map with wide open space the smoother's walks take more
@@ -455,10 +455,7 @@ mod tests {
                     beyond += usize::from(d > cap);
                 }
             }
-            assert!(
-                beyond > 0 || r_px == 20.0,
-                "R {r_px} px: {beyond} beyond {cap}"
-            );
+            assert!(beyond > 0, "R {r_px} px: {beyond} beyond {cap}");
         }
     }
 
